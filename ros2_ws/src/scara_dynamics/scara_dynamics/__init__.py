@@ -1,0 +1,1 @@
+"""Dynamics of the PRRP SCARA: closed-form Euler-Lagrange model, Pinocchio twin (no rclpy)."""

@@ -1,0 +1,22 @@
+from setuptools import find_packages, setup
+
+package_name = 'scara_dynamics'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='SCARA suite developers',
+    maintainer_email='scara-suite@example.org',
+    description='PRRP SCARA dynamics, simulator and computed-torque control over ROS 2.',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [],
+    },
+)

@@ -1,0 +1,1 @@
+"""Kinematics of the PRRP SCARA: robot description, FK, IK, Jacobians (no rclpy)."""

@@ -1,0 +1,44 @@
+"""Checks of values that come from outside (requests, messages): what is wrong and why."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class InputError(ValueError):
+    """An input is malformed; the message says which and why."""
+
+
+def joint_vector(values, what: str = 'positions', size: int = 4) -> np.ndarray:
+    """``values`` as a finite float array of ``size``, or InputError naming ``what``."""
+    if len(values) != size:
+        raise InputError(f'{what}: expected {size} values in joint order '
+                         f'[b1, theta2, theta3, b4], got {len(values)}')
+    array = np.asarray(values, dtype=float)
+    if not np.isfinite(array).all():
+        k = int(np.flatnonzero(~np.isfinite(array))[0])
+        raise InputError(f'{what}[{k}] = {array[k]}: not a finite number')
+    return array
+
+
+def unit_quaternion(x: float, y: float, z: float, w: float,
+                    tolerance: float = 1e-6) -> tuple[float, float, float, float]:
+    """A finite quaternion of norm 1 within ``tolerance``, renormalised; else InputError."""
+    values = (x, y, z, w)
+    if not all(math.isfinite(v) for v in values):
+        raise InputError(f'orientation ({x}, {y}, {z}, {w}): not finite')
+    norm = math.sqrt(x * x + y * y + z * z + w * w)
+    if norm == 0.0:
+        raise InputError('orientation (0, 0, 0, 0): the zero quaternion is no rotation')
+    if abs(norm - 1.0) > tolerance:
+        raise InputError(f'orientation ({x}, {y}, {z}, {w}): norm {norm:.9g} is not 1 '
+                         f'(tolerance {tolerance:g}); normalise it')
+    return (x / norm, y / norm, z / norm, w / norm)
+
+
+def finite_vector3(x: float, y: float, z: float, what: str) -> np.ndarray:
+    """A finite 3-vector, or InputError naming ``what``."""
+    if not all(math.isfinite(v) for v in (x, y, z)):
+        raise InputError(f'{what} ({x}, {y}, {z}): not finite')
+    return np.array([x, y, z])

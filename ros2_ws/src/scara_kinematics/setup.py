@@ -1,0 +1,24 @@
+from setuptools import find_packages, setup
+
+package_name = 'scara_kinematics'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=True,
+    maintainer='SCARA suite developers',
+    maintainer_email='scara-suite@example.org',
+    description='PRRP SCARA kinematics: FK, IK and Jacobians over ROS 2.',
+    license='Apache-2.0',
+    entry_points={
+        'console_scripts': [
+            'kinematics_server = scara_kinematics.kinematics_server:main',
+        ],
+    },
+)

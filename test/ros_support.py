@@ -1,0 +1,102 @@
+"""Real ROS 2 for the tests: executables started as processes, a client node over DDS.
+
+No fake rclpy and no mocked middleware: every node test starts the installed
+executables (ros2_ws/install) and talks to them over Fast DDS. scripts/test.sh
+gives each run its own ROS_DOMAIN_ID on loopback.
+"""
+from __future__ import annotations
+
+import os
+import pathlib
+import signal
+import subprocess
+import time
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+CONFIG = ROOT / 'config' / 'scara.yaml'
+INSTALL = ROOT / 'ros2_ws' / 'install'
+NAMESPACE = '/scara'
+
+
+def executable(package: str, name: str) -> pathlib.Path:
+    """Path of an installed console script (what `ros2 run package name` starts)."""
+    path = INSTALL / package / 'lib' / package / name
+    assert path.exists(), f'{path} not installed: run scripts/setup.sh'
+    return path
+
+
+class NodeProcess:
+    """One executable started as its own process; stopped with SIGINT, exit code checked."""
+
+    def __init__(self, package: str, name: str, *ros_args: str, params_file=CONFIG,
+                 namespace: str = NAMESPACE, log_dir: pathlib.Path | None = None):
+        args = [str(executable(package, name)), '--ros-args']
+        if params_file is not None:
+            args += ['--params-file', str(params_file)]
+        if namespace:
+            args += ['-r', f'__ns:={namespace}']
+        args += list(ros_args)
+        self.name = name
+        stamp = time.monotonic_ns()
+        self.log_path = (log_dir or pathlib.Path('/tmp')) / f'{name}-{stamp}.log'
+        self._log = open(self.log_path, 'w+b')
+        self.process = subprocess.Popen(args, stdout=self._log, stderr=subprocess.STDOUT)
+
+    def alive(self) -> bool:
+        return self.process.poll() is None
+
+    def output(self) -> str:
+        self._log.flush()
+        return self.log_path.read_text(errors='replace')
+
+    def stop(self, sig: int = signal.SIGINT, timeout: float = 10.0) -> int:
+        """Send ``sig`` and wait; kill after ``timeout``. Returns the exit code."""
+        if self.alive():
+            self.process.send_signal(sig)
+            try:
+                self.process.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        self._log.close()
+        return self.process.returncode
+
+
+@pytest.fixture(scope='module')
+def ros_client():
+    """An rclpy context, node and executor in the test process, shut down after."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+
+    context = rclpy.Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node(f'test_client_{os.getpid()}', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    yield node, executor
+    executor.shutdown()
+    node.destroy_node()
+    rclpy.shutdown(context=context)
+
+
+@pytest.fixture(scope='module')
+def start_node(tmp_path_factory):
+    """Start installed executables; at teardown each must stop cleanly on SIGINT."""
+    started: list[NodeProcess] = []
+    log_dir = tmp_path_factory.mktemp('node-logs')
+
+    def start(package: str, name: str, *ros_args: str, **kwargs) -> NodeProcess:
+        node = NodeProcess(package, name, *ros_args, log_dir=log_dir, **kwargs)
+        started.append(node)
+        return node
+
+    yield start
+    failures = []
+    for node in started:
+        was_alive = node.alive()
+        code = node.stop()
+        if was_alive and code != 0:
+            failures.append(f'{node.name} exited {code} on SIGINT:\n{node.output()[-2000:]}')
+    assert not failures, '\n'.join(failures)
