@@ -19,6 +19,7 @@ setup(
     entry_points={
         'console_scripts': [
             'kinematics_server = scara_kinematics.kinematics_server:main',
+            'jacobian_publisher = scara_kinematics.jacobian_publisher:main',
         ],
     },
 )

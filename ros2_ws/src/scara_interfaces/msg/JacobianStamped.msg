@@ -15,7 +15,7 @@ float64[] data
 # Empty when the JointState carried no velocities.
 float64[] data_dot
 # Yoshikawa manipulability sqrt(det(Jr Jr^T)) of the 4 independent task rows
-# (vx, vy, vz, wy): m^2/rad units folded; 0 at a singularity.
+# (vx, vy, vz, wy), = a2 |sin theta2| (m); 0 at a singularity.
 float64 manipulability
-# True when |sin(theta3)| is below the node's singularity threshold.
+# True when |sin(theta2)| is below the node's singularity threshold (det Jr = a2 sin theta2).
 bool near_singular

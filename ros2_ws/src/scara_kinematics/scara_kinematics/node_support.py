@@ -8,7 +8,7 @@ import sys
 from typing import Callable
 
 import rclpy
-from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 
@@ -45,6 +45,19 @@ def declare_robot(node: Node) -> RobotDescription:
         return from_parameters(values)
     except ConfigError as error:
         raise StartupError(str(error)) from None
+
+
+def declare_float(node: Node, name: str, default: float, description: str,
+                  low: float, high: float) -> float:
+    """Declare a double parameter with its range; a value outside it stops the node."""
+    descriptor = ParameterDescriptor(
+        type=ParameterType.PARAMETER_DOUBLE, description=description,
+        floating_point_range=[FloatingPointRange(from_value=low, to_value=high)])
+    try:
+        value = node.declare_parameter(name, float(default), descriptor).value
+    except Exception as error:  # rclpy raises several types for a bad override
+        raise StartupError(f'{name}: {error}') from None
+    return float(value)
 
 
 def run(node_factory: Callable[[], Node], args=None) -> int:

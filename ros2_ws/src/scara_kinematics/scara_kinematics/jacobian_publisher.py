@@ -1,0 +1,68 @@
+"""jacobian_publisher: the tool Jacobian of every joint state.
+
+Subscribes ``joint_states`` (sensor_msgs/JointState), publishes ``jacobian``
+(scara_interfaces/JacobianStamped) with the input's stamp. Joints are mapped by
+name; ``data_dot`` (dJ/dt) is filled when the state carries velocities. A
+malformed state is dropped with a throttled warning.
+"""
+from __future__ import annotations
+
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from scara_interfaces.msg import JacobianStamped
+from sensor_msgs.msg import JointState
+
+from .checks import InputError
+from .jacobian import jacobian, jacobian_dot, manipulability, near_singular
+from .joint_state import JointStateReader
+from .model import kinematic_model
+from .node_support import declare_float, declare_robot, run
+
+#: Reliable, volatile, keep last 10: matches both reliable and best-effort peers.
+STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                        reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.VOLATILE)
+
+
+class JacobianPublisher(Node):
+    """Thin adapter: JointState to arrays, the Jacobian core, arrays to JacobianStamped."""
+
+    def __init__(self) -> None:
+        super().__init__('jacobian_publisher')
+        self.description = declare_robot(self)
+        self.model = kinematic_model(self.description)
+        self.threshold = declare_float(
+            self, 'singularity_threshold', 0.05,
+            '|sin theta2| below which near_singular is set (det Jr = a2 sin theta2)', 0.0, 1.0)
+        self.reader = JointStateReader(self.description.joint_names)
+        self.publisher = self.create_publisher(JacobianStamped, 'jacobian', STREAM_QOS)
+        self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
+        self.dropped = 0
+
+    def on_state(self, state: JointState) -> None:
+        try:
+            q, qd = self.reader.read(state.name, state.position, state.velocity)
+        except InputError as error:
+            self.dropped += 1
+            self.get_logger().warning(f'joint state dropped ({self.dropped} so far): {error}',
+                                      throttle_duration_sec=2.0)
+            return
+        out = JacobianStamped()
+        out.header.stamp = state.header.stamp
+        out.header.frame_id = self.description.base_frame
+        out.joint_names = list(self.description.joint_names)
+        out.rows, out.cols = 6, 4
+        out.data = jacobian(self.model, q).reshape(-1).tolist()
+        if qd is not None:
+            out.data_dot = jacobian_dot(self.model, q, qd).reshape(-1).tolist()
+        out.manipulability = manipulability(self.model, q)
+        out.near_singular = near_singular(self.model, q, self.threshold)
+        self.publisher.publish(out)
+
+
+def main(args=None) -> int:
+    return run(JacobianPublisher, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,114 @@
+"""Service-call helper of the SCARA suite (see call.sh). No spin_until_future_complete."""
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+import rclpy
+from rclpy.executors import SingleThreadedExecutor
+from scara_interfaces.srv import ComputeFK, ComputeIK, ComputeJacobian
+from scara_kinematics.rotations import arm_quaternion
+from scara_kinematics.service_call import ServiceTimeout, call, wait_for_service
+
+
+def _joints(text: list[str]) -> list[float]:
+    return [float(v) for v in text]
+
+
+def parse(argv: list[str]) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(
+        prog='scripts/call.sh', description='Call the SCARA suite services over ROS 2.')
+    parser.add_argument('--namespace', default='/scara', help='namespace (default /scara)')
+    parser.add_argument('--timeout', type=float, default=10.0,
+                        help='seconds to wait for the service and its answer (default 10)')
+    commands = parser.add_subparsers(dest='command', required=True)
+    fk = commands.add_parser('fk', help='forward kinematics: b1 theta2 theta3 b4 (m, rad)')
+    fk.add_argument('q', nargs=4, type=float, metavar='Q')
+    ik = commands.add_parser('ik', help='inverse kinematics: x y z (m) gamma (rad)')
+    ik.add_argument('target', nargs=4, type=float, metavar='X')
+    ik.add_argument('--seed', nargs=4, type=float, metavar='Q', default=None)
+    ik.add_argument('--ignore-limits', action='store_true')
+    jac = commands.add_parser('jacobian', help='Jacobian: b1 theta2 theta3 b4 (m, rad)')
+    jac.add_argument('q', nargs=4, type=float, metavar='Q')
+    return parser.parse_args(argv)
+
+
+def _fmt(values) -> str:
+    return '[' + ', '.join(f'{v: .6f}' for v in values) + ']'
+
+
+def request_for(args: argparse.Namespace):
+    if args.command == 'fk':
+        return ComputeFK, 'compute_fk', ComputeFK.Request(positions=args.q)
+    if args.command == 'jacobian':
+        return ComputeJacobian, 'compute_jacobian', ComputeJacobian.Request(positions=args.q)
+    x, y, z, gamma = args.target
+    request = ComputeIK.Request(ignore_limits=args.ignore_limits)
+    request.pose.position.x, request.pose.position.y, request.pose.position.z = x, y, z
+    o = request.pose.orientation
+    o.x, o.y, o.z, o.w = arm_quaternion(gamma)
+    if args.seed is not None:
+        request.seed_positions = args.seed
+    return ComputeIK, 'compute_ik', request
+
+
+def show(command: str, response) -> None:
+    print(f'success: {response.success}')
+    if response.message:
+        print(f'message: {response.message}')
+    if not response.success and command != 'ik':
+        return
+    if command == 'fk':
+        p, o = response.pose.pose.position, response.pose.pose.orientation
+        print(f'tool position (m):  {_fmt([p.x, p.y, p.z])}  in {response.pose.header.frame_id}')
+        print(f'tool quaternion:    {_fmt([o.x, o.y, o.z, o.w])}  (x, y, z, w)')
+        print(f'tool angle (rad):   {response.tool_angle:.6f}')
+        for k, frame in enumerate(response.frames, start=1):
+            q = frame.pose.position
+            print(f'frame {k} origin (m): {_fmt([q.x, q.y, q.z])}')
+    elif command == 'ik':
+        print(f'error_code: {response.error_code}')
+        if response.success:
+            print(f'chosen [b1, theta2, theta3, b4]: {_fmt(response.positions)}')
+        for k, solution in enumerate(response.solutions):
+            flag = 'within limits' if solution.within_limits else 'OUTSIDE limits'
+            print(f'solution {k}: {_fmt(solution.positions)}  {flag}')
+    else:
+        print(f'J ({response.rows}x{response.cols}, rows vx vy vz wx wy wz, frame 0):')
+        for r in range(response.rows):
+            print('  ' + _fmt(response.data[r * response.cols:(r + 1) * response.cols]))
+        print(f'manipulability: {response.manipulability:.6g}   condition number: '
+              f'{response.condition_number:.6g}   near singular: {response.near_singular}')
+
+
+def main(argv: list[str]) -> int:
+    args = parse(argv)
+    if any(not math.isfinite(v) for v in sum((list(getattr(args, n, None) or [])
+                                              for n in ('q', 'target', 'seed')), [])):
+        print('call.sh: every value must be a finite number', file=sys.stderr)
+        return 2
+    service_type, name, request = request_for(args)
+    rclpy.init()
+    node = rclpy.create_node('scara_call')
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    try:
+        client = node.create_client(service_type, f'{args.namespace.rstrip("/")}/{name}')
+        wait_for_service(executor, client, args.timeout)
+        response = call(executor, client, request, args.timeout)
+    except ServiceTimeout as error:
+        print(f'call.sh: {error}', file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        return 130
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+    show(args.command, response)
+    return 0 if response.success else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv[1:]))

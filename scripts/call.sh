@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Call the suite's services from the shell (the pip runtime has no `ros2` CLI).
+#   scripts/call.sh fk 0.08 0.3 0.2 0.05
+#   scripts/call.sh ik 0.6 -0.3 0.3 0.5 [--seed 0.08 0.3 0.2 0.05] [--ignore-limits]
+#   scripts/call.sh jacobian 0.08 0.3 0.2 0.05
+# Exits 0 on success, 1 when the service answers success = false, 2 on bad usage,
+# 3 when the service is not there. scripts/call.sh --help for the options.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+# shellcheck disable=SC1091
+. "$root/scripts/env.sh"
+exec python "$root/scripts/call.py" "$@"
