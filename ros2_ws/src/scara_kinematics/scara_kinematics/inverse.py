@@ -81,7 +81,7 @@ def joint_distance(model: KinematicModel, a: np.ndarray, b: np.ndarray) -> float
 
 def orientation_residual(rotation: np.ndarray) -> tuple[float, float]:
     """(gamma, error): the nearest tool angle and ||R - Rx(pi/2) Rz(gamma)||_F."""
-    r = rotation
+    r = rotation.tolist() if isinstance(rotation, np.ndarray) else rotation
     gamma = math.atan2(r[2][0], r[0][0])
     c, s = math.cos(gamma), math.sin(gamma)
     error = math.sqrt((r[0][0] - c) ** 2 + (r[0][1] + s) ** 2 + r[0][2] ** 2
@@ -132,7 +132,7 @@ def inverse(model: KinematicModel, position, rotation, seed=None, ignore_limits:
             f'Rx(pi/2) Rz(gamma)); it is off by {orientation_error:.3g} '
             f'(Frobenius norm, tolerance {tolerances.orientation:g})',
             orientation_error=orientation_error)
-    x, y, z = (float(v) for v in position)
+    x, y, z = position.tolist() if isinstance(position, np.ndarray) else map(float, position)
     raw, excess = solve_position_gamma(model, x, y, z, gamma, tolerances)
     if not raw:
         return IKResult(
@@ -141,10 +141,7 @@ def inverse(model: KinematicModel, position, rotation, seed=None, ignore_limits:
             f'gamma = {gamma:.6g} rad needs |x - a1 - (a3 + a4) cos gamma| <= a2 = '
             f'{model.a2:g} m',
             reach_excess=excess, orientation_error=orientation_error)
-    lower = model.lower - tolerances.limits
-    upper = model.upper + tolerances.limits
-    solutions = tuple(IKSolution(q, bool(np.all(q >= lower) and np.all(q <= upper)))
-                      for q in raw)
+    solutions = tuple(IKSolution(q, _within(model, q, tolerances.limits)) for q in raw)
     candidates = [s.positions for s in solutions if ignore_limits or s.within_limits]
     if not candidates:
         violations = '; '.join(_violations(model, s.positions) for s in solutions)
@@ -157,6 +154,12 @@ def inverse(model: KinematicModel, position, rotation, seed=None, ignore_limits:
         chosen = candidates[0]
     return IKResult(True, OK, '', solutions, chosen,
                     orientation_error=orientation_error)
+
+
+def _within(model: KinematicModel, q: np.ndarray, tolerance: float) -> bool:
+    values = q.tolist()
+    return all(lo - tolerance <= v <= hi + tolerance
+               for v, lo, hi in zip(values, model.lower_list, model.upper_list))
 
 
 def _violations(model: KinematicModel, q: np.ndarray) -> str:

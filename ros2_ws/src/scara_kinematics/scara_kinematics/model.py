@@ -34,6 +34,8 @@ class KinematicModel:
     lower: np.ndarray
     upper: np.ndarray
     revolute: np.ndarray  # bool mask
+    lower_list: tuple[float, ...]  # the limits as floats, for scalar hot paths
+    upper_list: tuple[float, ...]
 
     @property
     def forearm(self) -> float:
@@ -53,4 +55,6 @@ def kinematic_model(description: RobotDescription) -> KinematicModel:
         theta2_offset=float(theta[1]), theta3_offset=float(theta[2]),
         lower=description.lower, upper=description.upper,
         revolute=description.is_revolute,
+        lower_list=tuple(description.lower.tolist()),
+        upper_list=tuple(description.upper.tolist()),
     )

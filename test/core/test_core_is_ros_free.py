@@ -1,0 +1,15 @@
+"""The core never imports rclpy: importing every core module leaves rclpy unloaded."""
+import subprocess
+import sys
+
+CORE = ['description', 'model', 'forward', 'inverse', 'jacobian', 'batch', 'dh',
+        'rotations', 'checks', 'joint_state', 'pinocchio_model']
+
+
+def test_core_modules_do_not_import_rclpy():
+    code = ('import sys\n'
+            + ''.join(f'import scara_kinematics.{m}\n' for m in CORE)
+            + 'print(sorted(m for m in sys.modules if m.split(".")[0] == "rclpy"))')
+    result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == '[]'
