@@ -17,6 +17,8 @@ setup(
     description='PRRP SCARA dynamics, simulator and computed-torque control over ROS 2.',
     license='Apache-2.0',
     entry_points={
-        'console_scripts': [],
+        'console_scripts': [
+            'dynamics_server = scara_dynamics.dynamics_server:main',
+        ],
     },
 )
