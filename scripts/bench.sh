@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Benchmarks of the SCARA suite: figures as ratios to baselines timed in the same run.
-#   scripts/bench.sh [kinematics]     (more groups come with later issues)
+#   scripts/bench.sh [kinematics] [dynamics]     (default: all; more groups come later)
 # Prints a table and writes bench/results.json.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

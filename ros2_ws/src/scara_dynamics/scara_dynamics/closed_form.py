@@ -161,9 +161,34 @@ class ClosedFormDynamics:
         ])
 
     def inverse_dynamics(self, q, qd, qdd) -> np.ndarray:
-        """tau = M qdd + C qd + g (N, N m)."""
-        return self.mass_matrix(q) @ np.asarray(qdd, dtype=float) + self.coriolis(q, qd) \
-            + self.gravity(q)
+        """tau = M qdd + C qd + g (N, N m), fused: the trigonometry is evaluated once."""
+        angles = self._angles(q)
+        p, qq, dp, dq, m12, dm12 = self._terms(*angles)
+        c2, s2, _, _, cg, sg = angles
+        a2 = self.a2
+        a2dq = a2 * dq
+        m22 = self.k22 + 2.0 * a2 * qq
+        m23 = self.k33 + a2 * qq
+        v1, v2, v3 = qd[0], qd[1], qd[2]
+        w1, w2, w3, w4 = qdd[0], qdd[1], qdd[2], qdd[3]
+        md12 = dm12 * v2 + dp * v3
+        md13 = dp * (v2 + v3)
+        md23 = a2dq * v3
+        quad2 = 2.0 * v1 * md12
+        quad3 = 2.0 * v1 * md13 + 2.0 * a2dq * v2 * (v2 + v3)
+        gx, gy = self.gx, self.gy
+        link2 = self.m2 * (gx * (-self.v2 * c2 - self.u2 * s2)
+                           + gy * (self.u2 * c2 - self.v2 * s2))
+        elbow = self.m34 * a2 * (-gx * s2 + gy * c2)
+        forearm = gx * (-self.pv * cg - self.pu * sg) + gy * (self.pu * cg - self.pv * sg)
+        return np.array([
+            self.m_total * w1 + m12 * w2 + p * w3 + md12 * v2 + md13 * v3
+            - self.m_total * gy,
+            m12 * w1 + m22 * w2 + m23 * w3 + md12 * v1 + 2.0 * md23 * v2 + md23 * v3
+            - 0.5 * quad2 - (link2 + elbow + forearm),
+            p * w1 + m23 * w2 + self.k33 * w3 + md13 * v1 + md23 * v2 - 0.5 * quad3 - forearm,
+            self.m4 * w4 - self.m4 * self.gz,
+        ])
 
     def forward_dynamics(self, q, qd, tau) -> np.ndarray:
         """qdd = M^-1 (tau - C qd - g)."""
