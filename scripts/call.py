@@ -1,4 +1,4 @@
-"""Service-call helper of the SCARA suite (see call.sh). No spin_until_future_complete."""
+"""Service-call helper of the SCARA suite (see call.sh); spins spin_once (DESIGN §4)."""
 from __future__ import annotations
 
 import argparse

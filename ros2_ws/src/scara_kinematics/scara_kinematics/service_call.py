@@ -1,6 +1,6 @@
-"""Calling a ROS 2 service from a script or test without spin_until_future_complete.
+"""Calling a ROS 2 service from a script or test with the cheap spin_once pattern.
 
-On this runtime ``Executor.spin_until_future_complete`` costs ~15 ms per call,
+On this runtime the executor's spin-until-future-complete helper costs ~15 ms a call,
 while spinning ``spin_once`` until the future is done costs ~0.2 ms (DESIGN §4).
 """
 from __future__ import annotations
