@@ -32,6 +32,7 @@ import math
 
 import numpy as np
 from scara_kinematics.description import RobotDescription
+from scara_kinematics.dh import dh_chain
 
 
 class ClosedFormDynamics:
@@ -51,7 +52,6 @@ class ClosedFormDynamics:
         u4, v4 = float(a[2] + a[3] + com[3, 0]), float(com[3, 1])
         self.m2, self.m4 = m2, m4
         self.m34 = m3 + m4
-        self.m234 = m2 + m3 + m4
         self.m_total = m1 + m2 + m3 + m4
         self.pu = m3 * u3 + m4 * u4
         self.pv = m3 * v3 + m4 * v4
@@ -76,7 +76,7 @@ class ClosedFormDynamics:
                 math.cos(gamma), math.sin(gamma))
 
     def _terms(self, c2, s2, c3, s3, cg, sg):
-        """P, Q and the derivatives dM12/dtheta2 (A), dP/dtheta (P'), dQ/dtheta3 (Q')."""
+        """P, Q, P' = dP/dtheta, Q' = dQ/dtheta3, M12 and dM12/dtheta2."""
         pu, pv, a2 = self.pu, self.pv, self.a2
         p = pu * cg - pv * sg
         q = pu * c3 - pv * s3
@@ -99,25 +99,54 @@ class ClosedFormDynamics:
         ])
 
     def _mass_derivatives(self, q):
-        """(dM/dtheta2, dM/dtheta3) as their nonzero entries."""
+        """(P', a2 Q', dM12/dtheta2): the nonzero entries of dM/dtheta2 and dM/dtheta3.
+
+        dM/dtheta2: M12 -> dM12/dtheta2, M13 -> P';
+        dM/dtheta3: M12, M13 -> P', M22 -> 2 a2 Q', M23 -> a2 Q'.
+        """
         _, _, dp, dq, _, dm12 = self._terms(*self._angles(q))
-        # dM/dtheta2: M12 -> dm12, M13 -> dp;  dM/dtheta3: M12, M13 -> dp,
-        # M22 -> 2 a2 Q', M23 -> a2 Q'
         return dp, dq * self.a2, dm12
 
+    @staticmethod
+    def _mdot(dp, a2dq, dm12, v2, v3):
+        """Entries (12, 13, 23) of Mdot = dM/dtheta2 v2 + dM/dtheta3 v3; Mdot22 = 2 Mdot23."""
+        return dm12 * v2 + dp * v3, dp * (v2 + v3), a2dq * v3
+
+    @staticmethod
+    def _coriolis_terms(dp, a2dq, dm12, qd):
+        """C qd = Mdot qd - 1/2 [qd^T dM_j qd]_j, first three entries.
+
+        With qd^T dM2 qd = 2 v1 Mdot12 and qd^T dM3 qd = 2 v1 Mdot13 + 2 a2 Q' v2 (v2 + v3)
+        the v1 terms cancel in rows 2 and 3:
+            (C qd)1 = Mdot12 v2 + Mdot13 v3
+            (C qd)2 = a2 Q' v3 (2 v2 + v3)
+            (C qd)3 = -a2 Q' v2^2   (the shoulder's centrifugal push on the elbow)
+        """
+        v2, v3 = qd[1], qd[2]
+        md12, md13, md23 = ClosedFormDynamics._mdot(dp, a2dq, dm12, v2, v3)
+        return (md12 * v2 + md13 * v3, md23 * (2.0 * v2 + v3), -a2dq * v2 * v2)
+
+    def _gravity_terms(self, c2, s2, cg, sg):
+        """(g2, g3) = dV/dtheta2, dV/dtheta3; g1 and g4 are the constants below.
+
+        Uses g_F . Rz(phi) (-v, u) = gx (-v c - u s) + gy (u c - v s).
+        """
+        gx, gy = self.gx, self.gy
+        link2 = self.m2 * (gx * (-self.v2 * c2 - self.u2 * s2)
+                           + gy * (self.u2 * c2 - self.v2 * s2))
+        elbow = self.m34 * self.a2 * (-gx * s2 + gy * c2)
+        forearm = gx * (-self.pv * cg - self.pu * sg) + gy * (self.pu * cg - self.pv * sg)
+        return -(link2 + elbow + forearm), -forearm
+
     def coriolis_matrix(self, q, qd) -> np.ndarray:
-        """C(q, qd) from the Christoffel symbols: Mdot - 2C is skew-symmetric."""
+        """C(q, qd) = 1/2 (Mdot + G - G^T): Mdot - 2C is skew-symmetric."""
         dp, a2dq, dm12 = self._mass_derivatives(q)
         v1, v2, v3 = qd[0], qd[1], qd[2]
-        # dM2 qd and dM3 qd (columns 2 and 3 of G)
+        # dM2 qd and dM3 qd: columns 2 and 3 of G
         g2 = (dm12 * v2 + dp * v3, dm12 * v1, dp * v1)
         g3 = (dp * (v2 + v3), dp * v1 + 2.0 * a2dq * v2 + a2dq * v3, dp * v1 + a2dq * v2)
-        # Mdot = dM2 v2 + dM3 v3
-        md12 = dm12 * v2 + dp * v3
-        md13 = dp * (v2 + v3)
-        md22 = 2.0 * a2dq * v3
-        md23 = a2dq * v3
-        mdot = ((0.0, md12, md13), (md12, md22, md23), (md13, md23, 0.0))
+        md12, md13, md23 = self._mdot(dp, a2dq, dm12, v2, v3)
+        mdot = ((0.0, md12, md13), (md12, 2.0 * md23, md23), (md13, md23, 0.0))
         g = ((0.0, g2[0], g3[0]), (0.0, g2[1], g3[1]), (0.0, g2[2], g3[2]))
         c = np.zeros((4, 4))
         for k in range(3):
@@ -126,68 +155,31 @@ class ClosedFormDynamics:
         return c
 
     def coriolis(self, q, qd) -> np.ndarray:
-        """C(q, qd) qd (N, N m): Mdot qd - 1/2 [qd^T dM_j qd]_j."""
-        dp, a2dq, dm12 = self._mass_derivatives(q)
-        v1, v2, v3 = qd[0], qd[1], qd[2]
-        md12 = dm12 * v2 + dp * v3
-        md13 = dp * (v2 + v3)
-        md22 = 2.0 * a2dq * v3
-        md23 = a2dq * v3
-        # qd^T dM2 qd = 2 v1 (dm12 v2 + dp v3); qd^T dM3 qd = 2 v1 dp (v2 + v3)
-        #   + 2 a2 Q' v2^2 + 2 a2 Q' v2 v3
-        quad2 = 2.0 * v1 * (dm12 * v2 + dp * v3)
-        quad3 = 2.0 * v1 * dp * (v2 + v3) + 2.0 * a2dq * v2 * (v2 + v3)
-        return np.array([
-            md12 * v2 + md13 * v3,
-            md12 * v1 + md22 * v2 + md23 * v3 - 0.5 * quad2,
-            md13 * v1 + md23 * v2 - 0.5 * quad3,
-            0.0,
-        ])
+        """C(q, qd) qd (N, N m)."""
+        c1, c2, c3 = self._coriolis_terms(*self._mass_derivatives(q), qd)
+        return np.array([c1, c2, c3, 0.0])
 
     def gravity(self, q) -> np.ndarray:
         """g(q) = dV/dq (N, N m), V = -sum m_k g . r_k."""
         c2, s2, _, _, cg, sg = self._angles(q)
-        gx, gy = self.gx, self.gy
-        m2, u2, v2 = self.m2, self.u2, self.v2
-        # g_F . Rz(phi) (-v, u) = gx (-v c - u s) + gy (u c - v s)
-        link2 = m2 * (gx * (-v2 * c2 - u2 * s2) + gy * (u2 * c2 - v2 * s2))
-        elbow = self.m34 * self.a2 * (-gx * s2 + gy * c2)
-        forearm = gx * (-self.pv * cg - self.pu * sg) + gy * (self.pu * cg - self.pv * sg)
-        return np.array([
-            -self.m_total * gy,
-            -(link2 + elbow + forearm),
-            -forearm,
-            -self.m4 * self.gz,
-        ])
+        g2, g3 = self._gravity_terms(c2, s2, cg, sg)
+        return np.array([-self.m_total * self.gy, g2, g3, -self.m4 * self.gz])
 
     def inverse_dynamics(self, q, qd, qdd) -> np.ndarray:
         """tau = M qdd + C qd + g (N, N m), fused: the trigonometry is evaluated once."""
         angles = self._angles(q)
         p, qq, dp, dq, m12, dm12 = self._terms(*angles)
         c2, s2, _, _, cg, sg = angles
-        a2 = self.a2
-        a2dq = a2 * dq
-        m22 = self.k22 + 2.0 * a2 * qq
-        m23 = self.k33 + a2 * qq
-        v1, v2, v3 = qd[0], qd[1], qd[2]
+        m22 = self.k22 + 2.0 * self.a2 * qq
+        m23 = self.k33 + self.a2 * qq
+        k1, k2, k3 = self._coriolis_terms(dp, dq * self.a2, dm12, qd)
+        g2, g3 = self._gravity_terms(c2, s2, cg, sg)
         w1, w2, w3, w4 = qdd[0], qdd[1], qdd[2], qdd[3]
-        md12 = dm12 * v2 + dp * v3
-        md13 = dp * (v2 + v3)
-        md23 = a2dq * v3
-        quad2 = 2.0 * v1 * md12
-        quad3 = 2.0 * v1 * md13 + 2.0 * a2dq * v2 * (v2 + v3)
-        gx, gy = self.gx, self.gy
-        link2 = self.m2 * (gx * (-self.v2 * c2 - self.u2 * s2)
-                           + gy * (self.u2 * c2 - self.v2 * s2))
-        elbow = self.m34 * a2 * (-gx * s2 + gy * c2)
-        forearm = gx * (-self.pv * cg - self.pu * sg) + gy * (self.pu * cg - self.pv * sg)
         return np.array([
-            self.m_total * w1 + m12 * w2 + p * w3 + md12 * v2 + md13 * v3
-            - self.m_total * gy,
-            m12 * w1 + m22 * w2 + m23 * w3 + md12 * v1 + 2.0 * md23 * v2 + md23 * v3
-            - 0.5 * quad2 - (link2 + elbow + forearm),
-            p * w1 + m23 * w2 + self.k33 * w3 + md13 * v1 + md23 * v2 - 0.5 * quad3 - forearm,
-            self.m4 * w4 - self.m4 * self.gz,
+            self.m_total * (w1 - self.gy) + m12 * w2 + p * w3 + k1,
+            m12 * w1 + m22 * w2 + m23 * w3 + k2 + g2,
+            p * w1 + m23 * w2 + self.k33 * w3 + k3 + g3,
+            self.m4 * (w4 - self.gz),
         ])
 
     def forward_dynamics(self, q, qd, tau) -> np.ndarray:
@@ -202,8 +194,6 @@ class ClosedFormDynamics:
 
     def potential_energy(self, q) -> float:
         """V = -sum m_k g_0 . r_k (J), centres of mass in frame 0."""
-        from scara_kinematics.dh import dh_chain
-
         total = 0.0
         g0 = self.description.gravity
         for k, transform in enumerate(dh_chain(self.description, q)):
