@@ -81,6 +81,16 @@ def ros_client():
     rclpy.shutdown(context=context)
 
 
+def service_client(ros_client, service_type, name: str, timeout: float = 20.0):
+    """A client of ``name`` on the test node, returned once the service is discovered."""
+    from scara_kinematics.service_call import wait_for_service
+
+    node, executor = ros_client
+    client = node.create_client(service_type, name)
+    wait_for_service(executor, client, timeout)
+    return client
+
+
 @pytest.fixture(scope='module')
 def start_node(tmp_path_factory):
     """Start installed executables; at teardown each must stop cleanly on SIGINT."""

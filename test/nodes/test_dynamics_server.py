@@ -7,7 +7,8 @@ from conftest import CONFIG
 from scara_dynamics.pinocchio_dynamics import PinocchioDynamics
 from scara_interfaces.srv import ComputeDynamics
 from scara_kinematics.description import load_description
-from scara_kinematics.service_call import call, wait_for_service
+from ros_support import service_client
+from scara_kinematics.service_call import call
 
 pytestmark = pytest.mark.ros
 PIN = PinocchioDynamics(load_description(str(CONFIG)))
@@ -15,11 +16,9 @@ PIN = PinocchioDynamics(load_description(str(CONFIG)))
 
 @pytest.fixture(scope='module')
 def dynamics(ros_client, start_node):
-    node, executor = ros_client
     server = start_node('scara_dynamics', 'dynamics_server')
-    client = node.create_client(ComputeDynamics, '/scara/compute_dynamics')
-    wait_for_service(executor, client, timeout=20.0)
-    return executor, client, server
+    client = service_client(ros_client, ComputeDynamics, '/scara/compute_dynamics')
+    return ros_client[1], client, server
 
 
 def _request(q, qd, qdd, backend=''):

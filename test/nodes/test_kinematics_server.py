@@ -10,7 +10,8 @@ from scara_kinematics.description import load_description
 from scara_kinematics.forward import forward
 from scara_kinematics.jacobian import jacobian
 from scara_kinematics.model import kinematic_model
-from scara_kinematics.service_call import call, wait_for_service
+from ros_support import service_client
+from scara_kinematics.service_call import call
 
 ROBOT = load_description(str(CONFIG))
 MODEL = kinematic_model(ROBOT)
@@ -20,12 +21,10 @@ pytestmark = pytest.mark.ros
 
 @pytest.fixture(scope='module')
 def fk_client(ros_client, start_node):
-    node, executor = ros_client
     server = start_node('scara_kinematics', 'kinematics_server')
-    client = node.create_client(ComputeFK, '/scara/compute_fk')
-    wait_for_service(executor, client, timeout=20.0)
+    client = service_client(ros_client, ComputeFK, '/scara/compute_fk')
     assert server.alive(), server.output()
-    return executor, client, server
+    return ros_client[1], client, server
 
 
 def test_fk_answer_from_another_process(fk_client):
@@ -65,12 +64,9 @@ def _ik_request(position, quaternion, seed=(), ignore_limits=False):
 
 @pytest.fixture(scope='module')
 def clients(fk_client, ros_client):
-    node, executor = ros_client
-    ik_client = node.create_client(ComputeIK, '/scara/compute_ik')
-    jac_client = node.create_client(ComputeJacobian, '/scara/compute_jacobian')
-    wait_for_service(executor, ik_client, timeout=20.0)
-    wait_for_service(executor, jac_client, timeout=20.0)
-    return executor, ik_client, jac_client, fk_client[2]
+    ik_client = service_client(ros_client, ComputeIK, '/scara/compute_ik')
+    jac_client = service_client(ros_client, ComputeJacobian, '/scara/compute_jacobian')
+    return ros_client[1], ik_client, jac_client, fk_client[2]
 
 
 def test_ik_answers_match_the_core(clients):

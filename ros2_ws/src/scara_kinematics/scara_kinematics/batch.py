@@ -18,7 +18,7 @@ def forward_batch(model: KinematicModel, q) -> tuple[np.ndarray, np.ndarray]:
     """
     q = np.asarray(q, dtype=float)
     theta2, gamma = _angles(model, q)
-    forearm = model.a3 + model.a4
+    forearm = model.forearm
     position = np.empty((q.shape[0], 3))
     position[:, 0] = model.a1 + model.a2 * np.cos(theta2) + forearm * np.cos(gamma)
     position[:, 1] = -(model.y_offset + model.b4_offset) - q[:, 3]
@@ -37,7 +37,7 @@ def inverse_batch(model: KinematicModel, position, gamma, reach_tolerance: float
     """
     position = np.asarray(position, dtype=float)
     gamma = np.asarray(gamma, dtype=float)
-    forearm = model.a3 + model.a4
+    forearm = model.forearm
     u = position[:, 0] - model.a1 - forearm * np.cos(gamma)
     reachable = np.abs(u) - model.a2 <= reach_tolerance
     c2 = np.clip(u / model.a2, -1.0, 1.0)
@@ -61,7 +61,7 @@ def jacobian_batch(model: KinematicModel, q) -> np.ndarray:
     """Geometric Jacobians (N, 6, 4) in frame 0 for q (N, 4)."""
     q = np.asarray(q, dtype=float)
     theta2, gamma = _angles(model, q)
-    forearm = model.a3 + model.a4
+    forearm = model.forearm
     lsg = forearm * np.sin(gamma)
     lcg = forearm * np.cos(gamma)
     j = np.zeros((q.shape[0], 6, 4))

@@ -37,7 +37,7 @@ def forward(model: KinematicModel, q) -> ToolPose:
     gamma = theta2 + q[2] + model.theta3_offset
     c_gamma = math.cos(gamma)
     s_gamma = math.sin(gamma)
-    forearm = model.a3 + model.a4
+    forearm = model.forearm
     position = np.array([
         model.a1 + model.a2 * math.cos(theta2) + forearm * c_gamma,
         -(model.y_offset + q[3] + model.b4_offset),

@@ -97,7 +97,7 @@ def solve_position_gamma(model: KinematicModel, x: float, y: float, z: float, ga
 
     Returns (solutions, reach_excess): an empty list with the excess (m) when out of reach.
     """
-    forearm = model.a3 + model.a4
+    forearm = model.forearm
     cg, sg = math.cos(gamma), math.sin(gamma)
     u = x - model.a1 - forearm * cg
     excess = abs(u) - model.a2

@@ -32,7 +32,7 @@ def jacobian(model: KinematicModel, q) -> np.ndarray:
     """6x4 geometric Jacobian in frame 0 (rows vx vy vz wx wy wz)."""
     theta2 = q[1] + model.theta2_offset
     gamma = theta2 + q[2] + model.theta3_offset
-    forearm = model.a3 + model.a4
+    forearm = model.forearm
     lsg = forearm * math.sin(gamma)
     lcg = forearm * math.cos(gamma)
     a2 = model.a2
@@ -52,7 +52,7 @@ def jacobian_dot(model: KinematicModel, q, qd) -> np.ndarray:
     gamma = theta2 + q[2] + model.theta3_offset
     w2 = qd[1]
     wg = qd[1] + qd[2]
-    forearm = model.a3 + model.a4
+    forearm = model.forearm
     lcg = forearm * math.cos(gamma) * wg
     lsg = forearm * math.sin(gamma) * wg
     a2 = model.a2

@@ -35,6 +35,7 @@ class JacobianPublisher(Node):
             self, 'singularity_threshold', 0.05,
             '|sin theta2| below which near_singular is set (det Jr = a2 sin theta2)', 0.0, 1.0)
         self.reader = JointStateReader(self.description.joint_names)
+        self.joint_names = list(self.description.joint_names)  # built once, not per message
         self.publisher = self.create_publisher(JacobianStamped, 'jacobian', STREAM_QOS)
         self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
         self.dropped = 0
@@ -50,7 +51,7 @@ class JacobianPublisher(Node):
         out = JacobianStamped()
         out.header.stamp = state.header.stamp
         out.header.frame_id = self.description.base_frame
-        out.joint_names = list(self.description.joint_names)
+        out.joint_names = self.joint_names
         out.rows, out.cols = 6, 4
         out.data = jacobian(self.model, q).reshape(-1).tolist()
         if qd is not None:

@@ -26,6 +26,7 @@ class KinematicModel:
     a2: float
     a3: float
     a4: float
+    forearm: float  # a3 + a4: elbow axis to tool along the forearm (m)
     y_offset: float  # d2 + d3
     b1_offset: float  # d1
     b4_offset: float  # d4
@@ -37,11 +38,6 @@ class KinematicModel:
     lower_list: tuple[float, ...]  # the limits as floats, for scalar hot paths
     upper_list: tuple[float, ...]
 
-    @property
-    def forearm(self) -> float:
-        """a3 + a4: elbow axis to tool along the forearm (m)."""
-        return self.a3 + self.a4
-
 
 def kinematic_model(description: RobotDescription) -> KinematicModel:
     """Build the closed-form kinematic model of a validated description."""
@@ -51,6 +47,7 @@ def kinematic_model(description: RobotDescription) -> KinematicModel:
     return KinematicModel(
         description=description,
         a1=float(a[0]), a2=float(a[1]), a3=float(a[2]), a4=float(a[3]),
+        forearm=float(a[2] + a[3]),
         y_offset=float(d[1] + d[2]), b1_offset=float(d[0]), b4_offset=float(d[3]),
         theta2_offset=float(theta[1]), theta3_offset=float(theta[2]),
         lower=description.lower, upper=description.upper,
