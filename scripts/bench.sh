@@ -7,6 +7,5 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh"
 # shellcheck disable=SC1091
 . "$root/scripts/env.sh"
-export ROS_DOMAIN_ID="${SCARA_BENCH_DOMAIN_ID:-$(( (RANDOM % 100) + 1 ))}"
-export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+scara_private_domain 1 "${SCARA_BENCH_DOMAIN_ID:-}"
 exec python "$root/scripts/bench/run.py" "$@"

@@ -52,3 +52,11 @@ if [ -f "$SCARA_ROOT/ros2_ws/install/local_setup.bash" ]; then
   [ -n "$_scara_nounset" ] && set -u
   unset _scara_nounset
 fi
+
+# scara_private_domain LOW [ID]: a ROS_DOMAIN_ID of its own (ID, else random in
+# LOW..LOW+99), discovery on loopback only, so parallel runs never hear each other.
+scara_private_domain() {
+  export ROS_DOMAIN_ID="${2:-$(( (RANDOM % 100) + $1 ))}"
+  export ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST
+  unset ROS_LOCALHOST_ONLY
+}
