@@ -110,3 +110,83 @@ def start_node(tmp_path_factory):
         if was_alive and code != 0:
             failures.append(f'{node.name} exited {code} on SIGINT:\n{node.output()[-2000:]}')
     assert not failures, '\n'.join(failures)
+
+
+class Capture:
+    """Raw subscriptions in their own context, spun by a StreamExecutor on a thread.
+
+    Keeps (receive time ns, serialized bytes) per topic without deserializing, so
+    the test process keeps up with 1 kHz streams; ``messages`` decodes on demand.
+    """
+
+    def __init__(self, topics: dict, name: str = 'capture'):
+        import threading
+
+        import rclpy
+        from scara_kinematics.node_support import STREAM_QOS
+        from scara_kinematics.stream_executor import StreamExecutor
+
+        self.context = rclpy.Context()
+        rclpy.init(context=self.context)
+        self.node = rclpy.create_node(f'{name}_{os.getpid()}', context=self.context)
+        self.types = dict(topics)
+        self.raw = {topic: [] for topic in topics}
+        for topic, msg_type in topics.items():
+            store = self.raw[topic]
+            self.node.create_subscription(
+                msg_type, topic, lambda data, store=store: store.append((time.time_ns(), data)),
+                STREAM_QOS, raw=True)
+        executor = StreamExecutor(poll=0.05)
+        executor.add_node(self.node)
+        self.thread = threading.Thread(target=executor.spin, daemon=True)
+        self.thread.start()
+
+    def wait_for_publishers(self, timeout: float = 20.0) -> None:
+        deadline = time.monotonic() + timeout
+        for topic in self.types:
+            while self.node.count_publishers(topic) == 0:
+                assert time.monotonic() < deadline, f'no publisher of {topic} discovered'
+                time.sleep(0.05)
+
+    def count(self, topic: str) -> int:
+        return len(self.raw[topic])
+
+    def wait_for(self, topic: str, count: int, timeout: float = 20.0) -> None:
+        deadline = time.monotonic() + timeout
+        while len(self.raw[topic]) < count:
+            assert time.monotonic() < deadline, (
+                f'{topic}: {len(self.raw[topic])} of {count} messages after {timeout} s')
+            time.sleep(0.01)
+
+    def messages(self, topic: str, start: int = 0) -> list:
+        """[(receive ns, message)] from index ``start``, deserialized."""
+        from rclpy.serialization import deserialize_message
+
+        msg_type = self.types[topic]
+        return [(t, deserialize_message(data, msg_type)) for t, data in self.raw[topic][start:]]
+
+    def close(self) -> None:
+        import rclpy
+
+        rclpy.shutdown(context=self.context)
+        self.thread.join(5.0)
+        self.node.destroy_node()
+
+
+@pytest.fixture(scope='module')
+def capture():
+    """Capture(topics) factory; every capture is closed at the end of the module."""
+    made: list[Capture] = []
+
+    def make(topics: dict, name: str = 'capture') -> Capture:
+        made.append(Capture(topics, name))
+        return made[-1]
+
+    yield make
+    for item in made:
+        item.close()
+
+
+def stamp_of(msg) -> int:
+    """header.stamp in integer nanoseconds."""
+    return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec

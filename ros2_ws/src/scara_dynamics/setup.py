@@ -19,6 +19,9 @@ setup(
     entry_points={
         'console_scripts': [
             'dynamics_server = scara_dynamics.dynamics_server:main',
+            'joint_state_simulator = scara_dynamics.joint_state_simulator:main',
+            'reference_generator = scara_dynamics.reference_generator:main',
+            'computed_torque_controller = scara_dynamics.computed_torque_controller:main',
         ],
     },
 )

@@ -10,6 +10,10 @@ class InputError(ValueError):
     """An input is malformed; the message says which and why."""
 
 
+class NonFiniteInput(InputError):
+    """An input holds NaN or inf (a sensor or a peer gone wrong, not a typo)."""
+
+
 def joint_vector(values, what: str = 'positions', size: int = 4) -> np.ndarray:
     """``values`` as a finite float array of ``size``, or InputError naming ``what``."""
     if len(values) != size:

@@ -8,7 +8,6 @@ malformed state is dropped with a throttled warning.
 from __future__ import annotations
 
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from scara_interfaces.msg import JacobianStamped
 from sensor_msgs.msg import JointState
 
@@ -16,12 +15,7 @@ from .checks import InputError
 from .jacobian import jacobian, jacobian_dot, manipulability, near_singular
 from .joint_state import JointStateReader
 from .model import kinematic_model
-from .node_support import declare_float, declare_robot, run
-
-#: Reliable, volatile, keep last 10: matches both reliable and best-effort peers.
-STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
-                        reliability=ReliabilityPolicy.RELIABLE,
-                        durability=DurabilityPolicy.VOLATILE)
+from .node_support import STREAM_QOS, WARN_PERIOD, declare_float, declare_robot, run
 
 
 class JacobianPublisher(Node):
@@ -46,7 +40,7 @@ class JacobianPublisher(Node):
         except InputError as error:
             self.dropped += 1
             self.get_logger().warning(f'joint state dropped ({self.dropped} so far): {error}',
-                                      throttle_duration_sec=2.0)
+                                      throttle_duration_sec=WARN_PERIOD)
             return
         out = JacobianStamped()
         out.header.stamp = state.header.stamp
@@ -62,7 +56,7 @@ class JacobianPublisher(Node):
 
 
 def main(args=None) -> int:
-    return run(JacobianPublisher, args)
+    return run(JacobianPublisher, args, executor='stream')
 
 
 if __name__ == '__main__':

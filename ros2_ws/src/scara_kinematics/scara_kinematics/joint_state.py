@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .checks import InputError
+from .checks import InputError, NonFiniteInput
 
 
 class JointStateReader:
@@ -47,12 +47,12 @@ class JointStateReader:
             raise InputError(f'position has {len(position)} values for {count} names')
         q = np.asarray(position, dtype=float)[order]
         if not np.isfinite(q).all():
-            raise InputError(f'position {q.tolist()} is not finite')
+            raise NonFiniteInput(f'position {q.tolist()} is not finite')
         if len(velocity) == 0:
             return q, None
         if len(velocity) != count:
             raise InputError(f'velocity has {len(velocity)} values for {count} names')
         qd = np.asarray(velocity, dtype=float)[order]
         if not np.isfinite(qd).all():
-            raise InputError(f'velocity {qd.tolist()} is not finite')
+            raise NonFiniteInput(f'velocity {qd.tolist()} is not finite')
         return q, qd

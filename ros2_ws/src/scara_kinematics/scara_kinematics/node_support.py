@@ -4,14 +4,19 @@ This is the ROS side (it imports rclpy); the core modules never import it.
 """
 from __future__ import annotations
 
+import math
+import os
 import sys
 from typing import Callable
 
 import rclpy
-from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor, ParameterType
-from rclpy.executors import ExternalShutdownException
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                ParameterType)
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
+from .stream_executor import WARN_PERIOD, StreamExecutor  # noqa: F401 (re-exported)
 from .description import PARAMETERS, ConfigError, RobotDescription, from_parameters
 
 _TYPES = {
@@ -19,6 +24,13 @@ _TYPES = {
     'string[]': ParameterType.PARAMETER_STRING_ARRAY,
     'double[]': ParameterType.PARAMETER_DOUBLE_ARRAY,
 }
+
+
+#: Streams (joint states, setpoints, efforts, Jacobians): reliable, volatile, keep last 10.
+#: A reliable publisher matches both reliable and best-effort subscribers.
+STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                        reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.VOLATILE)
 
 
 class StartupError(RuntimeError):
@@ -60,7 +72,81 @@ def declare_float(node: Node, name: str, default: float, description: str,
     return float(value)
 
 
-def run(node_factory: Callable[[], Node], args=None) -> int:
+def declare_floats(node: Node, name: str, default, description: str, size: int = 4,
+                   minimum: float | None = None) -> list[float]:
+    """Declare a read-only double[] parameter of ``size`` finite values (>= ``minimum``)."""
+    descriptor = ParameterDescriptor(type=ParameterType.PARAMETER_DOUBLE_ARRAY,
+                                     description=description, read_only=True,
+                                     dynamic_typing=True)
+    try:
+        value = node.declare_parameter(name, [float(v) for v in default], descriptor).value
+        values = [float(v) for v in value]
+    except Exception as error:  # a string or a bool where numbers belong
+        raise StartupError(f'{name}: {error}') from None
+    if size and len(values) != size:
+        raise StartupError(f'{name} = {values}: expected {size} values in joint order')
+    if not all(math.isfinite(v) for v in values):
+        raise StartupError(f'{name} = {values}: not all finite')
+    if minimum is not None and any(v < minimum for v in values):
+        raise StartupError(f'{name} = {values}: every value must be >= {minimum:g}')
+    return values
+
+
+def declare_choice(node: Node, name: str, default: str, choices, description: str) -> str:
+    """Declare a read-only string parameter that must be one of ``choices``."""
+    listed = ' | '.join(choices)
+    descriptor = ParameterDescriptor(type=ParameterType.PARAMETER_STRING, read_only=True,
+                                     description=f'{description}: {listed}')
+    try:
+        value = node.declare_parameter(name, default, descriptor).value
+    except Exception as error:
+        raise StartupError(f'{name}: {error}') from None
+    if value not in choices:
+        raise StartupError(f'{name} = {value!r}: expected {listed}')
+    return value
+
+
+def declare_int(node: Node, name: str, default: int, description: str,
+                low: int, high: int) -> int:
+    """Declare a read-only integer parameter with its range."""
+    descriptor = ParameterDescriptor(
+        type=ParameterType.PARAMETER_INTEGER, description=description, read_only=True,
+        integer_range=[IntegerRange(from_value=low, to_value=high, step=1)])
+    try:
+        return int(node.declare_parameter(name, int(default), descriptor).value)
+    except Exception as error:
+        raise StartupError(f'{name}: {error}') from None
+
+
+def stamp_ns(stamp) -> int:
+    """builtin_interfaces/Time as integer nanoseconds."""
+    return stamp.sec * 1_000_000_000 + stamp.nanosec
+
+
+def set_stamp(stamp, nanoseconds: int) -> None:
+    """Write integer nanoseconds into a builtin_interfaces/Time in place."""
+    stamp.sec, stamp.nanosec = divmod(nanoseconds, 1_000_000_000)
+
+
+EXECUTORS = ('single', 'stream', 'events')
+
+
+def make_executor(kind: str):
+    """``single`` (rclpy's SingleThreadedExecutor), ``stream`` (StreamExecutor: stream nodes)
+    or ``events`` (rclpy.experimental.EventsExecutor; only for measurements, DESIGN §4).
+    $SCARA_EXECUTOR overrides ``kind`` (for benchmarks)."""
+    kind = os.environ.get('SCARA_EXECUTOR') or kind
+    if kind == 'events':
+        from rclpy.experimental import EventsExecutor
+        return EventsExecutor()
+    if kind == 'stream':
+        return StreamExecutor()
+    if kind != 'single':
+        raise StartupError(f'SCARA_EXECUTOR = {kind!r}: expected {" | ".join(EXECUTORS)}')
+    return SingleThreadedExecutor()
+
+
+def run(node_factory: Callable[[], Node], args=None, executor: str = 'single') -> int:
     """Init rclpy, build the node, spin until SIGINT/SIGTERM, shut down cleanly.
 
     Returns the process exit code: 0 on a clean stop, 2 on a start-up error.
@@ -69,7 +155,9 @@ def run(node_factory: Callable[[], Node], args=None) -> int:
     node = None
     try:
         node = node_factory()
-        rclpy.spin(node)
+        spinner = make_executor(executor)
+        spinner.add_node(node)
+        spinner.spin()
     except StartupError as error:
         print(f'[ERROR] {error}', file=sys.stderr)
         return 2

@@ -1,0 +1,64 @@
+"""The computed-torque law and its safe output.
+
+    tau = M(q) (qdd_d + Kd e' + Kp e) + C(q, qd) qd + g(q),   e = q_d - q
+On a perfect model the closed loop is e'' + Kd e' + Kp e = 0 for every joint;
+Kp = w^2, Kd = 2 w (critically damped, w = 20 rad/s) are the defaults. The
+effort is saturated to the limits (flags say where). The safe output, used by
+the watchdog, is zero effort or gravity compensation g(q).
+No rclpy import here.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+SAFE_MODES = ('gravity', 'zero')
+
+
+def critically_damped(omega: float) -> tuple[np.ndarray, np.ndarray]:
+    """(Kp, Kd) = (w^2, 2 w) for every joint."""
+    return np.full(4, omega * omega), np.full(4, 2.0 * omega)
+
+
+@dataclasses.dataclass(frozen=True)
+class ControlOutput:
+    """One step of the law, every array in joint order."""
+
+    error: np.ndarray
+    error_rate: np.ndarray
+    feedforward: np.ndarray  # M qdd_d + C qd + g
+    feedback: np.ndarray  # M (Kd e' + Kp e)
+    commanded: np.ndarray  # saturated feedforward + feedback
+    saturated: np.ndarray  # bool
+
+
+class ComputedTorqueLaw:
+    """tau from (q, qd) and a setpoint with a dynamics backend (closed_form | pinocchio)."""
+
+    def __init__(self, dynamics, kp, kd, effort_limit) -> None:
+        self.dynamics = dynamics
+        self.kp = np.array(kp, dtype=float)
+        self.kd = np.array(kd, dtype=float)
+        self.effort_limit = np.array(effort_limit, dtype=float)
+
+    def compute(self, q, qd, q_ref, qd_ref, qdd_ref) -> ControlOutput:
+        error = q_ref - q
+        error_rate = qd_ref - qd
+        mass = self.dynamics.mass_matrix(q)
+        bias = self.dynamics.coriolis(q, qd) + self.dynamics.gravity(q)
+        feedforward = mass @ qdd_ref + bias
+        feedback = mass @ (self.kd * error_rate + self.kp * error)
+        return self._saturate(error, error_rate, feedforward, feedback)
+
+    def _saturate(self, error, error_rate, feedforward, feedback) -> ControlOutput:
+        effort = feedforward + feedback
+        commanded = np.clip(effort, -self.effort_limit, self.effort_limit)
+        return ControlOutput(error, error_rate, feedforward, feedback, commanded,
+                             commanded != effort)
+
+    def safe_effort(self, q, mode: str) -> np.ndarray:
+        """The watchdog's output: g(q) (clamped) for ``gravity``, zeros for ``zero``."""
+        if mode == 'zero' or q is None:
+            return np.zeros(4)
+        return np.clip(self.dynamics.gravity(q), -self.effort_limit, self.effort_limit)

@@ -1,0 +1,167 @@
+"""joint_state_simulator: the simulated arm, standing in for the hardware (and for Simscape).
+
+    ros2 run scara_dynamics joint_state_simulator --ros-args \
+        --params-file config/scara.yaml -r __ns:=/scara [-p mode:=kinematic]
+
+Publishes ``joint_states`` (sensor_msgs/JointState: name, position, velocity,
+effort; header.stamp = start + k / rate_hz) at ``rate_hz`` from a fixed-rate
+thread.
+- mode ``dynamic``: integrates the forward dynamics under the newest
+  ``effort_command`` (std_msgs/Float64MultiArray, joint order; clamped to the
+  effort limits); a command older than ``command_timeout`` counts as zero.
+  ``effort`` reports the effort applied.
+- mode ``kinematic``: follows ``reference`` (scara_interfaces/JointSetpoint)
+  exactly, one joint state per setpoint with the setpoint's stamp, and reports
+  in ``effort`` the inverse-dynamics effort that motion needs (the seed's
+  Part 6). Without a recent setpoint it publishes the last pose at rest at
+  ``rate_hz``.
+Starts at robot.initial_positions. Malformed messages are dropped with a
+throttled warning; nothing a peer sends can crash it.
+"""
+from __future__ import annotations
+
+import threading
+import time
+
+import numpy as np
+from rclpy.node import Node
+from scara_interfaces.msg import JointSetpoint
+from scara_kinematics.checks import InputError
+from scara_kinematics.joint_state import JointStateReader
+from scara_kinematics.node_support import (STREAM_QOS, StartupError, WARN_PERIOD, declare_choice,
+                                           declare_float, declare_floats, declare_int,
+                                           declare_robot, run, set_stamp)
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+from .conversions import read_setpoint
+from .loop_support import start_loop
+from .simulator import INTEGRATORS, JointSimulator, SimulatorSettings
+
+MODES = ('dynamic', 'kinematic')
+
+
+class JointStateSimulator(Node):
+    """Thin adapter: effort commands in, the simulator core stepped, joint states out."""
+
+    def __init__(self) -> None:
+        super().__init__('joint_state_simulator')
+        self.description = declare_robot(self)
+        self.mode = declare_choice(self, 'mode', 'dynamic', MODES, 'what drives the arm')
+        rate = declare_float(self, 'rate_hz', 1000.0, 'joint_states rate (Hz)', 1.0, 20000.0)
+        self.command_timeout = declare_float(
+            self, 'command_timeout', 0.1,
+            'an effort_command (or, kinematic mode, a reference) older than this (s) '
+            'counts as absent: zero effort (or rest)', 1e-3, 3600.0)
+        try:
+            settings = SimulatorSettings(
+                integrator=declare_choice(self, 'integrator', 'rk4', INTEGRATORS,
+                                          'fixed-step integration scheme'),
+                substeps=declare_int(self, 'substeps', 1, 'integration steps per period',
+                                     1, 1000),
+                viscous=tuple(declare_floats(
+                    self, 'friction.viscous', [0.0] * 4,
+                    'viscous friction per joint (N*s/m | N*m*s/rad)', minimum=0.0)),
+                coulomb=tuple(declare_floats(
+                    self, 'friction.coulomb', [0.0] * 4,
+                    'Coulomb friction per joint (N | N*m)', minimum=0.0)))
+        except ValueError as error:
+            raise StartupError(str(error)) from None
+        self.simulator = JointSimulator(self.description, settings)
+        self.period_ns = int(round(1e9 / rate))
+        self.dt = self.period_ns * 1e-9
+        self.reader = JointStateReader(self.description.joint_names)
+        self.command = None  # (effort array, monotonic ns received)
+        self.setpoint_received_ns = None
+        self.dropped = 0
+        self.lock = threading.Lock()
+        self.out = JointState()
+        self.out.name = list(self.description.joint_names)
+        self.out.header.frame_id = ''
+        self.publisher = self.create_publisher(JointState, 'joint_states', STREAM_QOS)
+        if self.mode == 'dynamic':
+            self.create_subscription(Float64MultiArray, 'effort_command', self.on_command,
+                                     STREAM_QOS)
+        else:
+            self.create_subscription(JointSetpoint, 'reference', self.on_setpoint, STREAM_QOS)
+        self.stamp0 = self.get_clock().now().nanoseconds
+        self.loop = start_loop(self, self.period_ns, self.on_tick)
+        self.get_logger().info(
+            f'{self.mode} simulator at {rate:g} Hz ({settings.integrator}, '
+            f'{settings.substeps} substep(s)), from q = {self.simulator.q.tolist()}')
+
+    # -- inputs ---------------------------------------------------------------------------
+
+    def warn(self, text: str) -> None:
+        self.dropped += 1
+        self.get_logger().warning(f'{text} ({self.dropped} dropped so far)',
+                                  throttle_duration_sec=WARN_PERIOD)
+
+    def on_command(self, msg: Float64MultiArray) -> None:
+        data = msg.data
+        if len(data) != 4:
+            self.warn(f'effort_command dropped: {len(data)} values, expected 4 in joint order')
+            return
+        effort = np.array(data, dtype=float)
+        if not np.isfinite(effort).all():
+            self.warn(f'effort_command dropped: {effort.tolist()} is not finite')
+            return
+        self.command = (effort, time.monotonic_ns())
+
+    def on_setpoint(self, msg: JointSetpoint) -> None:
+        try:
+            q, qd, qdd = read_setpoint(self.reader, msg)
+        except InputError as error:
+            self.warn(f'reference dropped: {error}')
+            return
+        self.setpoint_received_ns = time.monotonic_ns()
+        self.simulator.reset(q, qd)
+        self.publish(msg.header.stamp, q, qd, self.simulator.required_effort(q, qd, qdd))
+
+    # -- the loop -------------------------------------------------------------------------
+
+    def on_tick(self, k: int) -> None:
+        if not self.context.ok():
+            return
+        now = time.monotonic_ns()
+        timeout_ns = self.command_timeout * 1e9
+        sim = self.simulator
+        if self.mode == 'kinematic':
+            received = self.setpoint_received_ns
+            if received is not None and now - received <= timeout_ns:
+                return  # the setpoints drive the stream
+            sim.reset(sim.q, np.zeros(4))
+            effort = sim.required_effort(sim.q, sim.qd, np.zeros(4))
+        else:
+            command = self.command
+            fresh = command is not None and now - command[1] <= timeout_ns
+            effort = sim.set_effort(command[0] if fresh else np.zeros(4))
+            if k > 0 and not sim.step(self.dt):
+                self.get_logger().error('simulation step went non-finite: state kept',
+                                        throttle_duration_sec=WARN_PERIOD)
+        self.publish(self.stamp0 + k * self.period_ns, sim.q, sim.qd, effort)
+
+    def publish(self, stamp, q, qd, effort) -> None:
+        """One joint state; ``stamp`` is ns or a builtin_interfaces/Time. Thread-safe."""
+        with self.lock:
+            out = self.out
+            if isinstance(stamp, int):
+                set_stamp(out.header.stamp, stamp)
+            else:
+                out.header.stamp.sec, out.header.stamp.nanosec = stamp.sec, stamp.nanosec
+            out.position = q.tolist()
+            out.velocity = qd.tolist()
+            out.effort = effort.tolist()
+            self.publisher.publish(out)
+
+    def destroy_node(self) -> None:
+        self.loop.stop()
+        super().destroy_node()
+
+
+def main(args=None) -> int:
+    return run(JointStateSimulator, args, executor='stream')
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

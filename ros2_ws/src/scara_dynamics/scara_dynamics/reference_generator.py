@@ -1,0 +1,102 @@
+"""reference_generator: the joint-space reference the controller tracks.
+
+    ros2 run scara_dynamics reference_generator --ros-args \
+        --params-file config/scara.yaml -r __ns:=/scara [-p profile:=quintic ...]
+
+Publishes ``reference`` (scara_interfaces/JointSetpoint: position, velocity,
+acceleration; header.stamp = the time the setpoint is for, start + k / rate_hz)
+at ``rate_hz`` from a fixed-rate thread. Profiles (scara_dynamics.profiles):
+``sine`` (default, the seed's test), ``quintic`` (joint waypoints),
+``cartesian`` (tool waypoints x, y, z, gamma by IK), ``hold``. A profile that
+leaves the joint or velocity limits is refused at start, with when and which
+joint. After a finite profile ends it holds its last point.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from rclpy.node import Node
+from scara_interfaces.msg import JointSetpoint
+from scara_kinematics.node_support import (STREAM_QOS, StartupError, WARN_PERIOD, declare_choice,
+                                           declare_float, declare_floats, declare_robot, run,
+                                           set_stamp)
+
+from .profiles import PROFILES, ProfileError, check_profile, make_profile
+from .loop_support import start_loop
+
+ZERO = np.zeros(4)
+
+
+class ReferenceGenerator(Node):
+    """Thin adapter: the profile core sampled on a fixed-rate grid, JointSetpoint out."""
+
+    def __init__(self) -> None:
+        super().__init__('reference_generator')
+        self.description = declare_robot(self)
+        name = declare_choice(self, 'profile', 'sine', PROFILES, 'reference profile')
+        rate = declare_float(self, 'rate_hz', 1000.0, 'reference rate (Hz)', 1.0, 20000.0)
+        start = declare_floats(self, 'start_positions', self.description.initial_positions,
+                               'q0, where every profile starts (default robot.initial_positions)')
+        options = {
+            'amplitude': declare_floats(self, 'sine.amplitude', [0.05, 0.5, 0.5, 0.02],
+                                        'A in q0 + A (1 - cos 2 pi f t) (m | rad)'),
+            'frequency': declare_float(self, 'sine.frequency', 0.5, 'f (Hz)', 1e-6, 1e3),
+        }
+        if name in ('quintic', 'cartesian'):
+            what = ('joint positions b1 theta2 theta3 b4' if name == 'quintic'
+                    else 'tool x y z (m, frame 0) and gamma (rad)')
+            options['waypoints'] = declare_floats(
+                self, f'{name}.waypoints', [], f'waypoints, 4 values each: {what}', size=0)
+            options['durations'] = declare_floats(
+                self, f'{name}.durations', [], 'seconds per segment, one per waypoint',
+                size=0, minimum=0.0)
+        period_ns = int(round(1e9 / rate))
+        try:
+            self.profile = make_profile(name, self.description, start, **options)
+            check_profile(self.profile, self.description, period_ns * 1e-9)
+        except ProfileError as error:
+            raise StartupError(f'profile {name!r} refused: {error}') from None
+        self.period_ns = period_ns
+        self.dt = period_ns * 1e-9
+        self.last = None
+        self.out = JointSetpoint()
+        self.out.name = list(self.description.joint_names)
+        self.publisher = self.create_publisher(JointSetpoint, 'reference', STREAM_QOS)
+        self.stamp0 = self.get_clock().now().nanoseconds
+        self.loop = start_loop(self, period_ns, self.on_tick)
+        length = ('periodic' if name == 'sine' else
+                  f'{self.profile.duration:g} s, then holds' if math.isfinite(
+                      self.profile.duration) and self.profile.duration > 0 else 'constant')
+        self.get_logger().info(f'{name} reference at {rate:g} Hz ({length})')
+
+    def on_tick(self, k: int) -> None:
+        if not self.context.ok():
+            return
+        try:
+            q, qd, qdd = self.profile.sample(k * self.dt)
+            self.last = q
+        except ProfileError as error:  # not expected after check_profile; hold, never crash
+            self.get_logger().error(f'{error}: holding the last setpoint',
+                                    throttle_duration_sec=WARN_PERIOD)
+            if self.last is None:
+                return
+            q, qd, qdd = self.last, ZERO, ZERO
+        out = self.out
+        set_stamp(out.header.stamp, self.stamp0 + k * self.period_ns)
+        out.position = q.tolist()
+        out.velocity = qd.tolist()
+        out.acceleration = qdd.tolist()
+        self.publisher.publish(out)
+
+    def destroy_node(self) -> None:
+        self.loop.stop()
+        super().destroy_node()
+
+
+def main(args=None) -> int:
+    return run(ReferenceGenerator, args, executor='stream')
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

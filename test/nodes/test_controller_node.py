@@ -1,0 +1,245 @@
+"""computed_torque_controller alone, fed by the test over DDS: the law, the stamp
+alignment, the name mapping, the trajectory input and every watchdog case."""
+import math
+import time
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from builtin_interfaces.msg import Duration
+from conftest import CONFIG
+from ros_support import stamp_of
+from scara_interfaces.msg import ControllerState, JointSetpoint
+from scara_kinematics.description import load_description
+from scara_kinematics.node_support import STREAM_QOS, set_stamp
+from scara_kinematics.pinocchio_model import build_pinocchio_model
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+pytestmark = pytest.mark.ros
+ROBOT = load_description(str(CONFIG))
+NAMES = list(ROBOT.joint_names)
+KP, KD = 400.0, 40.0
+TIMEOUT = 0.05  # watchdog.timeout default
+MODEL = build_pinocchio_model(ROBOT)
+DATA = MODEL.createData()
+
+
+def expected_effort(q, qd, q_ref, qd_ref, qdd_ref):
+    """tau = M (qdd_d + Kd e' + Kp e) + C qd + g by Pinocchio (crba, rnea), clipped."""
+    mass = pin.crba(MODEL, DATA, q)
+    mass = np.triu(mass) + np.triu(mass, 1).T
+    bias = pin.rnea(MODEL, DATA, q, qd, np.zeros(4))
+    tau = mass @ (qdd_ref + KD * (qd_ref - qd) + KP * (q_ref - q)) + bias
+    return np.clip(tau, -ROBOT.effort_limit, ROBOT.effort_limit)
+
+
+def gravity(q):
+    return pin.computeGeneralizedGravity(MODEL, DATA, np.asarray(q, dtype=float))
+
+
+class Link:
+    def __init__(self, ros_client, capture):
+        self.node, self.executor = ros_client
+        self.states = self.node.create_publisher(JointState, '/scara/joint_states', STREAM_QOS)
+        self.setpoints = self.node.create_publisher(JointSetpoint, '/scara/reference',
+                                                    STREAM_QOS)
+        self.trajectories = self.node.create_publisher(JointTrajectory, '/scara/trajectory',
+                                                       STREAM_QOS)
+        self.out = capture({'/scara/effort_command': Float64MultiArray,
+                            '/scara/controller_state': ControllerState})
+        self.out.wait_for_publishers()
+        deadline = time.monotonic() + 20.0
+        while min(p.get_subscription_count() for p in
+                  (self.states, self.setpoints, self.trajectories)) == 0:
+            assert time.monotonic() < deadline, 'controller subscriptions not discovered'
+            time.sleep(0.05)
+        # discovery completes on each side in its own time: repeat until answered in full
+        while True:
+            assert time.monotonic() < deadline, 'controller never tracked a test setpoint'
+            now = time.time_ns()
+            self.setpoint(now, ROBOT.initial_positions)
+            self.state(now, ROBOT.initial_positions, wait=False)
+            time.sleep(0.05)
+            states = self.out.messages('/scara/controller_state')
+            if states and states[-1][1].mode == ControllerState.MODE_TRACKING:
+                break
+
+    def setpoint(self, stamp, q, qd=(0.0,) * 4, qdd=(0.0,) * 4, names=NAMES):
+        msg = JointSetpoint(name=list(names), position=list(map(float, q)),
+                            velocity=list(map(float, qd)), acceleration=list(map(float, qdd)))
+        set_stamp(msg.header.stamp, stamp)
+        self.setpoints.publish(msg)
+        time.sleep(0.02)  # delivered before the state that follows (other topic, no order)
+
+    def state(self, stamp, q, qd=(0.0,) * 4, names=NAMES, wait=True):
+        """Publish a joint state; return the (ControllerState, effort) that answers it."""
+        before = self.out.count('/scara/controller_state')
+        msg = JointState(name=list(names), position=list(map(float, q)),
+                         velocity=list(map(float, qd)))
+        set_stamp(msg.header.stamp, stamp)
+        self.states.publish(msg)
+        if not wait:
+            return None
+        self.out.wait_for('/scara/controller_state', before + 1, timeout=5.0)
+        self.out.wait_for('/scara/effort_command', before + 1, timeout=5.0)
+        state = self.out.messages('/scara/controller_state', before)[-1][1]
+        effort = self.out.messages('/scara/effort_command', before)[-1][1]
+        return state, np.array(effort.data)
+
+
+@pytest.fixture(scope='module')
+def link(ros_client, start_node, capture):
+    start_node('scara_dynamics', 'computed_torque_controller')
+    return Link(ros_client, capture)
+
+
+def test_effort_is_the_computed_torque_law(link):
+    now = time.time_ns()
+    q_ref, qd_ref, qdd_ref = [0.1, 0.3, -0.2, 0.05], [0.1, 0.5, -0.3, 0.02], [0.2, 1.0, -1., 0.1]
+    q, qd = [0.099, 0.305, -0.21, 0.051], [0.12, 0.45, -0.25, 0.0]
+    link.setpoint(now, q_ref, qd_ref, qdd_ref)
+    state, effort = link.state(now, q, qd)
+    expected = expected_effort(*map(np.array, (q, qd, q_ref, qd_ref, qdd_ref)))
+    np.testing.assert_allclose(effort, expected, rtol=1e-9, atol=1e-9)
+    assert state.mode == ControllerState.MODE_TRACKING
+    assert stamp_of(state) == now
+    np.testing.assert_allclose(state.error, np.subtract(q_ref, q), atol=1e-15)
+    np.testing.assert_allclose(state.commanded_effort, effort, atol=0)
+    np.testing.assert_allclose(np.add(state.feedforward_effort, state.feedback_effort), effort,
+                               atol=1e-9)
+    assert state.joint_names == NAMES and state.saturated == [False] * 4
+
+
+def test_the_setpoint_is_taken_at_the_joint_states_stamp(link):
+    now = time.time_ns()
+    p, v, a = np.array([0.2, 0.1, 0.0, 0.1]), np.array([0.1, 1.0, -2.0, 0.05]), \
+        np.array([1.0, -3.0, 2.0, 0.5])
+    link.setpoint(now, p, v, a)
+    link.setpoint(now + 10_000_000, p + 1.0, v, a)  # a later one must not be used
+    dt = 0.0007
+    state, _ = link.state(now + int(dt * 1e9), p)
+    # carried 0.7 ms by its own derivatives: p + v dt + a dt^2 / 2
+    np.testing.assert_allclose(state.reference, p + v * dt + 0.5 * a * dt * dt, atol=1e-12)
+    np.testing.assert_allclose(state.reference_velocity, v + a * dt, atol=1e-12)
+
+
+def test_joints_are_mapped_by_name(link):
+    now = time.time_ns()
+    q_ref, q = np.array([0.1, 0.2, 0.3, 0.04]), np.array([0.11, 0.19, 0.32, 0.05])
+    order = [3, 1, 0, 2]
+    link.setpoint(now, q_ref[order], names=[NAMES[k] for k in order])
+    state, effort = link.state(now, q[[2, 0, 3, 1]], names=[NAMES[k] for k in (2, 0, 3, 1)])
+    np.testing.assert_allclose(effort, expected_effort(q, np.zeros(4), q_ref, np.zeros(4),
+                                                       np.zeros(4)), rtol=1e-9, atol=1e-9)
+
+
+def test_malformed_joint_states_are_dropped_and_the_node_lives(link):
+    now = time.time_ns()
+    link.setpoint(now, [0.1, 0.0, 0.0, 0.0])
+    before = link.out.count('/scara/controller_state')
+    link.state(now, [0.1, 0.0, 0.0], names=NAMES[:3], wait=False)  # a joint missing
+    link.state(now, [0.1, 0.0, 0.0, 0.0], names=NAMES[:3] + ['elbow'], wait=False)
+    link.state(now, [0.1, 0.0, 0.0, 0.0], qd=(), wait=False)  # no velocity
+    time.sleep(0.2)
+    answered = [m for _, m in link.out.messages('/scara/controller_state', before)
+                if stamp_of(m) == now]  # (the watchdog's own outputs carry other stamps)
+    assert answered == []
+    now = time.time_ns()
+    link.setpoint(now, [0.1, 0.0, 0.0, 0.0])
+    state, _ = link.state(now, [0.1, 0.0, 0.0, 0.0])  # and it still works
+    assert state.mode == ControllerState.MODE_TRACKING
+
+
+def test_non_finite_joint_state_gives_gravity_hold(link):
+    now = time.time_ns()
+    q = [0.1, 0.2, 0.1, 0.07]
+    link.setpoint(now, q)
+    link.state(now, q)  # the last good q
+    state, effort = link.state(time.time_ns(), [0.1, math.nan, 0.1, 0.07])
+    assert state.mode == ControllerState.MODE_SAFE
+    np.testing.assert_allclose(effort, gravity(q), atol=1e-12)
+
+
+def test_stale_setpoint_gives_gravity_hold_and_recovery(link):
+    old = time.time_ns()
+    q = np.array([0.1, 0.2, 0.1, 0.15])
+    link.setpoint(old, q)
+    time.sleep(2 * TIMEOUT)
+    state, effort = link.state(time.time_ns(), q)  # its setpoint is > 50 ms older
+    assert state.mode == ControllerState.MODE_SAFE
+    np.testing.assert_allclose(effort, gravity(q), atol=1e-12)
+    now = time.time_ns()
+    link.setpoint(now, q)
+    state, _ = link.state(now, q)
+    assert state.mode == ControllerState.MODE_TRACKING
+
+
+def test_old_joint_state_gives_gravity_hold(link):
+    now = time.time_ns()
+    q = [0.1, 0.0, 0.0, 0.1]
+    link.setpoint(now - 1_000_000_000, q)
+    state, effort = link.state(now - 1_000_000_000, q)  # stamped a second ago
+    assert state.mode == ControllerState.MODE_SAFE
+    np.testing.assert_allclose(effort, gravity(q), atol=1e-12)
+
+
+def test_without_joint_states_the_watchdog_publishes_the_safe_output(link):
+    q = [0.2, 0.0, 0.0, 0.12]
+    now = time.time_ns()
+    link.setpoint(now, q)
+    link.state(now, q)
+    before = link.out.count('/scara/effort_command')
+    time.sleep(0.5)  # silence: the watchdog ticks every TIMEOUT / 2
+    efforts = link.out.messages('/scara/effort_command', before)
+    assert len(efforts) >= 3
+    np.testing.assert_allclose(efforts[-1][1].data, gravity(q), atol=1e-12)
+    state = link.out.messages('/scara/controller_state')[-1][1]
+    assert state.mode == ControllerState.MODE_SAFE
+
+
+def _trajectory(points, names=NAMES):
+    msg = JointTrajectory(joint_names=list(names))
+    for t, q in points:
+        point = JointTrajectoryPoint(positions=list(map(float, q)), velocities=[0.0] * 4,
+                                     accelerations=[0.0] * 4)
+        point.time_from_start = Duration(sec=int(t), nanosec=int(round((t % 1) * 1e9)))
+        msg.points.append(point)
+    return msg
+
+
+def test_a_trajectory_takes_over_and_an_empty_one_cancels_it(link):
+    now = time.time_ns()
+    link.setpoint(now, [0.1, 0.0, 0.0, 0.0])
+    link.state(now, [0.1, 0.0, 0.0, 0.0])
+    final = [0.15, 0.2, -0.1, 0.05]
+    link.trajectories.publish(_trajectory([(0.1, [0.12, 0.1, 0.0, 0.02]), (0.2, final)]))
+    time.sleep(0.4)  # past its end: it holds the last point, whatever reference says
+    now = time.time_ns()
+    link.setpoint(now, [0.3, 0.3, 0.3, 0.1])
+    state, _ = link.state(now, final)
+    np.testing.assert_allclose(state.reference, final, atol=1e-12)
+    assert state.mode == ControllerState.MODE_TRACKING
+    link.trajectories.publish(JointTrajectory(joint_names=NAMES))  # cancel
+    time.sleep(0.05)
+    now = time.time_ns()
+    link.setpoint(now, [0.3, 0.3, 0.3, 0.1])
+    state, _ = link.state(now, final)
+    np.testing.assert_allclose(state.reference, [0.3, 0.3, 0.3, 0.1], atol=1e-12)
+
+
+@pytest.mark.parametrize('bad', [
+    _trajectory([(0.5, [0.1, 0.0, 0.0, 0.9])]),  # quill beyond 0.2 m
+    _trajectory([(0.5, [0.1, 0.0, 0.0])], names=NAMES[:3]),  # a joint missing
+    _trajectory([(0.5, [0.1, 0.0, 0.0, 0.0]), (0.2, [0.1, 0.1, 0.0, 0.0])]),  # time goes back
+    _trajectory([(0.5, [0.1, math.inf, 0.0, 0.0])]),
+])
+def test_bad_trajectories_are_refused_and_reference_goes_on(link, bad):
+    link.trajectories.publish(bad)
+    time.sleep(0.05)
+    now = time.time_ns()
+    link.setpoint(now, [0.2, 0.1, 0.1, 0.1])
+    state, _ = link.state(now, [0.2, 0.1, 0.1, 0.1])
+    np.testing.assert_allclose(state.reference, [0.2, 0.1, 0.1, 0.1], atol=1e-12)
+    assert state.mode == ControllerState.MODE_TRACKING
