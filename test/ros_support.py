@@ -31,9 +31,10 @@ class NodeProcess:
     """One executable started as its own process; stopped with SIGINT, exit code checked."""
 
     def __init__(self, package: str, name: str, *ros_args: str, params_file=CONFIG,
-                 namespace: str = NAMESPACE, log_dir: pathlib.Path | None = None):
-        args = [str(executable(package, name)), '--ros-args']
-        if params_file is not None:
+                 namespace: str = NAMESPACE, log_dir: pathlib.Path | None = None,
+                 arguments=()):
+        args = [str(executable(package, name)), *arguments, '--ros-args']
+        if params_file is not None:  # first, so later --params-file override it
             args += ['--params-file', str(params_file)]
         if namespace:
             args += ['-r', f'__ns:={namespace}']
@@ -48,7 +49,8 @@ class NodeProcess:
         return self.process.poll() is None
 
     def output(self) -> str:
-        self._log.flush()
+        if not self._log.closed:
+            self._log.flush()
         return self.log_path.read_text(errors='replace')
 
     def stop(self, sig: int = signal.SIGINT, timeout: float = 10.0) -> int:

@@ -1,49 +1,77 @@
-"""The fixed-rate loop: every tick index once, in order; a stall is skipped and reported.
+"""The fixed-rate schedule, driven with invented clock readings (no sleeping, no timing)."""
+import pytest
+from scara_dynamics.rate_loop import FixedRate
 
-Behaviour only: no assertion on timing (machines are shared and noisy).
-"""
-import threading
-import time
-
-from scara_dynamics.rate_loop import FixedRateLoop
+MS = 1_000_000
 
 
-def test_ticks_come_in_order_without_gaps():
+def schedule(**kwargs):
     seen = []
-    loop = FixedRateLoop(1_000_000, seen.append)
-    loop.start()
-    time.sleep(0.2)
-    loop.stop()
-    assert len(seen) > 20
-    assert seen == list(range(len(seen)))
-    assert loop.error is None
+    rate = FixedRate(MS, seen.append, **kwargs)
+    rate.start(start_ns=0)
+    return rate, seen
 
 
-def test_a_stall_longer_than_max_lag_is_skipped_and_reported():
-    seen, skipped = [], []
-    stalled = threading.Event()
+def test_ticks_run_at_their_deadlines_in_order():
+    rate, seen = schedule()
+    assert rate.next_deadline() == 0
+    assert rate.run_due(0) == 1 and seen == [0]
+    assert rate.run_due(MS - 1) == 0  # not yet
+    assert rate.next_deadline() == MS
+    rate.run_due(MS)
+    assert seen == [0, 1] and rate.next_deadline() == 2 * MS
+
+
+def test_late_ticks_are_all_run_catching_up():
+    rate, seen = schedule()
+    rate.run_due(int(5.5 * MS))
+    assert seen == [0, 1, 2, 3, 4, 5]  # every stamp of the stream, none lost
+
+
+def test_a_stall_beyond_max_lag_is_skipped_and_reported():
+    skipped = []
+    rate, seen = schedule(on_skip=skipped.append, max_lag=10)
+    rate.run_due(0)
+    rate.run_due(200 * MS)
+    assert skipped == [199] and seen == [0, 200]
+
+
+def test_an_error_in_a_tick_goes_to_on_error_and_the_schedule_goes_on():
+    errors = []
 
     def tick(k):
-        seen.append(k)
-        if k == 3 and not stalled.is_set():
-            stalled.set()
-            time.sleep(0.1)  # 100 periods of 1 ms, max_lag 10
+        if k == 1:
+            raise RuntimeError('boom')
 
-    loop = FixedRateLoop(1_000_000, tick, skipped.append, max_lag=10)
-    loop.start()
-    time.sleep(0.3)
-    loop.stop()
-    assert skipped and skipped[0] >= 10
-    jump = seen.index(4 + skipped[0])  # the indices resume after the skipped ones
-    assert seen[:4] == [0, 1, 2, 3] and jump == 4
+    rate = FixedRate(MS, tick, on_error=errors.append)
+    rate.start(start_ns=0)
+    assert rate.run_due(3 * MS) == 4
+    assert len(errors) == 1 and str(errors[0]) == 'boom'
 
 
-def test_an_exception_in_a_tick_stops_the_loop_and_is_kept():
-    def tick(k):
-        raise RuntimeError('boom')
+def test_without_on_error_the_error_propagates():
+    rate = FixedRate(MS, lambda k: 1 / 0)
+    rate.start(start_ns=0)
+    with pytest.raises(ZeroDivisionError):
+        rate.run_due(0)
 
-    loop = FixedRateLoop(1_000_000, tick)
-    loop.start()
-    time.sleep(0.05)
-    loop.stop()
-    assert isinstance(loop.error, RuntimeError)
+
+def test_default_start_puts_stamps_on_the_wall_clock_grid():
+    a, b = FixedRate(MS, lambda k: None), FixedRate(MS, lambda k: None, lead_ns=MS // 2)
+    a.start()
+    b.start()
+    assert a.stamp_ns(0) % MS == 0 and b.stamp_ns(0) % MS == 0
+    assert a.stamp_ns(7) - a.stamp_ns(0) == 7 * MS
+    # the leading schedule is due half a period before its stamps
+    assert (b.stamp_ns(0) - b.next_deadline()) - (a.stamp_ns(0) - a.next_deadline()) \
+        == pytest.approx(MS // 2, abs=50_000)
+
+
+def test_nothing_runs_before_start():
+    rate = FixedRate(MS, lambda k: None)
+    assert rate.next_deadline() is None and rate.run_due(10 ** 12) == 0
+
+
+def test_a_non_positive_period_is_refused():
+    with pytest.raises(ValueError):
+        FixedRate(0, lambda k: None)

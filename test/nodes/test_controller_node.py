@@ -21,7 +21,7 @@ pytestmark = pytest.mark.ros
 ROBOT = load_description(str(CONFIG))
 NAMES = list(ROBOT.joint_names)
 KP, KD = 400.0, 40.0
-TIMEOUT = 0.05  # watchdog.timeout default
+TIMEOUT = 0.1  # watchdog.timeout default
 MODEL = build_pinocchio_model(ROBOT)
 DATA = MODEL.createData()
 

@@ -22,6 +22,7 @@ setup(
             'joint_state_simulator = scara_dynamics.joint_state_simulator:main',
             'reference_generator = scara_dynamics.reference_generator:main',
             'computed_torque_controller = scara_dynamics.computed_torque_controller:main',
+            'scara_container = scara_dynamics.container:main',
         ],
     },
 )

@@ -30,9 +30,10 @@ from rclpy.node import Node
 from scara_interfaces.msg import ControllerState, JointSetpoint
 from scara_kinematics.checks import InputError, NonFiniteInput
 from scara_kinematics.joint_state import JointStateReader
-from scara_kinematics.node_support import (STREAM_QOS, WARN_PERIOD, declare_choice, declare_float,
+from scara_kinematics.node_support import (STREAM_QOS, declare_choice, declare_float,
                                            declare_floats, declare_robot, run, set_stamp,
                                            stamp_ns)
+from scara_kinematics.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory
@@ -60,7 +61,7 @@ class ComputedTorqueController(Node):
         kd = declare_floats(self, 'gains.kd', kd, 'Kd per joint (1/s); default 2 w',
                             minimum=0.0)
         self.timeout = declare_float(
-            self, 'watchdog.timeout', 0.05,
+            self, 'watchdog.timeout', 0.1,
             'a joint state or setpoint older than this (s) triggers the safe output',
             1e-3, 3600.0)
         self.safe_mode = declare_choice(self, 'watchdog.safe_mode', 'gravity', SAFE_MODES,
@@ -75,6 +76,7 @@ class ComputedTorqueController(Node):
         self.last_state_monotonic = None
         self.safe_reason = 'waiting for a setpoint'
         self.dropped = 0
+        self.log = ThrottledLog(self.get_logger())
         self.effort_msg = Float64MultiArray()
         self.state_msg = ControllerState()
         self.state_msg.joint_names = self.joint_names
@@ -93,8 +95,7 @@ class ComputedTorqueController(Node):
 
     def drop(self, text: str) -> None:
         self.dropped += 1
-        self.get_logger().warning(f'{text} ({self.dropped} dropped so far)',
-                                  throttle_duration_sec=WARN_PERIOD)
+        self.log.warning('drop', f'{text} ({self.dropped} dropped so far)')
 
     def on_setpoint(self, msg: JointSetpoint) -> None:
         try:
@@ -210,11 +211,10 @@ class ComputedTorqueController(Node):
 
     def go_safe(self, q, stamp, reason: str) -> None:
         """Publish the safe output (g(q) or zero) and say why, throttled."""
-        if self.safe_reason is None:
-            self.get_logger().warning(f'safe output ({self.safe_mode}): {reason}')
+        if self.safe_reason is None:  # entering: always said, then throttled
+            self.log.logger.warning(f'safe output ({self.safe_mode}): {reason}')
         else:
-            self.get_logger().warning(f'safe output ({self.safe_mode}): {reason}',
-                                      throttle_duration_sec=WARN_PERIOD)
+            self.log.warning('safe', f'safe output ({self.safe_mode}): {reason}')
         self.safe_reason = reason
         effort = self.law.safe_effort(q, self.safe_mode)
         self.effort_msg.data = effort.tolist()

@@ -4,8 +4,8 @@
         --params-file config/scara.yaml -r __ns:=/scara [-p mode:=kinematic]
 
 Publishes ``joint_states`` (sensor_msgs/JointState: name, position, velocity,
-effort; header.stamp = start + k / rate_hz) at ``rate_hz`` from a fixed-rate
-thread.
+effort; header.stamp on the wall clock's grid of 1 / rate_hz) at ``rate_hz``, on
+absolute deadlines run by its executor.
 - mode ``dynamic``: integrates the forward dynamics under the newest
   ``effort_command`` (std_msgs/Float64MultiArray, joint order; clamped to the
   effort limits); a command older than ``command_timeout`` counts as zero.
@@ -20,7 +20,6 @@ throttled warning; nothing a peer sends can crash it.
 """
 from __future__ import annotations
 
-import threading
 import time
 
 import numpy as np
@@ -28,14 +27,15 @@ from rclpy.node import Node
 from scara_interfaces.msg import JointSetpoint
 from scara_kinematics.checks import InputError
 from scara_kinematics.joint_state import JointStateReader
-from scara_kinematics.node_support import (STREAM_QOS, StartupError, WARN_PERIOD, declare_choice,
+from scara_kinematics.node_support import (STREAM_QOS, StartupError, declare_choice,
                                            declare_float, declare_floats, declare_int,
                                            declare_robot, run, set_stamp)
+from scara_kinematics.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from .conversions import read_setpoint
-from .loop_support import start_loop
+from .loop_support import add_schedule
 from .simulator import INTEGRATORS, JointSimulator, SimulatorSettings
 
 MODES = ('dynamic', 'kinematic')
@@ -74,7 +74,7 @@ class JointStateSimulator(Node):
         self.command = None  # (effort array, monotonic ns received)
         self.setpoint_received_ns = None
         self.dropped = 0
-        self.lock = threading.Lock()
+        self.log = ThrottledLog(self.get_logger())
         self.out = JointState()
         self.out.name = list(self.description.joint_names)
         self.out.header.frame_id = ''
@@ -84,8 +84,7 @@ class JointStateSimulator(Node):
                                      STREAM_QOS)
         else:
             self.create_subscription(JointSetpoint, 'reference', self.on_setpoint, STREAM_QOS)
-        self.stamp0 = self.get_clock().now().nanoseconds
-        self.loop = start_loop(self, self.period_ns, self.on_tick)
+        self.schedule = add_schedule(self, self.period_ns, self.on_tick)
         self.get_logger().info(
             f'{self.mode} simulator at {rate:g} Hz ({settings.integrator}, '
             f'{settings.substeps} substep(s)), from q = {self.simulator.q.tolist()}')
@@ -94,8 +93,7 @@ class JointStateSimulator(Node):
 
     def warn(self, text: str) -> None:
         self.dropped += 1
-        self.get_logger().warning(f'{text} ({self.dropped} dropped so far)',
-                                  throttle_duration_sec=WARN_PERIOD)
+        self.log.warning('drop', f'{text} ({self.dropped} dropped so far)')
 
     def on_command(self, msg: Float64MultiArray) -> None:
         data = msg.data
@@ -137,26 +135,20 @@ class JointStateSimulator(Node):
             fresh = command is not None and now - command[1] <= timeout_ns
             effort = sim.set_effort(command[0] if fresh else np.zeros(4))
             if k > 0 and not sim.step(self.dt):
-                self.get_logger().error('simulation step went non-finite: state kept',
-                                        throttle_duration_sec=WARN_PERIOD)
-        self.publish(self.stamp0 + k * self.period_ns, sim.q, sim.qd, effort)
+                self.log.error('step', 'simulation step went non-finite: state kept')
+        self.publish(self.schedule.stamp_ns(k), sim.q, sim.qd, effort)
 
     def publish(self, stamp, q, qd, effort) -> None:
-        """One joint state; ``stamp`` is ns or a builtin_interfaces/Time. Thread-safe."""
-        with self.lock:
-            out = self.out
-            if isinstance(stamp, int):
-                set_stamp(out.header.stamp, stamp)
-            else:
-                out.header.stamp.sec, out.header.stamp.nanosec = stamp.sec, stamp.nanosec
-            out.position = q.tolist()
-            out.velocity = qd.tolist()
-            out.effort = effort.tolist()
-            self.publisher.publish(out)
-
-    def destroy_node(self) -> None:
-        self.loop.stop()
-        super().destroy_node()
+        """One joint state; ``stamp`` is ns or a builtin_interfaces/Time."""
+        out = self.out
+        if isinstance(stamp, int):
+            set_stamp(out.header.stamp, stamp)
+        else:
+            out.header.stamp.sec, out.header.stamp.nanosec = stamp.sec, stamp.nanosec
+        out.position = q.tolist()
+        out.velocity = qd.tolist()
+        out.effort = effort.tolist()
+        self.publisher.publish(out)
 
 
 def main(args=None) -> int:

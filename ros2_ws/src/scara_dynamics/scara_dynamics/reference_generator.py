@@ -4,10 +4,12 @@
         --params-file config/scara.yaml -r __ns:=/scara [-p profile:=quintic ...]
 
 Publishes ``reference`` (scara_interfaces/JointSetpoint: position, velocity,
-acceleration; header.stamp = the time the setpoint is for, start + k / rate_hz)
-at ``rate_hz`` from a fixed-rate thread. Profiles (scara_dynamics.profiles):
-``sine`` (default, the seed's test), ``quintic`` (joint waypoints),
-``cartesian`` (tool waypoints x, y, z, gamma by IK), ``hold``. A profile that
+acceleration; header.stamp = the time the setpoint is for, on the wall clock's grid
+of 1 / rate_hz) at ``rate_hz``, each published ``publish_ahead`` before its stamp
+(default half a period, so it is there before the joint state of that stamp).
+Profiles (scara_dynamics.profiles): ``sine`` (default, the seed's test),
+``quintic`` (joint waypoints), ``cartesian`` (tool waypoints x, y, z, gamma by IK),
+``hold``. A profile that
 leaves the joint or velocity limits is refused at start, with when and which
 joint. After a finite profile ends it holds its last point.
 """
@@ -18,12 +20,13 @@ import math
 import numpy as np
 from rclpy.node import Node
 from scara_interfaces.msg import JointSetpoint
-from scara_kinematics.node_support import (STREAM_QOS, StartupError, WARN_PERIOD, declare_choice,
+from scara_kinematics.node_support import (STREAM_QOS, StartupError, declare_choice,
                                            declare_float, declare_floats, declare_robot, run,
                                            set_stamp)
+from scara_kinematics.throttled_log import ThrottledLog
 
 from .profiles import PROFILES, ProfileError, check_profile, make_profile
-from .loop_support import start_loop
+from .loop_support import add_schedule
 
 ZERO = np.zeros(4)
 
@@ -60,11 +63,15 @@ class ReferenceGenerator(Node):
         self.period_ns = period_ns
         self.dt = period_ns * 1e-9
         self.last = None
+        self.log = ThrottledLog(self.get_logger())
         self.out = JointSetpoint()
         self.out.name = list(self.description.joint_names)
         self.publisher = self.create_publisher(JointSetpoint, 'reference', STREAM_QOS)
-        self.stamp0 = self.get_clock().now().nanoseconds
-        self.loop = start_loop(self, period_ns, self.on_tick)
+        lead = declare_float(self, 'publish_ahead', 0.5 / rate,
+                             'publish each setpoint this long (s) before its stamp, so it '
+                             'reaches the controller before the joint state it answers',
+                             0.0, 1.0)
+        self.schedule = add_schedule(self, period_ns, self.on_tick, int(lead * 1e9))
         length = ('periodic' if name == 'sine' else
                   f'{self.profile.duration:g} s, then holds' if math.isfinite(
                       self.profile.duration) and self.profile.duration > 0 else 'constant')
@@ -77,21 +84,16 @@ class ReferenceGenerator(Node):
             q, qd, qdd = self.profile.sample(k * self.dt)
             self.last = q
         except ProfileError as error:  # not expected after check_profile; hold, never crash
-            self.get_logger().error(f'{error}: holding the last setpoint',
-                                    throttle_duration_sec=WARN_PERIOD)
+            self.log.error('profile', f'{error}: holding the last setpoint')
             if self.last is None:
                 return
             q, qd, qdd = self.last, ZERO, ZERO
         out = self.out
-        set_stamp(out.header.stamp, self.stamp0 + k * self.period_ns)
+        set_stamp(out.header.stamp, self.schedule.stamp_ns(k))
         out.position = q.tolist()
         out.velocity = qd.tolist()
         out.acceleration = qdd.tolist()
         self.publisher.publish(out)
-
-    def destroy_node(self) -> None:
-        self.loop.stop()
-        super().destroy_node()
 
 
 def main(args=None) -> int:

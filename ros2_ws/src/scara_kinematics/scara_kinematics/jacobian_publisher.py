@@ -15,7 +15,8 @@ from .checks import InputError
 from .jacobian import jacobian, jacobian_dot, manipulability, near_singular
 from .joint_state import JointStateReader
 from .model import kinematic_model
-from .node_support import STREAM_QOS, WARN_PERIOD, declare_float, declare_robot, run
+from .node_support import STREAM_QOS, declare_float, declare_robot, run
+from .throttled_log import ThrottledLog
 
 
 class JacobianPublisher(Node):
@@ -33,14 +34,14 @@ class JacobianPublisher(Node):
         self.publisher = self.create_publisher(JacobianStamped, 'jacobian', STREAM_QOS)
         self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
         self.dropped = 0
+        self.log = ThrottledLog(self.get_logger())
 
     def on_state(self, state: JointState) -> None:
         try:
             q, qd = self.reader.read(state.name, state.position, state.velocity)
         except InputError as error:
             self.dropped += 1
-            self.get_logger().warning(f'joint state dropped ({self.dropped} so far): {error}',
-                                      throttle_duration_sec=WARN_PERIOD)
+            self.log.warning('drop', f'joint state dropped ({self.dropped} so far): {error}')
             return
         out = JacobianStamped()
         out.header.stamp = state.header.stamp

@@ -16,7 +16,8 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from .stream_executor import WARN_PERIOD, StreamExecutor  # noqa: F401 (re-exported)
+from .intra_process import connect as intra_process_connect
+from .stream_executor import StreamExecutor
 from .description import PARAMETERS, ConfigError, RobotDescription, from_parameters
 
 _TYPES = {
@@ -151,12 +152,27 @@ def run(node_factory: Callable[[], Node], args=None, executor: str = 'single') -
 
     Returns the process exit code: 0 on a clean stop, 2 on a start-up error.
     """
+    return run_nodes([node_factory], args, executor)
+
+
+def run_nodes(node_factories, args=None, executor: str = 'stream',
+              intra_process: bool = False) -> int:
+    """Several nodes in one process on one executor (the container); as ``run``.
+
+    With ``intra_process`` the nodes' own topics are delivered among them directly
+    (scara_kinematics.intra_process) and over DDS only to outside subscribers.
+    """
     rclpy.init(args=args)
-    node = None
+    nodes: list[Node] = []
     try:
-        node = node_factory()
+        for factory in node_factories:
+            nodes.append(factory())
+        if intra_process:
+            wired = intra_process_connect(nodes)
+            nodes[0].get_logger().info(f'intra-process delivery of {", ".join(wired)}')
         spinner = make_executor(executor)
-        spinner.add_node(node)
+        for node in nodes:
+            spinner.add_node(node)
         spinner.spin()
     except StartupError as error:
         print(f'[ERROR] {error}', file=sys.stderr)
@@ -164,7 +180,7 @@ def run(node_factory: Callable[[], Node], args=None, executor: str = 'single') -
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
-        if node is not None:
+        for node in nodes:
             node.destroy_node()
         rclpy.try_shutdown()
     return 0

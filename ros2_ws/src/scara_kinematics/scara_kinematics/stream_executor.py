@@ -1,17 +1,25 @@
-"""A lean executor for stream nodes: subscriptions and timers, one rcl wait set, no tasks.
+"""A lean executor for stream nodes: one rcl wait set, absolute-deadline schedules, no tasks.
 
 rclpy's SingleThreadedExecutor rebuilds its entity lists, an ExitStack and a
 wait set, and wraps every callback in a coroutine Task, on each spin: at
 1 kHz that overhead is most of a node's CPU (DESIGN §4). EventsExecutor is
 cheaper but never ran the callbacks of a node with several subscriptions here
-and ignored SIGTERM. ``StreamExecutor`` keeps one wait set for the node's
-subscriptions and timers, takes *every* message that is ready (in the order
-the subscriptions were created, so a node can ask for its setpoints before
-its states) and calls the callbacks directly.
+and ignored SIGTERM. ``StreamExecutor`` keeps one wait set for the
+subscriptions, timers and services of its nodes, takes *every* message that is
+ready (in the order the subscriptions were created, so a node can ask for its
+setpoints before its states) and calls the callbacks directly.
 
-Services are answered too (the parameter services every node has, so
-parameters stay inspectable); clients, guard conditions and waitables (QoS
-event handlers) are not waited on: nodes with clients use the SingleThreadedExecutor.
+Fixed-rate work runs here too, without a thread: a node lists schedules in
+``node.rate_schedules`` (objects with ``start()``, ``next_deadline()`` in
+monotonic ns and ``run_due(now)``, e.g. scara_dynamics.rate_loop.FixedRate);
+the wait ends at the earliest deadline and the due ticks run first. Several
+nodes can share one executor (one process, one thread: the container).
+
+Services are answered: the node's own at once, the six parameter services every
+node has within PARAMETER_POLL_NS (rmw_wait attaches each waited entity on each
+call, so they join the wait set every 50 ms only). Clients, guard conditions and
+waitables (QoS event handlers) are not waited on: nodes with clients use the
+SingleThreadedExecutor.
 A callback that raises is logged (throttled) and the node goes on. SIGINT and
 SIGTERM shut the context down (rclpy's handlers); the wait wakes within
 ``poll`` seconds and spin() returns.
@@ -19,94 +27,133 @@ SIGTERM shut the context down (rclpy's handlers); the wait wakes within
 from __future__ import annotations
 
 import contextlib
+import ctypes
+import time
 import traceback
 
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 
-#: Seconds between two repeats of one throttled warning (every node of the suite).
-WARN_PERIOD = 2.0
+from .throttled_log import ThrottledLog
+
+_PR_SET_TIMERSLACK = 29
+#: How often (ns) the parameter services of the nodes are waited on.
+PARAMETER_POLL_NS = 50_000_000
+_PARAMETER_SERVICES = ('describe_parameters', 'get_parameter_types', 'get_parameters',
+                       'list_parameters', 'set_parameters', 'set_parameters_atomically')
+
+
+def _is_parameter_service(service) -> bool:
+    return service.srv_name.rsplit('/', 1)[-1] in _PARAMETER_SERVICES
+
+
+def reduce_timer_slack(nanoseconds: int = 1000) -> None:
+    """Linux wakes a waiting thread up to its timer slack (50 us by default) late; 1 us
+    halves the median lateness of a 1 kHz schedule here. Best effort: elsewhere a no-op."""
+    try:
+        ctypes.CDLL(None).prctl(_PR_SET_TIMERSLACK, nanoseconds, 0, 0, 0)
+    except (OSError, AttributeError):
+        pass
 
 
 class StreamExecutor:
-    """Spins one node's subscriptions and timers until its context shuts down."""
+    """Spins its nodes' subscriptions, timers, services and schedules until shutdown."""
 
     def __init__(self, poll: float = 0.1) -> None:
         self.poll_ns = int(poll * 1e9)
-        self.node: Node | None = None
+        self.nodes: list[Node] = []
 
     def add_node(self, node: Node) -> None:
         if list(node.clients):
             raise ValueError(f'{node.get_name()}: StreamExecutor does not serve clients; '
                              'use the SingleThreadedExecutor')
-        self.node = node
+        self.nodes.append(node)
 
     def spin(self) -> None:
-        node = self.node
-        context = node.context
-        subscriptions = list(node.subscriptions)
-        timers = list(node.timers)
-        services = list(node.services)
+        reduce_timer_slack()
+        context = self.nodes[0].context
+        subscriptions = [(s, ThrottledLog(n.get_logger())) for n in self.nodes
+                         for s in n.subscriptions]
+        timers = [(t, ThrottledLog(n.get_logger())) for n in self.nodes for t in n.timers]
+        services = [(s, ThrottledLog(n.get_logger())) for n in self.nodes for s in n.services]
+        # rmw_wait attaches every entity on every call: the parameter services (six per
+        # node) join the wait only every PARAMETER_POLL seconds, the rest every time
+        calls = [s for s in services if not _is_parameter_service(s[0])]
+        schedules = [s for n in self.nodes for s in getattr(n, 'rate_schedules', ())]
         with contextlib.ExitStack() as stack:
             stack.enter_context(context.handle)
-            for entity in subscriptions + timers + services:
+            for entity, _ in subscriptions + timers + services:
                 stack.enter_context(entity.handle)
-            wait_set = _rclpy.WaitSet(len(subscriptions), 0, len(timers), 0, len(services), 0,
-                                      context.handle)
+            fast = _rclpy.WaitSet(len(subscriptions), 0, len(timers), 0, len(calls), 0,
+                                  context.handle)
+            full = _rclpy.WaitSet(len(subscriptions), 0, len(timers), 0, len(services), 0,
+                                  context.handle)
+            next_full = 0
+            for schedule in schedules:
+                schedule.start()
             while context.ok():
+                now = time.monotonic_ns()
+                if now >= next_full:
+                    wait_set, waiting, next_full = full, services, now + PARAMETER_POLL_NS
+                else:
+                    wait_set, waiting = fast, calls
                 wait_set.clear_entities()
-                for sub in subscriptions:
+                for sub, _ in subscriptions:
                     wait_set.add_subscription(sub.handle)
-                for timer in timers:
+                for timer, _ in timers:
                     wait_set.add_timer(timer.handle)
-                for service in services:
+                for service, _ in waiting:
                     wait_set.add_service(service.handle)
-                wait_set.wait(self.poll_ns)
+                timeout = min(self.poll_ns, next_full - now)
+                if schedules:
+                    deadline = min(s.next_deadline() for s in schedules)
+                    timeout = min(timeout, deadline - now)
+                wait_set.wait(max(0, timeout))
                 if not context.ok():
                     break
+                if schedules:
+                    now = time.monotonic_ns()
+                    for schedule in schedules:
+                        schedule.run_due(now)
                 ready = wait_set.get_ready_entities('subscription')
-                for sub in subscriptions:
+                for sub, log in subscriptions:
                     if sub.handle.pointer in ready:
-                        self._drain(sub)
+                        self._drain(sub, log)
                 ready = wait_set.get_ready_entities('timer')
-                for timer in timers:
+                for timer, log in timers:
                     if timer.handle.pointer in ready and timer.handle.is_timer_ready():
                         timer.handle.call_timer()
-                        self._call(timer.callback)
+                        self._call(log, timer.callback)
                 ready = wait_set.get_ready_entities('service')
-                for service in services:
+                for service, log in waiting:
                     if service.handle.pointer in ready:
-                        self._answer(service)
+                        self._answer(service, log)
 
-    def _drain(self, sub) -> None:
+    def _drain(self, sub, log: ThrottledLog) -> None:
         handle, msg_type, raw, callback = sub.handle, sub.msg_type, sub.raw, sub.callback
-        context = self.node.context
-        while context.ok():
+        while True:  # spin() checks the context between rounds
             taken = handle.take_message(msg_type, raw)
             if taken is None:
                 return
-            self._call(callback, taken[0])
+            self._call(log, callback, taken[0])
 
-    def _answer(self, service) -> None:
+    def _answer(self, service, log: ThrottledLog) -> None:
         request, header = service.handle.service_take_request(service.srv_type.Request)
         if header is None:
             return
         try:
             response = service.callback(request, service.srv_type.Response())
         except Exception:
-            self.node.get_logger().error(f'service callback failed:\n{traceback.format_exc()}',
-                                         throttle_duration_sec=WARN_PERIOD)
+            log.error('service', f'service callback failed:\n{traceback.format_exc()}')
             return
         service.send_response(response, header)
 
-    def _call(self, callback, *args) -> None:
+    def _call(self, log: ThrottledLog, callback, *args) -> None:
         try:
             callback(*args)
         except Exception:  # the node lives on; the bug is reported
-            if not self.node.context.ok():
-                return  # shutting down: a publish on the closed context fails, harmlessly
-            self.node.get_logger().error(f'callback failed:\n{traceback.format_exc()}',
-                                         throttle_duration_sec=WARN_PERIOD)
+            if self.nodes[0].context.ok():  # at shutdown a publish fails, harmlessly
+                log.error('callback', f'callback failed:\n{traceback.format_exc()}')
 
     def shutdown(self, timeout_sec: float | None = None) -> bool:
         return True
