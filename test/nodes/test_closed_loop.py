@@ -237,3 +237,21 @@ def test_with_the_model_20_percent_heavy_tracking_is_bounded_and_reported(loop, 
     assert np.abs(error).max() < 0.05
     np.testing.assert_allclose(rms, predicted, rtol=0.3, atol=1e-4)
     assert np.percentile(np.abs(reported - error).max(axis=1), 99) <= 2e-5
+
+
+@pytest.mark.parametrize('args, words', [
+    (['--nodes', 'simulator,teleporter'], 'each of'),
+    (['--nodes', 'simulator,simulator'], 'at most once'),
+    (['--frobnicate'], "unknown argument '--frobnicate'"),
+])
+def test_the_container_refuses_bad_arguments(args, words, tmp_path):
+    node = NodeProcess('scara_dynamics', 'scara_container', log_dir=tmp_path, arguments=args)
+    node.process.wait(30)
+    assert node.process.returncode == 2 and words in node.output(), node.output()
+
+
+def test_a_bad_parameter_stops_the_container_naming_it(tmp_path):
+    node = NodeProcess('scara_dynamics', 'scara_container', '-p', 'mode:=flying',
+                       log_dir=tmp_path, arguments=['--nodes', 'simulator'])
+    node.process.wait(30)
+    assert node.process.returncode == 2 and "mode = 'flying'" in node.output(), node.output()

@@ -1,0 +1,76 @@
+"""reference_generator over DDS: a consistent stream on the 1 ms grid, profiles from
+parameters, and profiles that leave the limits refused at start."""
+import time
+
+import numpy as np
+import pytest
+from conftest import CONFIG
+from ros_support import NodeProcess, stamp_of
+from scara_interfaces.msg import JointSetpoint
+from scara_kinematics.description import load_description
+
+pytestmark = pytest.mark.ros
+ROBOT = load_description(str(CONFIG))
+A = np.array([0.05, 0.5, 0.5, 0.02])
+
+
+def collect(capture, seconds, name='ref'):
+    rx = capture({'/scara/reference': JointSetpoint}, name)
+    rx.wait_for_publishers()
+    rx.wait_for('/scara/reference', 10)
+    start = rx.count('/scara/reference')
+    time.sleep(seconds)
+    return [m for _, m in rx.messages('/scara/reference', start)]
+
+
+def test_default_sine_is_consistent_and_within_its_swing(start_node, capture):
+    start_node('scara_dynamics', 'reference_generator')
+    msgs = collect(capture, 0.6)
+    assert msgs[0].name == list(ROBOT.joint_names)
+    t = np.array([stamp_of(m) for m in msgs])
+    assert (t % 1_000_000 == 0).all()
+    q = np.array([m.position for m in msgs])
+    qd = np.array([m.velocity for m in msgs])
+    qdd = np.array([m.acceleration for m in msgs])
+    assert (q - ROBOT.initial_positions >= -1e-12).all()
+    assert (q - ROBOT.initial_positions <= 2 * A + 1e-12).all()
+    # velocity and acceleration are the derivatives of the stream itself
+    consecutive = np.flatnonzero((t[2:] - t[:-2]) == 2_000_000) + 1
+    h = 1e-3
+    np.testing.assert_allclose(qd[consecutive],
+                               (q[consecutive + 1] - q[consecutive - 1]) / (2 * h), atol=5e-6)
+    np.testing.assert_allclose(qdd[consecutive],
+                               (qd[consecutive + 1] - qd[consecutive - 1]) / (2 * h), atol=5e-5)
+
+
+def test_a_quintic_from_parameters_ends_at_its_waypoint(start_node, capture):
+    waypoint = [0.2, 0.5, -0.5, 0.1]
+    start_node('scara_dynamics', 'reference_generator', '-p', 'profile:=quintic',
+               '-p', f'quintic.waypoints:={waypoint}', '-p', 'quintic.durations:=[0.5]',
+               '-r', '__node:=quintic_reference', namespace='/quintic')
+    rx_msgs = collect_topic(capture, '/quintic/reference', 3.0)
+    last = rx_msgs[-1]
+    np.testing.assert_allclose(last.position, waypoint, atol=1e-12)
+    assert last.velocity.tolist() == [0.0] * 4
+
+
+def collect_topic(capture, topic, seconds):
+    rx = capture({topic: JointSetpoint}, 'quintic')
+    rx.wait_for_publishers()
+    rx.wait_for(topic, 1)
+    time.sleep(seconds)
+    return [m for _, m in rx.messages(topic)]
+
+
+@pytest.mark.parametrize('args, words', [
+    (['-p', 'sine.frequency:=2.0'], 'velocity limit of joint2'),
+    (['-p', 'sine.amplitude:=[-0.1, 0.5, 0.5, 0.02]'], 'limits of joint1'),
+    (['-p', 'profile:=spiral'], "profile = 'spiral'"),
+    (['-p', 'profile:=quintic'], 'quintic.waypoints'),
+    (['-p', 'rate_hz:=0.0'], 'rate_hz'),
+])
+def test_bad_profiles_stop_the_node_with_the_reason(args, words, tmp_path):
+    node = NodeProcess('scara_dynamics', 'reference_generator', *args, log_dir=tmp_path)
+    node.process.wait(30)
+    assert node.process.returncode == 2
+    assert words in node.output(), node.output()
