@@ -48,3 +48,44 @@
         velocity: [1.0, 3.0, 4.0, 0.5]       # m/s | rad/s
         effort: [200.0, 50.0, 30.0, 100.0]   # N | N*m
       initial_positions: [0.08, 0.0, 0.0, 0.0]
+
+# Node-specific settings, with their defaults. They are commented out on purpose: a
+# node-specific block here would take precedence over `-p name:=value` on the command
+# line (rcl prefers the more specific node name), so uncomment only what you change.
+# /**/joint_state_simulator:
+#   ros__parameters:
+#     mode: dynamic                 # dynamic | kinematic (follow reference, report its effort)
+#     rate_hz: 1000.0
+#     integrator: rk4               # rk4 | semi_implicit
+#     substeps: 1
+#     command_timeout: 0.1          # s: an older effort_command counts as zero
+#     friction:
+#       viscous: [0.0, 0.0, 0.0, 0.0]   # N*s/m | N*m*s/rad
+#       coulomb: [0.0, 0.0, 0.0, 0.0]   # N | N*m
+#
+# /**/reference_generator:
+#   ros__parameters:
+#     profile: sine                 # sine | quintic | cartesian | hold
+#     rate_hz: 1000.0
+#     sine:
+#       amplitude: [0.05, 0.5, 0.5, 0.02]   # m | rad
+#       frequency: 0.5                      # Hz
+#     # quintic: waypoints (4 joint values each) and durations (s, one per waypoint);
+#     # cartesian: waypoints (x, y, z in m, frame 0; gamma in rad) and durations: a
+#     # joint-space move to the first waypoint, then straight lines in tool space.
+#     quintic:
+#       waypoints: [0.2, 0.5, -0.5, 0.1,  0.1, -0.5, 0.5, 0.05]
+#       durations: [2.0, 2.0]
+#     cartesian:
+#       waypoints: [0.45, -0.35, 0.40, -0.1,  0.35, -0.30, 0.60, 0.4]
+#       durations: [2.0, 2.0]
+#
+# /**/computed_torque_controller:
+#   ros__parameters:
+#     backend: closed_form          # closed_form | pinocchio
+#     gains:
+#       kp: [400.0, 400.0, 400.0, 400.0]    # 1/s^2 (w^2, w = 20 rad/s)
+#       kd: [40.0, 40.0, 40.0, 40.0]        # 1/s (2 w: critically damped)
+#     watchdog:
+#       timeout: 0.1                # s
+#       safe_mode: gravity          # gravity | zero

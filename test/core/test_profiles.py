@@ -88,8 +88,10 @@ def test_hold_stays_put():
     ('quintic', dict(waypoints=[0.2, 0.0, 0.0], durations=[1.0]), '4 values per waypoint'),
     ('quintic', dict(waypoints=[0.2, 0.0, 0.0, 0.1], durations=[]), 'durations'),
     ('quintic', dict(waypoints=[0.2, 0.0, 0.0, 0.1], durations=[0.0]), 'positive'),
-    # towards a point out of reach the joint speeds blow up before the reach ends
-    ('cartesian', dict(waypoints=[0.9, -0.3, 0.3, 0.0], durations=[1.0]), 'velocity limit'),
+    ('cartesian', dict(waypoints=[0.45, -0.35, 0.4, 0.0, 0.9, -0.3, 0.3, 0.0],
+                       durations=[1.0, 1.0]), 'velocity limit'),  # speeds blow up first
+    ('cartesian', dict(waypoints=[0.9, -0.3, 0.3, 0.0], durations=[1.0]), 'out of reach'),
+    ('cartesian', dict(waypoints=[0.45, -0.35, 0.4, 0.0], durations=[1.0, 1.0]), 'durations'),
     ('spiral', {}, 'expected one of'),
 ])
 def test_bad_profiles_are_refused_with_the_reason(name, options, words):
@@ -99,7 +101,18 @@ def test_bad_profiles_are_refused_with_the_reason(name, options, words):
 
 
 def test_a_tool_point_out_of_reach_is_named():
-    profile = make_profile('cartesian', ROBOT, [0.1, 0.6, -0.9, 0.05],
-                           waypoints=[0.9, -0.3, 0.3, 0.0], durations=[1.0])
     with pytest.raises(ProfileError, match=r'out of reach by 0\.25 m'):  # |0.9 - 0.25| - 0.4
-        profile.sample(1.0)
+        make_profile('cartesian', ROBOT, [0.1, 0.6, -0.9, 0.05],
+                     waypoints=[0.9, -0.3, 0.3, 0.0], durations=[1.0])
+
+
+def test_cartesian_starts_from_the_stretched_arm_and_draws_straight_lines():
+    model = kinematic_model(ROBOT)
+    a, b = [0.45, -0.35, 0.40, -0.1], [0.35, -0.30, 0.60, 0.4]
+    profile = make_profile('cartesian', ROBOT, waypoints=a + b, durations=[2.0, 2.0])
+    check_profile(profile, ROBOT, 1e-3)  # from q0 = (0.08, 0, 0, 0): sin theta2 = 0
+    for u in (0.25, 0.5, 0.75):  # between the waypoints the tool is on the line a-b
+        pose = forward(model, profile.sample(2.0 + 2.0 * u)[0])
+        s = (pose.position[0] - a[0]) / (b[0] - a[0])
+        np.testing.assert_allclose([*pose.position, pose.gamma],
+                                   np.add(a, s * np.subtract(b, a)), atol=1e-12)

@@ -43,6 +43,16 @@ def test_default_sine_is_consistent_and_within_its_swing(start_node, capture):
                                (qd[consecutive + 1] - qd[consecutive - 1]) / (2 * h), atol=5e-5)
 
 
+def test_quintic_and_cartesian_defaults_start(tmp_path):
+    for profile in ('quintic', 'cartesian'):
+        node = NodeProcess('scara_dynamics', 'reference_generator', '-p', f'profile:={profile}',
+                           '-r', f'__ns:=/{profile}_defaults', log_dir=tmp_path)
+        time.sleep(3.0)
+        assert node.alive(), node.output()
+        assert node.stop() == 0
+        assert f'{profile} reference at 1000 Hz (4 s, then holds)' in node.output()
+
+
 def test_a_quintic_from_parameters_ends_at_its_waypoint(start_node, capture):
     waypoint = [0.2, 0.5, -0.5, 0.1]
     start_node('scara_dynamics', 'reference_generator', '-p', 'profile:=quintic',
@@ -66,7 +76,10 @@ def collect_topic(capture, topic, seconds):
     (['-p', 'sine.frequency:=2.0'], 'velocity limit of joint2'),
     (['-p', 'sine.amplitude:=[-0.1, 0.5, 0.5, 0.02]'], 'limits of joint1'),
     (['-p', 'profile:=spiral'], "profile = 'spiral'"),
-    (['-p', 'profile:=quintic'], 'quintic.waypoints'),
+    (['-p', 'profile:=quintic', '-p', 'quintic.waypoints:=[0.1, 0.2]'],
+     '4 values per waypoint'),
+    (['-p', 'profile:=cartesian', '-p', 'cartesian.waypoints:=[0.9, -0.3, 0.3, 0.0]',
+      '-p', 'cartesian.durations:=[1.0]'], 'out of reach by 0.25 m'),
     (['-p', 'rate_hz:=0.0'], 'rate_hz'),
 ])
 def test_bad_profiles_stop_the_node_with_the_reason(args, words, tmp_path):

@@ -3,10 +3,11 @@
 - ``sine``: q0 + A (1 - cos 2 pi f t) per joint, the seed's test (starts at rest at q0);
 - ``quintic``: from q0 through joint waypoints, each segment a rest-to-rest quintic
   s(u) = 10 u^3 - 15 u^4 + 6 u^5 over its duration, then holds the last waypoint;
-- ``cartesian``: the same quintic in tool coordinates (x, y, z, gamma) from the tool
-  pose at q0, solved by the analytic IK; the elbow branch is kept continuous (the
-  solution nearest the previous sample), qd = Jr^-1 xd and qdd = Jr^-1 (xdd - Jr' qd)
-  with Jr the (vx, vy, vz, wy) rows of the Jacobian and wy = -gamma';
+- ``cartesian``: a joint quintic from q0 to the first tool waypoint (x, y, z, gamma),
+  then the same quintic along straight lines in tool coordinates through the others,
+  solved by the analytic IK; the elbow branch is kept continuous (the solution
+  nearest the previous sample), qd = Jr^-1 xd and qdd = Jr^-1 (xdd - Jr' qd) with Jr
+  the (vx, vy, vz, wy) rows of the Jacobian and wy = -gamma';
 - ``hold``: q0 at rest.
 ``check_profile`` samples a profile on the publishing grid and refuses one that
 leaves the joint or velocity limits (ProfileError, with when and which joint).
@@ -119,29 +120,45 @@ class QuinticProfile:
 
 
 class CartesianProfile:
-    """From the tool pose at q0 through tool waypoints (x, y, z, gamma), by IK."""
+    """From q0 to the first tool waypoint in joint space (the arm may start stretched,
+    where no tool-space line can leave), then straight lines in tool space (x, y, z,
+    gamma) through the other waypoints, by IK with the branch kept continuous."""
 
     def __init__(self, description: RobotDescription, q0, waypoints, durations) -> None:
         self.model = kinematic_model(description)
-        q0 = np.asarray(q0, dtype=float)
-        pose = forward(self.model, q0)
-        start = np.array([*pose.position.tolist(), pose.gamma])
+        self.q0 = q0 = np.asarray(q0, dtype=float)
         targets = _waypoints(waypoints, 'cartesian')
+        durations = np.asarray(durations, dtype=float)
+        if len(durations) != len(targets):
+            raise ProfileError(f'cartesian.durations: expected {len(targets)} values (one per '
+                               f'waypoint), got {len(durations)}')
         # gamma is an angle: unwrap each target onto the previous so the path turns the short way
+        previous = forward(self.model, q0).gamma
         for k in range(len(targets)):
-            previous = start[3] if k == 0 else targets[k - 1, 3]
             targets[k, 3] = previous + math.remainder(targets[k, 3] - previous, 2 * math.pi)
-        self.segments = _Segments(np.vstack([start, targets]),
-                                  np.asarray(durations, dtype=float), 'cartesian')
-        self.duration = self.segments.duration
-        self.q0 = q0
+            previous = targets[k, 3]
+        solutions, excess = solve_position_gamma(self.model, *targets[0].tolist())
+        if not solutions:
+            raise ProfileError(f'cartesian: the first waypoint {targets[0].tolist()} is out of '
+                               f'reach by {excess:.3g} m')
+        first = min(solutions, key=lambda s: joint_distance(self.model, s, q0))
+        self.approach = _Segments(np.vstack([q0, first]), durations[:1], 'cartesian')
+        self.lines = (_Segments(targets, durations[1:], 'cartesian') if len(targets) > 1
+                      else None)
+        self.t_first = float(durations[0])
+        self.duration = float(durations.sum())
         self.previous = q0
 
     def restart(self) -> None:
         self.previous = self.q0
 
     def sample(self, t: float):
-        x, xd, xdd = self.segments.sample(t)
+        if t < self.t_first or self.lines is None:
+            q, qd, qdd = self.approach.sample(t)
+            self.previous = q
+            return q, qd, qdd
+        t_line = t - self.t_first
+        x, xd, xdd = self.lines.sample(t_line)
         solutions, excess = solve_position_gamma(self.model, *x.tolist())
         if not solutions:
             raise ProfileError(f'cartesian: tool point {np.round(x, 6).tolist()} at t = '

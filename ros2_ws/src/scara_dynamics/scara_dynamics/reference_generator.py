@@ -29,6 +29,13 @@ from .profiles import PROFILES, ProfileError, check_profile, make_profile
 from .loop_support import add_schedule
 
 ZERO = np.zeros(4)
+#: Default waypoints (what they hold, values) of the profiles that need some.
+EXAMPLES = {
+    'quintic': ('joint positions b1 theta2 theta3 b4 (m | rad)',
+                [0.2, 0.5, -0.5, 0.1, 0.1, -0.5, 0.5, 0.05]),
+    'cartesian': ('tool x y z (m, frame 0) and gamma (rad)',
+                  [0.45, -0.35, 0.40, -0.1, 0.35, -0.30, 0.60, 0.4]),
+}
 
 
 class ReferenceGenerator(Node):
@@ -47,13 +54,13 @@ class ReferenceGenerator(Node):
             'frequency': declare_float(self, 'sine.frequency', 0.5, 'f (Hz)', 1e-6, 1e3),
         }
         if name in ('quintic', 'cartesian'):
-            what = ('joint positions b1 theta2 theta3 b4' if name == 'quintic'
-                    else 'tool x y z (m, frame 0) and gamma (rad)')
+            what, waypoints = EXAMPLES[name]
             options['waypoints'] = declare_floats(
-                self, f'{name}.waypoints', [], f'waypoints, 4 values each: {what}', size=0)
+                self, f'{name}.waypoints', waypoints, f'waypoints, 4 values each: {what}',
+                size=0)
             options['durations'] = declare_floats(
-                self, f'{name}.durations', [], 'seconds per segment, one per waypoint',
-                size=0, minimum=0.0)
+                self, f'{name}.durations', [2.0] * (len(waypoints) // 4),
+                'seconds per segment, one per waypoint', size=0, minimum=0.0)
         period_ns = int(round(1e9 / rate))
         try:
             self.profile = make_profile(name, self.description, start, **options)
