@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Benchmarks of the SCARA suite: figures as ratios to baselines timed in the same run.
-#   scripts/bench.sh [kinematics] [dynamics]     (default: all; more groups come later)
+#   scripts/bench.sh [kinematics] [dynamics] [loop]     (default: all)
+# The loop runs 60 s per deployment; SCARA_BENCH_LOOP_SECONDS=10 shortens it.
 # Prints a table and writes bench/results.json.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
