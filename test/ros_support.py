@@ -125,7 +125,7 @@ class Capture:
         import threading
 
         import rclpy
-        from scara_kinematics.node_support import STREAM_QOS
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
         from scara_kinematics.stream_executor import StreamExecutor
 
         self.context = rclpy.Context()
@@ -137,7 +137,7 @@ class Capture:
             store = self.raw[topic]
             self.node.create_subscription(
                 msg_type, topic, lambda data, store=store: store.append((time.time_ns(), data)),
-                STREAM_QOS, raw=True)
+                QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE), raw=True)
         executor = StreamExecutor(poll=0.05)
         executor.add_node(self.node)
         self.thread = threading.Thread(target=executor.spin, daemon=True)

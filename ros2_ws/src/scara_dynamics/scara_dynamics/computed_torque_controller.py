@@ -30,7 +30,7 @@ from rclpy.node import Node
 from scara_interfaces.msg import ControllerState, JointSetpoint
 from scara_kinematics.checks import InputError, NonFiniteInput
 from scara_kinematics.joint_state import JointStateReader
-from scara_kinematics.node_support import (STREAM_QOS, declare_choice, declare_float,
+from scara_kinematics.node_support import (PUBLISH_QOS, STREAM_QOS, declare_choice, declare_float,
                                            declare_floats, declare_robot, run, set_stamp,
                                            stamp_ns)
 from scara_kinematics.throttled_log import ThrottledLog
@@ -80,8 +80,8 @@ class ComputedTorqueController(Node):
         self.effort_msg = Float64MultiArray()
         self.state_msg = ControllerState()
         self.state_msg.joint_names = self.joint_names
-        self.effort_pub = self.create_publisher(Float64MultiArray, 'effort_command', STREAM_QOS)
-        self.state_pub = self.create_publisher(ControllerState, 'controller_state', STREAM_QOS)
+        self.effort_pub = self.create_publisher(Float64MultiArray, 'effort_command', PUBLISH_QOS)
+        self.state_pub = self.create_publisher(ControllerState, 'controller_state', PUBLISH_QOS)
         # setpoints first: the StreamExecutor takes ready messages in this order
         self.create_subscription(JointTrajectory, 'trajectory', self.on_trajectory, STREAM_QOS)
         self.create_subscription(JointSetpoint, 'reference', self.on_setpoint, STREAM_QOS)

@@ -27,7 +27,7 @@ from rclpy.node import Node
 from scara_interfaces.msg import JointSetpoint
 from scara_kinematics.checks import InputError
 from scara_kinematics.joint_state import JointStateReader
-from scara_kinematics.node_support import (STREAM_QOS, StartupError, declare_choice,
+from scara_kinematics.node_support import (PUBLISH_QOS, STREAM_QOS, StartupError, declare_choice,
                                            declare_float, declare_floats, declare_int,
                                            declare_robot, run, set_stamp)
 from scara_kinematics.throttled_log import ThrottledLog
@@ -78,7 +78,7 @@ class JointStateSimulator(Node):
         self.out = JointState()
         self.out.name = list(self.description.joint_names)
         self.out.header.frame_id = ''
-        self.publisher = self.create_publisher(JointState, 'joint_states', STREAM_QOS)
+        self.publisher = self.create_publisher(JointState, 'joint_states', PUBLISH_QOS)
         if self.mode == 'dynamic':
             self.create_subscription(Float64MultiArray, 'effort_command', self.on_command,
                                      STREAM_QOS)

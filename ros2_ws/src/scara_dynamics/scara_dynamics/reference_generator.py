@@ -20,7 +20,7 @@ import math
 import numpy as np
 from rclpy.node import Node
 from scara_interfaces.msg import JointSetpoint
-from scara_kinematics.node_support import (STREAM_QOS, StartupError, declare_choice,
+from scara_kinematics.node_support import (PUBLISH_QOS, StartupError, declare_choice,
                                            declare_float, declare_floats, declare_robot, run,
                                            set_stamp)
 from scara_kinematics.throttled_log import ThrottledLog
@@ -73,7 +73,7 @@ class ReferenceGenerator(Node):
         self.log = ThrottledLog(self.get_logger())
         self.out = JointSetpoint()
         self.out.name = list(self.description.joint_names)
-        self.publisher = self.create_publisher(JointSetpoint, 'reference', STREAM_QOS)
+        self.publisher = self.create_publisher(JointSetpoint, 'reference', PUBLISH_QOS)
         lead = declare_float(self, 'publish_ahead', 0.5 / rate,
                              'publish each setpoint this long (s) before its stamp, so it '
                              'reaches the controller before the joint state it answers',

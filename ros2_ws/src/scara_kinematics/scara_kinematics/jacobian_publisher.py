@@ -15,7 +15,7 @@ from .checks import InputError
 from .jacobian import jacobian, jacobian_dot, manipulability, near_singular
 from .joint_state import JointStateReader
 from .model import kinematic_model
-from .node_support import STREAM_QOS, declare_float, declare_robot, run
+from .node_support import PUBLISH_QOS, STREAM_QOS, declare_float, declare_robot, run
 from .throttled_log import ThrottledLog
 
 
@@ -31,7 +31,7 @@ class JacobianPublisher(Node):
             '|sin theta2| below which near_singular is set (det Jr = a2 sin theta2)', 0.0, 1.0)
         self.reader = JointStateReader(self.description.joint_names)
         self.joint_names = list(self.description.joint_names)  # built once, not per message
-        self.publisher = self.create_publisher(JacobianStamped, 'jacobian', STREAM_QOS)
+        self.publisher = self.create_publisher(JacobianStamped, 'jacobian', PUBLISH_QOS)
         self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
         self.dropped = 0
         self.log = ThrottledLog(self.get_logger())

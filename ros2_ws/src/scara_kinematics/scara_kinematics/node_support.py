@@ -32,6 +32,11 @@ _TYPES = {
 STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                         reliability=ReliabilityPolicy.RELIABLE,
                         durability=DurabilityPolicy.VOLATILE)
+#: The same for the stream publishers, keeping the last 100 (0.1 s at 1 kHz): a reliable
+#: reader (a recorder, an observer) that falls behind by less than that loses nothing.
+PUBLISH_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)
 
 
 class StartupError(RuntimeError):
