@@ -11,10 +11,11 @@ absolute deadlines run by its executor.
   effort limits); a command older than ``command_timeout`` counts as zero.
   ``effort`` reports the effort applied.
 - mode ``kinematic``: follows ``reference`` (scara_interfaces/JointSetpoint)
-  exactly, one joint state per setpoint with the setpoint's stamp, and reports
-  in ``effort`` the inverse-dynamics effort that motion needs (the seed's
-  Part 6). Without a recent setpoint it publishes the last pose at rest at
-  ``rate_hz``.
+  exactly: each tick publishes the setpoint of its stamp (the reference ticks
+  on the same grid, two periods ahead; one that came late is carried by its
+  own velocity and acceleration) and reports in ``effort`` the inverse-dynamics
+  effort that motion needs (the seed's Part 6). Without a setpoint within
+  ``command_timeout`` it rests where it is.
 Starts at robot.initial_positions. Malformed messages are dropped with a
 throttled warning; nothing a peer sends can crash it.
 """
@@ -29,13 +30,14 @@ from scara_kinematics.checks import InputError
 from scara_kinematics.joint_state import JointStateReader
 from scara_kinematics.node_support import (PUBLISH_QOS, STREAM_QOS, StartupError, declare_choice,
                                            declare_float, declare_floats, declare_int,
-                                           declare_robot, run, set_stamp)
+                                           declare_robot, run, set_stamp, stamp_ns)
 from scara_kinematics.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from .conversions import read_setpoint
 from .loop_support import add_schedule
+from .setpoints import SetpointBuffer
 from .simulator import INTEGRATORS, JointSimulator, SimulatorSettings
 
 MODES = ('dynamic', 'kinematic')
@@ -72,7 +74,7 @@ class JointStateSimulator(Node):
         self.dt = self.period_ns * 1e-9
         self.reader = JointStateReader(self.description.joint_names)
         self.command = None  # (effort array, monotonic ns received)
-        self.setpoint_received_ns = None
+        self.setpoints = SetpointBuffer()
         self.dropped = 0
         self.log = ThrottledLog(self.get_logger())
         self.out = JointState()
@@ -112,9 +114,7 @@ class JointStateSimulator(Node):
         except InputError as error:
             self.warn(f'reference dropped: {error}')
             return
-        self.setpoint_received_ns = time.monotonic_ns()
-        self.simulator.reset(q, qd)
-        self.publish(msg.header.stamp, q, qd, self.simulator.required_effort(q, qd, qdd))
+        self.setpoints.add(stamp_ns(msg.header.stamp), q, qd, qdd)
 
     # -- the loop -------------------------------------------------------------------------
 
@@ -124,27 +124,27 @@ class JointStateSimulator(Node):
         now = time.monotonic_ns()
         timeout_ns = self.command_timeout * 1e9
         sim = self.simulator
+        stamp = self.schedule.stamp_ns(k)
         if self.mode == 'kinematic':
-            received = self.setpoint_received_ns
-            if received is not None and now - received <= timeout_ns:
-                return  # the setpoints drive the stream
-            sim.reset(sim.q, np.zeros(4))
-            effort = sim.required_effort(sim.q, sim.qd, np.zeros(4))
+            found = self.setpoints.at(stamp)
+            if found is not None and found[1] <= self.command_timeout:
+                q, qd, qdd = found[0]
+            else:  # no recent setpoint: rest where it is
+                q, qd, qdd = sim.q.copy(), np.zeros(4), np.zeros(4)
+            sim.reset(q, qd)
+            effort = sim.required_effort(q, qd, qdd)
         else:
             command = self.command
             fresh = command is not None and now - command[1] <= timeout_ns
             effort = sim.set_effort(command[0] if fresh else np.zeros(4))
             if k > 0 and not sim.step(self.dt):
                 self.log.error('step', 'simulation step went non-finite: state kept')
-        self.publish(self.schedule.stamp_ns(k), sim.q, sim.qd, effort)
+        self.publish(stamp, sim.q, sim.qd, effort)
 
-    def publish(self, stamp, q, qd, effort) -> None:
-        """One joint state; ``stamp`` is ns or a builtin_interfaces/Time."""
+    def publish(self, stamp: int, q, qd, effort) -> None:
+        """One joint state stamped ``stamp`` (ns)."""
         out = self.out
-        if isinstance(stamp, int):
-            set_stamp(out.header.stamp, stamp)
-        else:
-            out.header.stamp.sec, out.header.stamp.nanosec = stamp.sec, stamp.nanosec
+        set_stamp(out.header.stamp, stamp)
         out.position = q.tolist()
         out.velocity = qd.tolist()
         out.effort = effort.tolist()

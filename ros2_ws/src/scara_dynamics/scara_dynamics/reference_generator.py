@@ -6,7 +6,8 @@
 Publishes ``reference`` (scara_interfaces/JointSetpoint: position, velocity,
 acceleration; header.stamp = the time the setpoint is for, on the wall clock's grid
 of 1 / rate_hz) at ``rate_hz``, each published ``publish_ahead`` before its stamp
-(default half a period, so it is there before the joint state of that stamp).
+(default two periods: a DDS hop between processes takes ~0.6 ms here, so the
+setpoint is there before the joint state of that stamp).
 Profiles (scara_dynamics.profiles): ``sine`` (default, the seed's test),
 ``quintic`` (joint waypoints), ``cartesian`` (tool waypoints x, y, z, gamma by IK),
 ``hold``. A profile that
@@ -74,7 +75,7 @@ class ReferenceGenerator(Node):
         self.out = JointSetpoint()
         self.out.name = list(self.description.joint_names)
         self.publisher = self.create_publisher(JointSetpoint, 'reference', PUBLISH_QOS)
-        lead = declare_float(self, 'publish_ahead', 0.5 / rate,
+        lead = declare_float(self, 'publish_ahead', 2.0 / rate,
                              'publish each setpoint this long (s) before its stamp, so it '
                              'reaches the controller before the joint state it answers',
                              0.0, 1.0)

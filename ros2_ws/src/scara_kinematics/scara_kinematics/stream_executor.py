@@ -88,46 +88,57 @@ class StreamExecutor:
                                   context.handle)
             full = _rclpy.WaitSet(len(subscriptions), 0, len(timers), 0, len(services), 0,
                                   context.handle)
-            next_full = 0
             for schedule in schedules:
                 schedule.start()
-            while context.ok():
+            try:
+                self._loop(context, subscriptions, timers, services, calls, schedules, fast,
+                           full)
+            except Exception:
+                if context.ok():
+                    raise
+                # shut down by SIGINT/SIGTERM in the middle of a wait or a take: done
+
+    def _loop(self, context, subscriptions, timers, services, calls, schedules, fast,
+              full) -> None:
+        """Wait, run the due ticks, take every ready message, answer, until shutdown."""
+        next_full = 0
+        while context.ok():
+            now = time.monotonic_ns()
+            if now >= next_full:
+                wait_set, waiting, next_full = full, services, now + PARAMETER_POLL_NS
+            else:
+                wait_set, waiting = fast, calls
+            wait_set.clear_entities()
+            for sub, _ in subscriptions:
+                wait_set.add_subscription(sub.handle)
+            for timer, _ in timers:
+                wait_set.add_timer(timer.handle)
+            for service, _ in waiting:
+                wait_set.add_service(service.handle)
+            timeout = min(self.poll_ns, next_full - now)
+            if schedules:
+                deadline = min(s.next_deadline() for s in schedules)
+                timeout = min(timeout, deadline - now)
+            wait_set.wait(max(0, timeout))
+            if not context.ok():
+                break
+            if schedules:
                 now = time.monotonic_ns()
-                if now >= next_full:
-                    wait_set, waiting, next_full = full, services, now + PARAMETER_POLL_NS
-                else:
-                    wait_set, waiting = fast, calls
-                wait_set.clear_entities()
-                for sub, _ in subscriptions:
-                    wait_set.add_subscription(sub.handle)
-                for timer, _ in timers:
-                    wait_set.add_timer(timer.handle)
-                for service, _ in waiting:
-                    wait_set.add_service(service.handle)
-                timeout = min(self.poll_ns, next_full - now)
-                if schedules:
-                    deadline = min(s.next_deadline() for s in schedules)
-                    timeout = min(timeout, deadline - now)
-                wait_set.wait(max(0, timeout))
-                if not context.ok():
-                    break
-                if schedules:
-                    now = time.monotonic_ns()
-                    for schedule in schedules:
-                        schedule.run_due(now)
-                ready = wait_set.get_ready_entities('subscription')
-                for sub, log in subscriptions:
-                    if sub.handle.pointer in ready:
-                        self._drain(sub, log)
-                ready = wait_set.get_ready_entities('timer')
-                for timer, log in timers:
-                    if timer.handle.pointer in ready and timer.handle.is_timer_ready():
-                        timer.handle.call_timer()
-                        self._call(log, timer.callback)
-                ready = wait_set.get_ready_entities('service')
-                for service, log in waiting:
-                    if service.handle.pointer in ready:
-                        self._answer(service, log)
+                for schedule in schedules:
+                    schedule.run_due(now)
+            ready = wait_set.get_ready_entities('subscription')
+            for sub, log in subscriptions:
+                if sub.handle.pointer in ready:
+                    self._drain(sub, log)
+            ready = wait_set.get_ready_entities('timer')
+            for timer, log in timers:
+                if timer.handle.pointer in ready and timer.handle.is_timer_ready():
+                    timer.handle.call_timer()
+                    self._call(log, timer.callback)
+            ready = wait_set.get_ready_entities('service')
+            for service, log in waiting:
+                if service.handle.pointer in ready:
+                    self._answer(service, log)
 
     def _drain(self, sub, log: ThrottledLog) -> None:
         handle, msg_type, raw, callback = sub.handle, sub.msg_type, sub.raw, sub.callback
