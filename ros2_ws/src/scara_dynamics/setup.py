@@ -23,6 +23,7 @@ setup(
             'reference_generator = scara_dynamics.reference_generator:main',
             'computed_torque_controller = scara_dynamics.computed_torque_controller:main',
             'scara_container = scara_dynamics.container:main',
+            'bag_recorder = scara_dynamics.bag_recorder:main',
         ],
     },
 )

@@ -15,7 +15,9 @@ monotonic ns and ``run_due(now)``, e.g. scara_dynamics.rate_loop.FixedRate);
 the wait ends at the earliest deadline and the due ticks run first. Several
 nodes can share one executor (one process, one thread: the container).
 
-Services are answered: the node's own at once, the six parameter services every
+Entities created while spinning (a recorder subscribing to topics as they are
+discovered) join within PARAMETER_POLL_NS. Services are answered: the node's
+own at once, the six parameter services every
 node has within PARAMETER_POLL_NS (rmw_wait attaches each waited entity on each
 call, so they join the wait set every 50 ms only). Clients, guard conditions and
 waitables (QoS event handlers) are not waited on: nodes with clients use the
@@ -33,6 +35,7 @@ import traceback
 
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
+from rclpy.subscription import Subscription
 
 from .throttled_log import ThrottledLog
 
@@ -69,9 +72,26 @@ class StreamExecutor:
                              'use the SingleThreadedExecutor')
         self.nodes.append(node)
 
+    def _entity_counts(self) -> tuple[int, ...]:
+        return tuple(len(list(entities)) for n in self.nodes
+                     for entities in (n.subscriptions, n.timers, n.services))
+
     def spin(self) -> None:
         reduce_timer_slack()
         context = self.nodes[0].context
+        schedules = [s for n in self.nodes for s in getattr(n, 'rate_schedules', ())]
+        for schedule in schedules:
+            schedule.start()
+        try:
+            while context.ok():  # again whenever a node adds or removes an entity
+                self._spin_entities(context, schedules)
+        except Exception:
+            if context.ok():
+                raise
+            # shut down by SIGINT/SIGTERM in the middle of a wait or a take: done
+
+    def _spin_entities(self, context, schedules) -> None:
+        counts = self._entity_counts()
         subscriptions = [(s, ThrottledLog(n.get_logger())) for n in self.nodes
                          for s in n.subscriptions]
         timers = [(t, ThrottledLog(n.get_logger())) for n in self.nodes for t in n.timers]
@@ -79,7 +99,6 @@ class StreamExecutor:
         # rmw_wait attaches every entity on every call: the parameter services (six per
         # node) join the wait only every PARAMETER_POLL seconds, the rest every time
         calls = [s for s in services if not _is_parameter_service(s[0])]
-        schedules = [s for n in self.nodes for s in getattr(n, 'rate_schedules', ())]
         with contextlib.ExitStack() as stack:
             stack.enter_context(context.handle)
             for entity, _ in subscriptions + timers + services:
@@ -88,65 +107,58 @@ class StreamExecutor:
                                   context.handle)
             full = _rclpy.WaitSet(len(subscriptions), 0, len(timers), 0, len(services), 0,
                                   context.handle)
-            for schedule in schedules:
-                schedule.start()
-            try:
-                self._loop(context, subscriptions, timers, services, calls, schedules, fast,
-                           full)
-            except Exception:
-                if context.ok():
-                    raise
-                # shut down by SIGINT/SIGTERM in the middle of a wait or a take: done
-
-    def _loop(self, context, subscriptions, timers, services, calls, schedules, fast,
-              full) -> None:
-        """Wait, run the due ticks, take every ready message, answer, until shutdown."""
-        next_full = 0
-        while context.ok():
-            now = time.monotonic_ns()
-            if now >= next_full:
-                wait_set, waiting, next_full = full, services, now + PARAMETER_POLL_NS
-            else:
-                wait_set, waiting = fast, calls
-            wait_set.clear_entities()
-            for sub, _ in subscriptions:
-                wait_set.add_subscription(sub.handle)
-            for timer, _ in timers:
-                wait_set.add_timer(timer.handle)
-            for service, _ in waiting:
-                wait_set.add_service(service.handle)
-            timeout = min(self.poll_ns, next_full - now)
-            if schedules:
-                deadline = min(s.next_deadline() for s in schedules)
-                timeout = min(timeout, deadline - now)
-            wait_set.wait(max(0, timeout))
-            if not context.ok():
-                break
-            if schedules:
+            next_full = 0
+            while context.ok():
                 now = time.monotonic_ns()
-                for schedule in schedules:
-                    schedule.run_due(now)
-            ready = wait_set.get_ready_entities('subscription')
-            for sub, log in subscriptions:
-                if sub.handle.pointer in ready:
-                    self._drain(sub, log)
-            ready = wait_set.get_ready_entities('timer')
-            for timer, log in timers:
-                if timer.handle.pointer in ready and timer.handle.is_timer_ready():
-                    timer.handle.call_timer()
-                    self._call(log, timer.callback)
-            ready = wait_set.get_ready_entities('service')
-            for service, log in waiting:
-                if service.handle.pointer in ready:
-                    self._answer(service, log)
+                if now >= next_full:
+                    if self._entity_counts() != counts:
+                        return  # rebuild the wait sets
+                    wait_set, waiting, next_full = full, services, now + PARAMETER_POLL_NS
+                else:
+                    wait_set, waiting = fast, calls
+                wait_set.clear_entities()
+                for sub, _ in subscriptions:
+                    wait_set.add_subscription(sub.handle)
+                for timer, _ in timers:
+                    wait_set.add_timer(timer.handle)
+                for service, _ in waiting:
+                    wait_set.add_service(service.handle)
+                timeout = min(self.poll_ns, next_full - now)
+                if schedules:
+                    deadline = min(s.next_deadline() for s in schedules)
+                    timeout = min(timeout, deadline - now)
+                wait_set.wait(max(0, timeout))
+                if not context.ok():
+                    return
+                if schedules:
+                    now = time.monotonic_ns()
+                    for schedule in schedules:
+                        schedule.run_due(now)
+                ready = wait_set.get_ready_entities('subscription')
+                for sub, log in subscriptions:
+                    if sub.handle.pointer in ready:
+                        self._drain(sub, log)
+                ready = wait_set.get_ready_entities('timer')
+                for timer, log in timers:
+                    if timer.handle.pointer in ready and timer.handle.is_timer_ready():
+                        timer.handle.call_timer()
+                        self._call(log, timer.callback)
+                ready = wait_set.get_ready_entities('service')
+                for service, log in waiting:
+                    if service.handle.pointer in ready:
+                        self._answer(service, log)
 
     def _drain(self, sub, log: ThrottledLog) -> None:
         handle, msg_type, raw, callback = sub.handle, sub.msg_type, sub.raw, sub.callback
+        with_info = sub._callback_type is Subscription.CallbackType.WithMessageInfo
         while True:  # spin() checks the context between rounds
             taken = handle.take_message(msg_type, raw)
             if taken is None:
                 return
-            self._call(log, callback, taken[0])
+            if with_info:  # (message, {source/received timestamps, sequence numbers})
+                self._call(log, callback, taken[0], taken[1])
+            else:
+                self._call(log, callback, taken[0])
 
     def _answer(self, service, log: ThrottledLog) -> None:
         request, header = service.handle.service_take_request(service.srv_type.Request)
