@@ -5,7 +5,8 @@ import sys
 CORE = ['description', 'model', 'forward', 'inverse', 'jacobian', 'batch', 'dh',
         'rotations', 'checks', 'joint_state', 'pinocchio_model']
 DYNAMICS_CORE = ['closed_form', 'pinocchio_dynamics', 'backends', 'urdf', 'simulator', 'profiles',
-                 'control_law', 'setpoints', 'trajectory', 'rate_loop', 'conversions']
+                 'control_law', 'setpoints', 'trajectory', 'rate_loop', 'conversions',
+                 'mcap_bag']
 
 
 def test_core_modules_do_not_import_rclpy():

@@ -211,7 +211,8 @@ def recover(directory) -> dict:
     bag = BagWriter(directory, file_name=original.name)
     with open(damaged, 'rb') as stream:
         try:
-            for schema, channel, message in NonSeekingReader(stream).iter_messages():
+            for schema, channel, message in NonSeekingReader(stream).iter_messages(
+                    log_time_order=False):
                 meta = known.get(channel.topic, {})
                 offered = meta.get('offered_qos_profiles') or yaml.safe_load(
                     channel.metadata.get('offered_qos_profiles', '[]'))

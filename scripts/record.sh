@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Record the suite's topics to a rosbag2-compatible MCAP bag (the pip runtime has no rosbag2).
+#   scripts/record.sh DIR [TOPIC ...]     default topics: everything under $SCARA_NAMESPACE (/scara)
+#   scripts/record.sh --recover DIR       after a SIGKILL: rewrite the bag from the chunks on disk
+# SIGINT or SIGTERM finishes the bag. Full ROS 2 installs can use `ros2 bag record -s mcap`.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if [[ $# -lt 1 || "$1" == "-h" || "$1" == "--help" ]]; then
+    sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'
+    [[ $# -ge 1 ]] && exit 0 || exit 2
+fi
+"$root/scripts/setup.sh" >&2
+# shellcheck disable=SC1091
+. "$root/scripts/env.sh"
+recorder="$root/ros2_ws/install/scara_dynamics/lib/scara_dynamics/bag_recorder"
+if [[ "$1" == "--recover" ]]; then
+    exec "$recorder" "$@"
+fi
+exec "$recorder" "$@" --ros-args -r "__ns:=${SCARA_NAMESPACE:-/scara}"

@@ -1,0 +1,99 @@
+"""bag_recorder over DDS: 1 kHz for 30 s with nothing lost, bags finished by SIGINT and
+SIGTERM, and a SIGKILLed bag recovered; all read by rosbags and by the mcap reader."""
+import signal
+import time
+
+import pytest
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
+from ros_support import NodeProcess
+from rosbags.rosbag2 import Reader
+from rosbags.typesys import Stores, get_typestore
+from scara_kinematics.node_support import PUBLISH_QOS
+from sensor_msgs.msg import JointState
+
+pytestmark = pytest.mark.ros
+TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
+
+
+def record(ros_client, tmp_path, namespace, count, rate=1000.0, stop=signal.SIGINT,
+           topics=()):
+    """Start a recorder, publish ``count`` joint states at ``rate`` on two topics, stop it."""
+    node, _ = ros_client
+    publishers = [node.create_publisher(JointState, f'{namespace}/{name}', PUBLISH_QOS)
+                  for name in ('joint_states', 'other')]
+    bag = tmp_path / namespace.strip('/')
+    recorder = NodeProcess('scara_dynamics', 'bag_recorder', namespace=namespace,
+                           params_file=None, log_dir=tmp_path,
+                           arguments=[str(bag), *topics])
+    deadline = time.monotonic() + 20.0
+    wanted = publishers if not topics else publishers[:1]
+    while any(p.get_subscription_count() == 0 for p in wanted):
+        assert time.monotonic() < deadline, 'recorder never subscribed:\n' + recorder.output()
+        time.sleep(0.05)
+    time.sleep(0.5)
+    msg = JointState(name=['joint1'], position=[0.0])
+    start = time.monotonic()
+    for k in range(count):
+        wait = start + k / rate - time.monotonic()
+        if wait > 0:
+            time.sleep(wait)
+        msg.header.stamp.sec, msg.position[0] = k, 0.001 * k
+        for publisher in publishers:
+            publisher.publish(msg)
+    time.sleep(1.0)
+    if stop == signal.SIGKILL:
+        recorder.process.kill()
+        recorder.process.wait()
+        return bag, recorder
+    assert recorder.stop(stop) == 0, recorder.output()
+    return bag, recorder
+
+
+def read_stamps(bag, topic):
+    with Reader(bag) as reader:
+        connections = [c for c in reader.connections if c.topic == topic]
+        return [TYPESTORE.deserialize_cdr(raw, c.msgtype).header.stamp.sec
+                for c, _, raw in reader.messages(connections)]
+
+
+def mcap_stamps(bag, topic):
+    (path,) = bag.glob('*.mcap')
+    with open(path, 'rb') as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        return [decoded.header.stamp.sec for _, channel, _, decoded in
+                reader.iter_decoded_messages(topics=[topic])]
+
+
+def test_1_khz_for_30_s_nothing_lost(ros_client, tmp_path):
+    bag, recorder = record(ros_client, tmp_path, '/rec30', 30_000)
+    for topic in ('/rec30/joint_states', '/rec30/other'):
+        assert read_stamps(bag, topic) == list(range(30_000))
+        assert mcap_stamps(bag, topic) == list(range(30_000))
+    assert 'bag_recorder] ' in recorder.output() and '60000 messages' in recorder.output()
+
+
+def test_sigterm_finishes_the_bag_and_explicit_topics_are_all_it_takes(ros_client, tmp_path):
+    bag, _ = record(ros_client, tmp_path, '/recterm', 2000, stop=signal.SIGTERM,
+                    topics=['joint_states'])
+    assert read_stamps(bag, '/recterm/joint_states') == list(range(2000))
+    with Reader(bag) as reader:
+        assert [c.topic for c in reader.connections] == ['/recterm/joint_states']
+
+
+def test_a_killed_recording_is_recovered(ros_client, tmp_path):
+    bag, _ = record(ros_client, tmp_path, '/reckill', 6000, stop=signal.SIGKILL)
+    fixer = NodeProcess('scara_dynamics', 'bag_recorder', params_file=None, namespace='',
+                        log_dir=tmp_path, arguments=['--recover', str(bag)])
+    assert fixer.process.wait(60) == 0, fixer.output()
+    stamps = read_stamps(bag, '/reckill/joint_states')
+    assert len(stamps) > 1000 and stamps == list(range(len(stamps)))
+    assert mcap_stamps(bag, '/reckill/joint_states') == stamps
+
+
+def test_an_existing_bag_is_refused(tmp_path):
+    (tmp_path / 'full').mkdir()
+    (tmp_path / 'full' / 'x').write_text('x')
+    recorder = NodeProcess('scara_dynamics', 'bag_recorder', params_file=None,
+                           log_dir=tmp_path, arguments=[str(tmp_path / 'full')])
+    assert recorder.process.wait(30) == 2 and 'not empty' in recorder.output()
