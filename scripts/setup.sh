@@ -58,6 +58,8 @@ fi
 . scripts/env.sh
 sources="$( (cd ros2_ws/src && find . -type f ! -name '*.pyc' ! -path '*/__pycache__/*' \
   -print0 | sort -z | xargs -0 sha256sum) | sha256sum | cut -d' ' -f1)"
+# config/scara.yaml is installed too (share/scara_dynamics/config, for the launch file)
+sources="$sources $(sha256sum config/scara.yaml | cut -d' ' -f1)"
 want="$sources $(python -c 'import sys; print(sys.executable)') $SCARA_ROS"
 mkdir -p ros2_ws/log
 if [ "$(cat ros2_ws/install/.scara-build 2>/dev/null)" != "$want" ]; then

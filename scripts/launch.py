@@ -1,0 +1,178 @@
+"""The suite's launcher for the pip runtime (no `launch` package there); see launch.sh.
+
+Starts the nodes (by default in one scara_container: the 1 kHz loop needs it on
+two cores, DESIGN §4) and, with --record, the bag recorder; prints what it
+started and where the logs are; on SIGINT/SIGTERM or at the end of --duration
+stops the nodes, then the recorder (which finishes its bag), and exits 0; if a
+process dies it says which, stops the rest and exits 1. Children run in their
+own process group (a terminal's Ctrl-C reaches the launcher only) and get
+SIGTERM if the launcher itself is killed, so none is left behind.
+"""
+from __future__ import annotations
+
+import argparse
+import ctypes
+import os
+import pathlib
+import signal
+import subprocess
+import sys
+import time
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+INSTALL = ROOT / 'ros2_ws' / 'install'
+NODES = {  # container name: (package, executable)
+    'reference': ('scara_dynamics', 'reference_generator'),
+    'simulator': ('scara_dynamics', 'joint_state_simulator'),
+    'controller': ('scara_dynamics', 'computed_torque_controller'),
+    'jacobian': ('scara_kinematics', 'jacobian_publisher'),
+    'kinematics': ('scara_kinematics', 'kinematics_server'),
+    'dynamics': ('scara_dynamics', 'dynamics_server'),
+}
+_PR_SET_PDEATHSIG = 1
+
+
+def executable(package: str, name: str) -> str:
+    return str(INSTALL / package / 'lib' / package / name)
+
+
+def _die_with_parent() -> None:
+    os.setpgrp()
+    try:
+        ctypes.CDLL(None).prctl(_PR_SET_PDEATHSIG, signal.SIGTERM, 0, 0, 0)
+    except (OSError, AttributeError):
+        pass
+
+
+def parse(argv: list[str]) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(
+        prog='scripts/launch.sh', description='Run the SCARA suite: simulator, reference '
+        'generator, computed-torque controller, Jacobian publisher, kinematics and dynamics '
+        'servers.')
+    parser.add_argument('--params-file', default=str(ROOT / 'config' / 'scara.yaml'),
+                        help='ROS 2 parameter file (default: config/scara.yaml)')
+    parser.add_argument('--namespace', default='/scara', help='namespace (default: /scara)')
+    parser.add_argument('--mode', choices=['dynamic', 'kinematic'], default='dynamic',
+                        help='simulator mode (default: dynamic)')
+    parser.add_argument('--profile', choices=['sine', 'quintic', 'cartesian', 'hold'],
+                        default='sine', help='reference profile (default: sine)')
+    parser.add_argument('--record', metavar='DIR', help='record every topic to this bag')
+    parser.add_argument('--duration', type=float, metavar='SECONDS',
+                        help='stop after this long (default: until SIGINT/SIGTERM)')
+    parser.add_argument('--log-dir', metavar='DIR', help='where the logs go (default: '
+                        'log/launch-<time>)')
+    parser.add_argument('--deployment', choices=['container', 'processes'],
+                        default='container', help='one scara_container (default) or a '
+                        'process per node')
+    args = parser.parse_args(argv)
+    if not pathlib.Path(args.params_file).is_file():
+        parser.error(f'--params-file {args.params_file}: no such file')
+    if not args.namespace.startswith('/') or args.namespace.endswith('/') and \
+            args.namespace != '/':
+        parser.error(f'--namespace {args.namespace!r}: expected an absolute name like /scara')
+    if args.duration is not None and not args.duration > 0:
+        parser.error(f'--duration {args.duration}: expected a positive number of seconds')
+    if args.record and pathlib.Path(args.record).exists() and any(
+            pathlib.Path(args.record).iterdir()):
+        parser.error(f'--record {args.record}: exists and is not empty')
+    return args
+
+
+def commands(args) -> list[tuple[str, list[str]]]:
+    ros = ['--ros-args', '--params-file', str(pathlib.Path(args.params_file).resolve()),
+           '-r', f'__ns:={args.namespace}', '-p', f'mode:={args.mode}',
+           '-p', f'profile:={args.profile}']
+    if args.deployment == 'container':
+        started = [('scara_container', [executable('scara_dynamics', 'scara_container'),
+                                        '--nodes', ','.join(NODES), *ros])]
+    else:
+        started = [(name, [executable(*NODES[key]), *ros])
+                   for key, (_, name) in NODES.items()]
+    return started
+
+
+class Launcher:
+    def __init__(self, args) -> None:
+        self.args = args
+        stamp = time.strftime('%Y%m%d-%H%M%S')
+        self.log_dir = pathlib.Path(args.log_dir or ROOT / 'log' / f'launch-{stamp}').resolve()
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+        self.nodes: dict[str, subprocess.Popen] = {}
+        self.recorder: subprocess.Popen | None = None
+        self.stopping = False
+
+    def start(self, name: str, command: list[str]) -> subprocess.Popen:
+        log = open(self.log_dir / f'{name}.log', 'wb')
+        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT,
+                                   stdin=subprocess.DEVNULL, preexec_fn=_die_with_parent)
+        print(f'[launch] started {name} (pid {process.pid}), log {log.name}', flush=True)
+        return process
+
+    def on_signal(self, signum, frame) -> None:
+        if not self.stopping:
+            print(f'[launch] {signal.Signals(signum).name}: stopping', flush=True)
+        self.stopping = True
+
+    def stop(self, processes: dict[str, subprocess.Popen], timeout: float = 15.0) -> bool:
+        for process in processes.values():
+            if process.poll() is None:
+                process.send_signal(signal.SIGTERM)
+        clean = True
+        for name, process in processes.items():
+            try:
+                code = process.wait(timeout)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                code = process.wait()
+                print(f'[launch] {name} did not stop in {timeout:g} s: killed', flush=True)
+            if code != 0:
+                clean = False
+                print(f'[launch] {name} exited {code}', flush=True)
+        return clean
+
+    def run(self) -> int:
+        signal.signal(signal.SIGINT, self.on_signal)
+        signal.signal(signal.SIGTERM, self.on_signal)
+        args = self.args
+        print(f'[launch] {args.deployment} deployment in {args.namespace}, simulator '
+              f'{args.mode}, reference {args.profile}; logs in {self.log_dir}', flush=True)
+        if args.record:
+            self.recorder = self.start('bag_recorder', [
+                executable('scara_dynamics', 'bag_recorder'), str(pathlib.Path(
+                    args.record).resolve()), '--ros-args', '-r', f'__ns:={args.namespace}'])
+        for name, command in commands(args):
+            self.nodes[name] = self.start(name, command)
+        end = time.monotonic() + args.duration if args.duration else None
+        died = None
+        while not self.stopping:
+            for name, process in list(self.nodes.items()) + (
+                    [('bag_recorder', self.recorder)] if self.recorder else []):
+                if process.poll() is not None:
+                    died = (name, process.returncode)
+                    break
+            if died or (end is not None and time.monotonic() >= end):
+                break
+            time.sleep(0.1)
+        if died:
+            name, code = died
+            tail = (self.log_dir / f'{name}.log').read_text(errors='replace')[-1500:]
+            print(f'[launch] {name} died (exit {code}); its log ends:\n{tail}\n'
+                  '[launch] stopping the rest', file=sys.stderr, flush=True)
+        clean = self.stop(self.nodes)
+        if self.recorder is not None:
+            clean = self.stop({'bag_recorder': self.recorder}) and clean
+            if died is None or died[0] != 'bag_recorder':
+                print(f'[launch] bag written to {pathlib.Path(args.record).resolve()}',
+                      flush=True)
+        if died:
+            return 1
+        print('[launch] all stopped' + ('' if clean else ' (not all cleanly)'), flush=True)
+        return 0 if clean else 1
+
+
+def main(argv: list[str]) -> int:
+    return Launcher(parse(argv)).run()
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,131 @@
+"""scripts/launch.sh: the suite starts, answers, records; SIGINT/SIGTERM stop all of it
+(exit 0, no process left behind); a dying node is named and the rest stopped (exit 1).
+And the ROS 2 launch file names executables and parameters that exist."""
+import ast
+import os
+import re
+import signal
+import subprocess
+import time
+
+import pytest
+from conftest import ROOT
+from ros_support import INSTALL, service_client
+from rosbags.rosbag2 import Reader
+from scara_interfaces.srv import ComputeFK
+
+pytestmark = pytest.mark.ros
+LAUNCH = ROOT / 'scripts' / 'launch.sh'
+
+
+class Launch:
+    def __init__(self, tmp_path, *args):
+        self.log = open(tmp_path / 'launch.out', 'w+')
+        self.process = subprocess.Popen([str(LAUNCH), '--log-dir', str(tmp_path / 'logs'),
+                                         *args], stdout=self.log, stderr=subprocess.STDOUT)
+
+    def output(self):
+        self.log.flush()
+        self.log.seek(0)
+        return self.log.read()
+
+    def pids(self, count, timeout=60.0):
+        deadline = time.monotonic() + timeout
+        while True:
+            found = {name: int(pid) for name, pid in
+                     re.findall(r'started (\S+) \(pid (\d+)\)', self.output())}
+            if len(found) >= count:
+                return found
+            assert time.monotonic() < deadline, self.output()
+            time.sleep(0.1)
+
+    def wait(self, timeout=60.0):
+        return self.process.wait(timeout)
+
+
+def gone(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    with open(f'/proc/{pid}/stat') as stat:  # a zombie not reaped yet counts as gone
+        return stat.read().rsplit(')', 1)[1].split()[0] == 'Z'
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
+def test_the_suite_answers_records_and_stops_on_a_signal(ros_client, tmp_path, sig):
+    bag = tmp_path / 'bag'
+    launch = Launch(tmp_path, '--record', str(bag))
+    pids = launch.pids(2)
+    client = service_client(ros_client, ComputeFK, '/scara/compute_fk', timeout=60.0)
+    node, executor = ros_client
+    future = client.call_async(ComputeFK.Request(positions=[0.08, 0.3, 0.2, 0.05]))
+    deadline = time.monotonic() + 10.0
+    while not future.done() and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
+    assert future.result().success
+    node.destroy_client(client)
+    time.sleep(2.0)
+    launch.process.send_signal(sig)
+    assert launch.wait() == 0, launch.output()
+    assert all(gone(pid) for pid in pids.values()), pids
+    out = launch.output()
+    assert 'bag written to' in out and 'all stopped' in out
+    with Reader(bag) as reader:
+        topics = {c.topic: c.msgcount for c in reader.connections}
+    for topic in ('/scara/joint_states', '/scara/reference', '/scara/effort_command',
+                  '/scara/controller_state', '/scara/jacobian'):
+        assert topics.get(topic, 0) > 500, topics
+
+
+def test_a_dying_node_is_named_and_the_rest_stopped(tmp_path):
+    launch = Launch(tmp_path, '--deployment', 'processes')
+    pids = launch.pids(6)
+    time.sleep(3.0)
+    os.kill(pids['reference_generator'], signal.SIGKILL)
+    assert launch.wait() == 1
+    out = launch.output()
+    assert 'reference_generator died (exit -9)' in out, out
+    assert all(gone(pid) for pid in pids.values())
+
+
+def test_duration_ends_the_run_cleanly(tmp_path):
+    launch = Launch(tmp_path, '--duration', '3', '--mode', 'kinematic', '--profile', 'quintic')
+    assert launch.wait() == 0, launch.output()
+    log = (tmp_path / 'logs' / 'scara_container.log').read_text()
+    assert 'kinematic simulator' in log and 'quintic reference' in log
+
+
+@pytest.mark.parametrize('args, words', [
+    (['--mode', 'flying'], "invalid choice: 'flying'"),
+    (['--duration', '-1'], '--duration -1.0: expected a positive'),
+    (['--params-file', '/nonexistent.yaml'], 'no such file'),
+    (['--namespace', 'scara'], 'expected an absolute name'),
+])
+def test_bad_arguments_are_refused(tmp_path, args, words):
+    result = subprocess.run([str(LAUNCH), *args], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2 and words in result.stderr, result.stderr
+
+
+def test_the_launch_file_names_what_exists():
+    path = ROOT / 'ros2_ws/src/scara_dynamics/launch/scara.launch.py'
+    tree = ast.parse(path.read_text())
+    nodes = next(n.value for n in tree.body if isinstance(n, ast.Assign)
+                 and getattr(n.targets[0], 'id', '') == 'NODES')
+    named = [tuple(x.value for x in t.elts) for t in nodes.elts]
+    for package, executable, _ in named:
+        assert (INSTALL / package / 'lib' / package / executable).exists(), executable
+    assert (INSTALL / 'scara_dynamics/lib/scara_dynamics/scara_container').exists()
+    from scara_dynamics.container import NODES as CONTAINER
+    assert [name for *_, name in named] == list(CONTAINER)
+    # the parameters it overrides are declared by the nodes
+    source = path.read_text()
+    for parameter, module in (('mode', 'joint_state_simulator'),
+                              ('profile', 'reference_generator')):
+        assert f"'{parameter}': LaunchConfiguration" in source
+        code = (ROOT / f'ros2_ws/src/scara_dynamics/scara_dynamics/{module}.py').read_text()
+        assert f"'{parameter}'" in code
+    for argument in ('params_file', 'namespace', 'mode', 'profile', 'record', 'deployment'):
+        assert f"DeclareLaunchArgument('{argument}'" in source
+    assert (INSTALL / 'scara_dynamics/share/scara_dynamics/launch/scara.launch.py').exists()
+    assert (INSTALL / 'scara_dynamics/share/scara_dynamics/config/scara.yaml').exists()
