@@ -1,0 +1,187 @@
+"""Plots of a bag recorded from the suite, and the figures verify.sh summarises.
+
+    python scripts/plot_bag.py BAG OUTDIR [--name PREFIX] [--transient SECONDS]
+
+From ``joint_states`` and ``reference`` (matched by stamp): the efforts F1, tau2,
+tau3, F4 over time as the simulator reports them, and as the closed-form model and
+Pinocchio compute them along the reference (the seed's Figures 9 and 11; in
+kinematic mode the three must coincide), and the joint positions against the
+reference. From ``controller_state``: the tracking error. Writes PNG files and
+returns (prints, with --json) the figures: largest differences between the
+efforts, tracking RMS after the transient.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import pathlib
+import sys
+
+import matplotlib
+import numpy as np
+
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402 (after choosing the backend)
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+CONFIG = ROOT / 'config' / 'scara.yaml'
+EFFORTS = [('F1', 'N'), ('tau2', 'N·m'), ('tau3', 'N·m'), ('F4', 'N')]
+JOINTS = [('b1', 'm'), ('theta2', 'rad'), ('theta3', 'rad'), ('b4', 'm')]
+
+
+def read_bag(bag: pathlib.Path, namespace: str = '/scara') -> dict:
+    """{topic: [(stamp ns, message)]} of the suite's topics in the bag (rclpy decodes)."""
+    from rclpy.serialization import deserialize_message
+    from rosbags.rosbag2 import Reader
+    from scara_interfaces.msg import ControllerState, JointSetpoint
+    from sensor_msgs.msg import JointState
+
+    types = {f'{namespace}/joint_states': JointState, f'{namespace}/reference': JointSetpoint,
+             f'{namespace}/controller_state': ControllerState}
+    out = {topic: [] for topic in types}
+    with Reader(bag) as reader:
+        connections = [c for c in reader.connections if c.topic in types]
+        for connection, _, raw in reader.messages(connections):
+            msg = deserialize_message(raw, types[connection.topic])
+            stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+            out[connection.topic].append((stamp, msg))
+    return {topic.rsplit('/', 1)[1]: sorted(v, key=lambda x: x[0]) for topic, v in out.items()}
+
+
+def effort_figures(data: dict) -> dict | None:
+    """Matched (t, simulator effort, closed form, Pinocchio, q, q_ref) or None."""
+    from scara_dynamics.closed_form import ClosedFormDynamics
+    from scara_dynamics.pinocchio_dynamics import PinocchioDynamics
+    from scara_kinematics.description import load_description
+
+    refs = {stamp: msg for stamp, msg in data['reference']}
+    pairs = [(stamp, state, refs[stamp]) for stamp, state in data['joint_states']
+             if stamp in refs]
+    if not pairs:
+        return None
+    robot = load_description(str(CONFIG))
+    closed, pinocchio = ClosedFormDynamics(robot), PinocchioDynamics(robot)
+    t0 = pairs[0][0]
+    rows = {'t': [], 'sim': [], 'closed': [], 'pin': [], 'q': [], 'q_ref': []}
+    for stamp, state, ref in pairs:
+        q, qd, qdd = (np.array(ref.position), np.array(ref.velocity),
+                      np.array(ref.acceleration))
+        rows['t'].append((stamp - t0) * 1e-9)
+        rows['sim'].append(state.effort)
+        rows['closed'].append(closed.inverse_dynamics(q, qd, qdd))
+        rows['pin'].append(pinocchio.inverse_dynamics(q, qd, qdd))
+        rows['q'].append(state.position)
+        rows['q_ref'].append(ref.position)
+    return {key: np.array(value) for key, value in rows.items()}
+
+
+def plot_efforts(rows: dict, path: pathlib.Path, title: str) -> None:
+    figure, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    for k, (axis, (name, unit)) in enumerate(zip(axes, EFFORTS)):
+        axis.plot(rows['t'], rows['sim'][:, k], label='simulator (joint_states.effort)',
+                  linewidth=2.5, alpha=0.6)
+        axis.plot(rows['t'], rows['closed'][:, k], '--', label='closed-form model')
+        axis.plot(rows['t'], rows['pin'][:, k], ':', label='Pinocchio (rnea)')
+        axis.set_ylabel(f'{name} ({unit})')
+        axis.grid(True, alpha=0.3)
+    axes[0].legend(loc='upper right', fontsize=8)
+    axes[-1].set_xlabel('time (s)')
+    figure.suptitle(title)
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
+    plt.close(figure)
+
+
+def plot_positions(rows: dict, path: pathlib.Path, title: str) -> None:
+    figure, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    for k, (axis, (name, unit)) in enumerate(zip(axes, JOINTS)):
+        axis.plot(rows['t'], rows['q_ref'][:, k], label='reference', linewidth=2.5, alpha=0.6)
+        axis.plot(rows['t'], rows['q'][:, k], '--', label='simulator')
+        axis.set_ylabel(f'{name} ({unit})')
+        axis.grid(True, alpha=0.3)
+    axes[0].legend(loc='upper right', fontsize=8)
+    axes[-1].set_xlabel('time (s)')
+    figure.suptitle(title)
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
+    plt.close(figure)
+
+
+def tracking(data: dict, transient: float):
+    states = [(stamp, msg) for stamp, msg in data['controller_state'] if msg.mode == 0]
+    if not states:
+        return None
+    t0 = data['controller_state'][0][0]
+    t = np.array([(stamp - t0) * 1e-9 for stamp, _ in states])
+    error = np.array([msg.error for _, msg in states])
+    return t, error, np.sqrt(np.mean(error[t >= transient] ** 2, axis=0))
+
+
+def plot_tracking(t, error, path: pathlib.Path, title: str) -> None:
+    figure, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    for k, (axis, (name, unit)) in enumerate(zip(axes, JOINTS)):
+        axis.plot(t, error[:, k], label=f'e = {name}_ref - {name}')
+        axis.set_ylabel(f'error ({unit})')
+        axis.legend(loc='upper right', fontsize=8)
+        axis.grid(True, alpha=0.3)
+    axes[-1].set_xlabel('time (s)')
+    figure.suptitle(title)
+    figure.tight_layout()
+    figure.savefig(path, dpi=100)
+    plt.close(figure)
+
+
+def plot_bag(bag, outdir, name: str = '', transient: float = 3.0) -> dict:
+    """Write the plots of ``bag`` into ``outdir``; return the figures."""
+    bag, outdir = pathlib.Path(bag), pathlib.Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    prefix = f'{name}_' if name else ''
+    data = read_bag(bag)
+    result = {'bag': str(bag), 'counts': {k: len(v) for k, v in data.items()}, 'plots': []}
+    rows = effort_figures(data)
+    if rows is not None:
+        path = outdir / f'{prefix}efforts.png'
+        plot_efforts(rows, path, f'Joint efforts along the reference ({bag.name})')
+        result['plots'].append(path.name)
+        path = outdir / f'{prefix}positions.png'
+        plot_positions(rows, path, f'Joint positions: reference and simulator ({bag.name})')
+        result['plots'].append(path.name)
+        result['max_sim_vs_closed_form'] = np.abs(rows['sim'] - rows['closed']).max(0).tolist()
+        result['max_sim_vs_pinocchio'] = np.abs(rows['sim'] - rows['pin']).max(0).tolist()
+        result['max_closed_form_vs_pinocchio'] = np.abs(
+            rows['closed'] - rows['pin']).max(0).tolist()
+        result['matched_states'] = int(len(rows['t']))
+    found = tracking(data, transient)
+    if found is not None:
+        t, error, rms = found
+        path = outdir / f'{prefix}tracking.png'
+        plot_tracking(t, error, path, f'Computed-torque tracking error ({bag.name})')
+        result['plots'].append(path.name)
+        result['tracking_rms'] = rms.tolist()
+        result['transient_s'] = transient
+    return result
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(prog='scripts/plot_bag.py', description=__doc__.split(
+        '\n\n')[0])
+    parser.add_argument('bag')
+    parser.add_argument('outdir')
+    parser.add_argument('--name', default='', help='prefix of the PNG file names')
+    parser.add_argument('--transient', type=float, default=3.0,
+                        help='seconds left out of the tracking RMS (default 3)')
+    parser.add_argument('--json', action='store_true', help='print the figures as JSON')
+    args = parser.parse_args(argv)
+    if not (pathlib.Path(args.bag) / 'metadata.yaml').exists():
+        parser.error(f'{args.bag}: not a bag directory (no metadata.yaml)')
+    result = plot_bag(args.bag, args.outdir, args.name, args.transient)
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(f"wrote {', '.join(result['plots']) or 'nothing (no suite topics)'} "
+              f"to {args.outdir}")
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv[1:]))

@@ -1,0 +1,81 @@
+"""The seed's Part 6 as a report: see verify.sh."""
+from __future__ import annotations
+
+import os
+import pathlib
+import subprocess
+import sys
+
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / 'scripts'))
+from plot_bag import EFFORTS, JOINTS, plot_bag  # noqa: E402
+
+TARGET_RMS = 1e-3
+
+
+def run(outdir: pathlib.Path, name: str, mode: str, seconds: float) -> pathlib.Path:
+    bag = outdir / f'{name}_bag'
+    command = [str(ROOT / 'scripts' / 'launch.py'), '--mode', mode, '--duration',
+               str(seconds), '--record', str(bag), '--log-dir', str(outdir / f'{name}_logs')]
+    print(f'[verify] {name}: {mode} simulator on the sine for {seconds:g} s', flush=True)
+    result = subprocess.run([sys.executable, *command], stdout=subprocess.DEVNULL)
+    if result.returncode != 0:
+        raise SystemExit(f'[verify] {name}: the launch failed (exit {result.returncode}); logs '
+                         f'in {outdir / (name + "_logs")}')
+    return bag
+
+
+def fmt(values) -> str:
+    return ', '.join(f'{v:.3g}' for v in values)
+
+
+def main(argv: list[str]) -> int:
+    if len(argv) != 1 or argv[0].startswith('-'):
+        print('usage: scripts/verify.sh OUTDIR', file=sys.stderr)
+        return 2
+    outdir = pathlib.Path(argv[0]).resolve()
+    if outdir.exists() and any(outdir.iterdir()):
+        print(f'[verify] {outdir}: exists and is not empty', file=sys.stderr)
+        return 2
+    outdir.mkdir(parents=True, exist_ok=True)
+    seconds = float(os.environ.get('SCARA_VERIFY_SECONDS', '8'))
+    kinematic = plot_bag(run(outdir, 'kinematic', 'kinematic', seconds), outdir, 'kinematic')
+    closed = plot_bag(run(outdir, 'closed_loop', 'dynamic', seconds), outdir, 'closed_loop',
+                      transient=min(3.0, seconds / 2))
+    names = [n for n, _ in EFFORTS]
+    units = [u for _, u in EFFORTS]
+    rms = closed.get('tracking_rms', [float('nan')] * 4)
+    ok = (max(kinematic['max_sim_vs_closed_form']) <= 1e-6
+          and max(kinematic['max_closed_form_vs_pinocchio']) <= 1e-9
+          and max(rms) <= TARGET_RMS)
+    lines = [
+        '# Verification of the dynamic model (the seed\'s Part 6)', '',
+        f'Sine reference q0 + A(1 - cos 2 pi f t), {seconds:g} s per experiment, '
+        'recorded to MCAP bags beside this file.', '',
+        '## 1. Effort the motion needs (kinematic simulator)', '',
+        'The simulator follows the reference exactly and reports the effort it needs '
+        '(Pinocchio rnea); the closed-form model and Pinocchio compute it again from the '
+        f"recorded reference ({kinematic.get('matched_states', 0)} stamps).", '',
+        '| | ' + ' | '.join(f'{n} ({u})' for n, u in zip(names, units)) + ' |',
+        '|---|' + '---|' * 4,
+        f"| max abs(simulator - closed form) | {' | '.join(f'{v:.2e}' for v in kinematic['max_sim_vs_closed_form'])} |",  # noqa: E501
+        f"| max abs(simulator - Pinocchio) | {' | '.join(f'{v:.2e}' for v in kinematic['max_sim_vs_pinocchio'])} |",  # noqa: E501
+        f"| max abs(closed form - Pinocchio) | {' | '.join(f'{v:.2e}' for v in kinematic['max_closed_form_vs_pinocchio'])} |",  # noqa: E501
+        '', '![efforts](kinematic_efforts.png)', '',
+        '## 2. Closed loop (dynamic simulator, computed-torque controller)', '',
+        f"Tracking RMS after {closed.get('transient_s', 0):g} s: "
+        + ', '.join(f'{j} {v:.2e} {u}' for (j, u), v in zip(JOINTS, rms))
+        + f' (target <= {TARGET_RMS:g}).', '',
+        '![tracking](closed_loop_tracking.png) ![efforts](closed_loop_efforts.png)', '',
+        f"Result: {'PASS' if ok else 'FAIL'}", '']
+    (outdir / 'summary.md').write_text('\n'.join(lines))
+    print(f'[verify] kinematic: max |simulator - closed form| {fmt(kinematic["max_sim_vs_closed_form"])}; '  # noqa: E501
+          f'closed loop: tracking RMS {fmt(rms)}; {"PASS" if ok else "FAIL"}')
+    print(f'[verify] wrote {outdir}/summary.md and '
+          f'{", ".join(kinematic["plots"] + closed["plots"])}')
+    return 0 if ok else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv[1:]))
