@@ -60,7 +60,7 @@ class DynamicsServer(Node):
 
 
 def main(args=None) -> int:
-    return run(DynamicsServer, args)
+    return run(DynamicsServer, args, executor='stream')
 
 
 if __name__ == '__main__':

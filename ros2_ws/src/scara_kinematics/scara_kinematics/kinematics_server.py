@@ -120,7 +120,7 @@ class KinematicsServer(Node):
 
 
 def main(args=None) -> int:
-    return run(KinematicsServer, args)
+    return run(KinematicsServer, args, executor='stream')
 
 
 if __name__ == '__main__':

@@ -1,0 +1,26 @@
+"""Load and soak of compute_ik over DDS (scripts/bench/soak.py, the same code as
+scripts/soak.sh, which runs it for 5 minutes): four clients as fast as they go with
+random and malformed requests. Every answer right (valid poses solved, checked by
+Pinocchio; malformed ones refused with their code and a message), none lost, the
+server alive, its RSS within 10 MB."""
+import os
+import sys
+
+import pytest
+from conftest import ROOT
+
+pytestmark = pytest.mark.ros
+sys.path.insert(0, str(ROOT / 'scripts' / 'bench'))
+from soak import run_soak, show  # noqa: E402
+
+SECONDS = float(os.environ.get('SCARA_SOAK_SECONDS', '45'))
+
+
+def test_four_clients_random_and_malformed_requests():
+    report = run_soak(SECONDS)
+    show(report)
+    assert report['server_alive'] and report['server_exit'] == 0
+    assert report['wrong'] == []
+    assert report['unanswered'] == 0
+    assert report['valid'] > 1000 and report['malformed'] > 1000
+    assert report['rss_growth_mb'] <= 10.0
