@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Benchmarks of the SCARA suite: figures as ratios to baselines timed in the same run.
-#   scripts/bench.sh [kinematics] [dynamics] [loop]     (default: all)
-# The loop runs 60 s per deployment; SCARA_BENCH_LOOP_SECONDS=10 shortens it.
+#   scripts/bench.sh [kinematics] [dynamics] [services] [loop] [record]   (default: all)
+# All groups take about 8 minutes on 2 cores; the loop runs 60 s per deployment
+# (SCARA_BENCH_LOOP_SECONDS=10 shortens it). scripts/soak.sh is the load and soak run.
 # Prints a table and writes bench/results.json.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

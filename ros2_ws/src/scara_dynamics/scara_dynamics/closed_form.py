@@ -183,9 +183,25 @@ class ClosedFormDynamics:
         ])
 
     def forward_dynamics(self, q, qd, tau) -> np.ndarray:
-        """qdd = M^-1 (tau - C qd - g)."""
-        rhs = np.asarray(tau, dtype=float) - self.coriolis(q, qd) - self.gravity(q)
-        return np.linalg.solve(self.mass_matrix(q), rhs)
+        """qdd = M^-1 (tau - C qd - g), fused. M is block-diagonal (the arm's 3x3 and m4):
+        the 3x3 symmetric system is solved by its adjugate, the quill directly."""
+        angles = self._angles(q)
+        p, qq, dp, dq, m12, dm12 = self._terms(*angles)
+        c2, s2, _, _, cg, sg = angles
+        a, b, c = self.m_total, m12, p
+        d, e, f = self.k22 + 2.0 * self.a2 * qq, self.k33 + self.a2 * qq, self.k33
+        k1, k2, k3 = self._coriolis_terms(dp, dq * self.a2, dm12, qd)
+        g2, g3 = self._gravity_terms(c2, s2, cg, sg)
+        r1 = tau[0] - k1 + self.m_total * self.gy
+        r2 = tau[1] - k2 - g2
+        r3 = tau[2] - k3 - g3
+        a11, a12, a13 = d * f - e * e, c * e - b * f, b * e - c * d
+        a22, a23, a33 = a * f - c * c, b * c - a * e, a * d - b * b
+        det = a * a11 + b * a12 + c * a13
+        return np.array([(a11 * r1 + a12 * r2 + a13 * r3) / det,
+                         (a12 * r1 + a22 * r2 + a23 * r3) / det,
+                         (a13 * r1 + a23 * r2 + a33 * r3) / det,
+                         tau[3] / self.m4 + self.gz])
 
     def kinetic_energy(self, q, qd) -> float:
         """T = 1/2 qd^T M qd (J)."""
