@@ -9,6 +9,7 @@ message; none can stop the node.
 """
 from __future__ import annotations
 
+from geometry_msgs.msg import PoseStamped
 from rclpy.node import Node
 from scara_interfaces.msg import JointSolution
 from scara_interfaces.srv import ComputeFK, ComputeIK, ComputeJacobian
@@ -17,7 +18,7 @@ from . import inverse as ik
 from .checks import InputError, finite_vector3, joint_vector, unit_quaternion
 from .forward import forward, frames
 from .jacobian import condition_number, jacobian, manipulability, near_singular
-from .messages import pose_stamped
+from .messages import fill_pose_stamped
 from .model import kinematic_model
 from .node_support import declare_float, declare_robot, run
 from .rotations import quaternion_to_rotation
@@ -30,6 +31,7 @@ class KinematicsServer(Node):
         super().__init__('kinematics_server')
         self.description = declare_robot(self)
         self.model = kinematic_model(self.description)
+        self.frame_msgs = [PoseStamped() for _ in range(4)]  # frames 1..4, refilled per call
         self.tolerances = ik.IKTolerances(
             orientation=declare_float(
                 self, 'ik.orientation_tolerance', 1e-6,
@@ -61,9 +63,12 @@ class KinematicsServer(Node):
         stamp = self.get_clock().now().to_msg()
         base = self.description.base_frame
         tool = forward(self.model, q)
-        response.pose = pose_stamped(tool.position, tool.quaternion, base, stamp)
-        response.frames = [pose_stamped(f.position, f.quaternion, base, stamp)
-                           for f in frames(self.model, q)]
+        fill_pose_stamped(response.pose, tool.position, tool.quaternion, base, stamp)
+        # the four frame messages are reused: an answer is serialized as soon as the
+        # callback returns, before the next request is taken
+        for msg, frame in zip(self.frame_msgs, frames(self.model, q)):
+            fill_pose_stamped(msg, frame.position, frame.quaternion, base, stamp)
+        response.frames = self.frame_msgs
         response.tool_angle = float(tool.gamma)
         response.success = True
         return response
