@@ -1,0 +1,223 @@
+"""Benchmark driver: core calls against Pinocchio, batch throughput, service round trips.
+
+Every figure is a ratio to a baseline timed in the same run on the same machine.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import pathlib
+import platform
+import signal
+import subprocess
+import sys
+import time
+import timeit
+
+import numpy as np
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+CONFIG = ROOT / 'config' / 'scara.yaml'
+RESULTS = ROOT / 'bench' / 'results.json'
+
+
+def per_call_us(function, number: int = 20000, repeat: int = 7) -> float:
+    """Best-of-``repeat`` mean time of one call, microseconds."""
+    return min(timeit.repeat(function, number=number, repeat=repeat)) / number * 1e6
+
+
+def _cpu_model() -> str:
+    try:
+        for line in pathlib.Path('/proc/cpuinfo').read_text().splitlines():
+            if line.startswith('model name'):
+                return line.split(':', 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or platform.machine()
+
+
+def machine() -> dict:
+    return {'cpu': _cpu_model(), 'cores': os.cpu_count(),
+            'python': platform.python_version(), 'platform': platform.platform()}
+
+
+def bench_kinematics() -> dict:
+    import pinocchio as pin
+    from scara_kinematics import inverse as ik
+    from scara_kinematics.batch import forward_batch, inverse_batch, jacobian_batch
+    from scara_kinematics.description import load_description
+    from scara_kinematics.forward import forward
+    from scara_kinematics.jacobian import jacobian
+    from scara_kinematics.model import kinematic_model
+    from scara_kinematics.pinocchio_model import build_pinocchio_model
+
+    robot = load_description(str(CONFIG))
+    model = kinematic_model(robot)
+    pmodel = build_pinocchio_model(robot)
+    data = pmodel.createData()
+    tool = pmodel.getFrameId(robot.tool_frame)
+    q = np.array([0.08, 0.3, 0.2, 0.05])
+    pose = forward(model, q)
+    world = pin.LOCAL_WORLD_ALIGNED
+
+    def pin_fk():
+        pin.forwardKinematics(pmodel, data, q)
+        pin.updateFramePlacement(pmodel, data, tool)
+
+    def pin_ik_step():
+        # Pinocchio has no analytic IK: its counterpart is one damped Newton step
+        # of a numerical IK (FK, frame Jacobian, log6 error, 4x4 solve).
+        pin.forwardKinematics(pmodel, data, q)
+        placement = pin.updateFramePlacement(pmodel, data, tool)
+        j = pin.computeFrameJacobian(pmodel, data, q, tool, pin.LOCAL)
+        error = pin.log6(placement.actInv(placement)).vector
+        np.linalg.solve(j.T @ j + 1e-9 * np.eye(4), j.T @ error)
+
+    rows = []
+    for name, ours, theirs, baseline in (
+            ('FK (tool pose)', lambda: forward(model, q), pin_fk,
+             'forwardKinematics + updateFramePlacement'),
+            ('IK (all solutions)', lambda: ik.inverse(model, pose.position, pose.rotation),
+             pin_ik_step, 'one numerical-IK Newton step'),
+            ('Jacobian 6x4', lambda: jacobian(model, q),
+             lambda: pin.computeFrameJacobian(pmodel, data, q, tool, world),
+             'computeFrameJacobian LOCAL_WORLD_ALIGNED')):
+        t_ours, t_pin = per_call_us(ours), per_call_us(theirs)
+        rows.append({'call': name, 'ours_us': t_ours, 'pinocchio_us': t_pin,
+                     'ratio': t_ours / t_pin, 'baseline': baseline, 'target': '<= 1.5'})
+
+    n = 1_000_000
+    qs = np.random.default_rng(1).uniform(robot.lower, robot.upper, size=(n, 4))
+    loop_n = 100_000  # looping Pinocchio over 1e6 takes long; time 1e5 and scale
+
+    def looped(function):
+        start = time.perf_counter()
+        for row in qs[:loop_n]:
+            function(row)
+        return (time.perf_counter() - start) * n / loop_n
+
+    def pin_fk_row(row):
+        pin.forwardKinematics(pmodel, data, row)
+        pin.updateFramePlacement(pmodel, data, tool)
+
+    def best(function) -> float:  # best of 3, seconds
+        return min(timeit.repeat(function, number=1, repeat=3))
+
+    positions, gamma = forward_batch(model, qs)
+    t_fk = best(lambda: forward_batch(model, qs))
+    t_ik = best(lambda: inverse_batch(model, positions, gamma))
+    t_jac = best(lambda: jacobian_batch(model, qs))
+    t_pin_fk = looped(pin_fk_row)
+    t_pin_jac = looped(lambda row: pin.computeFrameJacobian(pmodel, data, row, tool, world))
+    batch = [
+        {'call': 'batch FK 1e6', 'ours_s': t_fk, 'pinocchio_loop_s': t_pin_fk,
+         'speedup': t_pin_fk / t_fk},
+        {'call': 'batch IK 1e6 (both branches)', 'ours_s': t_ik,
+         'pinocchio_loop_s': t_pin_fk, 'speedup': t_pin_fk / t_ik,
+         'baseline': 'looped Pinocchio FK'},
+        {'call': 'batch Jacobian 1e6', 'ours_s': t_jac, 'pinocchio_loop_s': t_pin_jac,
+         'speedup': t_pin_jac / t_jac},
+    ]
+    return {'per_call': rows, 'batch': batch}
+
+
+def show(group: str, result: dict) -> None:
+    print(f'\n== {group} ==')
+    if group == 'loop':
+        from loop import show as show_loop
+
+        show_loop(result)
+    if group == 'services':
+        from services import show as show_services
+
+        show_services(result)
+    if group == 'record':
+        from record import show as show_record
+
+        show_record(result)
+    for row in result.get('per_call', []):
+        print(f"{row['call']:<22} ours {row['ours_us']:7.2f} us   Pinocchio "
+              f"{row['pinocchio_us']:6.2f} us   ratio {row['ratio']:5.2f} (target "
+              f"{row['target']})   [{row['baseline']}]")
+    for row in result.get('batch', []):
+        print(f"{row['call']:<30} ours {row['ours_s']:7.3f} s   looping Pinocchio "
+              f"{row['pinocchio_loop_s']:7.3f} s   speed-up {row['speedup']:6.1f}x "
+              '(target >= 5)')
+
+
+def bench_dynamics() -> dict:
+    import pinocchio as pin
+    from scara_dynamics.closed_form import ClosedFormDynamics
+    from scara_kinematics.description import load_description
+    from scara_kinematics.pinocchio_model import build_pinocchio_model
+
+    robot = load_description(str(CONFIG))
+    ours = ClosedFormDynamics(robot)
+    model = build_pinocchio_model(robot)
+    data = model.createData()
+    q = np.array([0.08, 0.3, 0.2, 0.05])
+    qd = np.array([0.1, 0.5, -0.3, 0.05])
+    qdd = np.array([0.2, 1.0, -1.0, 0.1])
+    zero = np.zeros(4)
+    tau = ours.inverse_dynamics(q, qd, qdd)
+    rows = []
+    for name, mine, theirs, baseline in (
+            ('M(q)', lambda: ours.mass_matrix(q), lambda: pin.crba(model, data, q), 'crba'),
+            ('C(q, qd) qd', lambda: ours.coriolis(q, qd),
+             lambda: pin.rnea(model, data, q, qd, zero), 'rnea(q, qd, 0)'),
+            ('g(q)', lambda: ours.gravity(q),
+             lambda: pin.computeGeneralizedGravity(model, data, q), 'computeGeneralizedGravity'),
+            ('tau (inverse dynamics)', lambda: ours.inverse_dynamics(q, qd, qdd),
+             lambda: pin.rnea(model, data, q, qd, qdd), 'rnea'),
+            ('qdd (forward dynamics)', lambda: ours.forward_dynamics(q, qd, tau),
+             lambda: pin.aba(model, data, q, qd, tau), 'aba')):
+        t_ours, t_pin = per_call_us(mine), per_call_us(theirs)
+        rows.append({'call': name, 'ours_us': t_ours, 'pinocchio_us': t_pin,
+                     'ratio': t_ours / t_pin, 'baseline': baseline, 'target': '<= 1.5'})
+    return {'per_call': rows}
+
+
+def bench_loop() -> dict:
+    from loop import bench_loop as run_loop
+
+    return run_loop(float(os.environ.get('SCARA_BENCH_LOOP_SECONDS', '60')))
+
+
+def bench_services() -> dict:
+    from services import bench_services as run_services
+
+    return run_services()
+
+
+def bench_record() -> dict:
+    from record import bench_record as run_record
+
+    return run_record()
+
+
+GROUPS = {'kinematics': bench_kinematics, 'dynamics': bench_dynamics,
+          'services': bench_services, 'loop': bench_loop, 'record': bench_record}
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(prog='scripts/bench.sh')
+    parser.add_argument('groups', nargs='*', choices=[[], *GROUPS], default=[],
+                        help='benchmark groups (default: all)')
+    args = parser.parse_args(argv)
+    groups = args.groups or list(GROUPS)
+    results = json.loads(RESULTS.read_text()) if RESULTS.exists() else {}
+    results['machine'] = machine()
+    print(f"machine: {results['machine']}")
+    for group in groups:
+        results[group] = GROUPS[group]()
+        results[group]['when'] = time.strftime('%Y-%m-%dT%H:%M:%S%z')
+        show(group, results[group])
+    RESULTS.parent.mkdir(exist_ok=True)
+    RESULTS.write_text(json.dumps(results, indent=2, default=float))
+    print(f'\nwritten: {RESULTS.relative_to(ROOT)}')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv[1:]))

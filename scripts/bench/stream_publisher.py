@@ -1,0 +1,48 @@
+"""Publish JointState on TOPIC at RATE Hz for SECONDS (stamp.sec = index); print the count.
+
+    python stream_publisher.py TOPIC RATE SECONDS
+Waits for a subscriber first; deadlines are absolute, late ones are caught up.
+"""
+from __future__ import annotations
+
+import json
+import sys
+import time
+
+import rclpy
+from scara_kinematics.node_support import PUBLISH_QOS
+from sensor_msgs.msg import JointState
+
+
+def main(argv: list[str]) -> int:
+    topic, rate, seconds = argv[0], float(argv[1]), float(argv[2])
+    rclpy.init()
+    node = rclpy.create_node('bench_stream_publisher')
+    publisher = node.create_publisher(JointState, topic, PUBLISH_QOS)
+    deadline = time.monotonic() + 30.0
+    while publisher.get_subscription_count() == 0:
+        if time.monotonic() > deadline:
+            print('no subscriber', file=sys.stderr)
+            return 1
+        time.sleep(0.05)
+    time.sleep(1.0)
+    msg = JointState(name=['joint1', 'joint2', 'joint3', 'joint4'], position=[0.0] * 4,
+                     velocity=[0.0] * 4, effort=[0.0] * 4)
+    count = int(rate * seconds)
+    start = time.monotonic()
+    for k in range(count):
+        wait = start + k / rate - time.monotonic()
+        if wait > 0:
+            time.sleep(wait)
+        msg.header.stamp.sec = k
+        publisher.publish(msg)
+    elapsed = time.monotonic() - start
+    time.sleep(1.0)
+    print(json.dumps({'published': count, 'seconds': elapsed}))
+    node.destroy_node()
+    rclpy.try_shutdown()
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main(sys.argv[1:]))
