@@ -126,6 +126,7 @@ def measure(deployment: str, seconds: float, observer: Observer) -> dict:
     grid = (stamps - stamps[0]) // TICK_NS
     lost_states = int(grid[-1] + 1 - len(set(grid.tolist())))
     tracking = {_stamp(m): (t, m) for t, m in answers if m.mode == 0}
+    replied = {_stamp(m) for _, m in answers} | set(tracking)  # in either mode
     first, last = stamps[0], stamps[-1]
     answered = [s for s in stamps if s in tracking]
     inside = [s for s in tracking if first <= s <= last]
@@ -138,7 +139,7 @@ def measure(deployment: str, seconds: float, observer: Observer) -> dict:
     return {
         'deployment': deployment, 'seconds': elapsed, 'exit_codes': codes, 'alive': alive,
         'joint_states': len(states), 'joint_states_lost': lost_states,
-        'controller_state_lost': int(len(stamps) - len(answered)),
+        'controller_state_lost': int(sum(1 for s in stamps if s not in replied)),
         'effort_command_short': int(max(0, len(states) - efforts)),
         'safe_steps': int(sum(1 for _, m in answers if m.mode != 0)),
         'reaction_p50_ms': float(np.percentile(reaction, 50)),
