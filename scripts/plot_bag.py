@@ -75,14 +75,18 @@ def effort_figures(data: dict) -> dict | None:
     return {key: np.array(value) for key, value in rows.items()}
 
 
-def plot_efforts(rows: dict, path: pathlib.Path, title: str) -> None:
+_FIRST = {'linewidth': 2.5, 'alpha': 0.6}  # the measured curve, under the others
+_STYLES = [('-', _FIRST), ('--', {}), (':', {})]
+
+
+def plot_joints(t, curves, axes_labels, path: pathlib.Path, title: str) -> None:
+    """Four stacked panels (one per joint) over time ``t``; ``curves`` is a list of
+    (label, n x 4 values) drawn in every panel; ``axes_labels`` the y labels."""
     figure, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
-    for k, (axis, (name, unit)) in enumerate(zip(axes, EFFORTS)):
-        axis.plot(rows['t'], rows['sim'][:, k], label='simulator (joint_states.effort)',
-                  linewidth=2.5, alpha=0.6)
-        axis.plot(rows['t'], rows['closed'][:, k], '--', label='closed-form model')
-        axis.plot(rows['t'], rows['pin'][:, k], ':', label='Pinocchio (rnea)')
-        axis.set_ylabel(f'{name} ({unit})')
+    for k, (axis, ylabel) in enumerate(zip(axes, axes_labels)):
+        for (label, values), (style, extra) in zip(curves, _STYLES):
+            axis.plot(t, values[:, k], style, label=label, **extra)
+        axis.set_ylabel(ylabel)
         axis.grid(True, alpha=0.3)
     axes[0].legend(loc='upper right', fontsize=8)
     axes[-1].set_xlabel('time (s)')
@@ -90,21 +94,18 @@ def plot_efforts(rows: dict, path: pathlib.Path, title: str) -> None:
     figure.tight_layout()
     figure.savefig(path, dpi=100)
     plt.close(figure)
+
+
+def plot_efforts(rows: dict, path: pathlib.Path, title: str) -> None:
+    plot_joints(rows['t'], [('simulator (joint_states.effort)', rows['sim']),
+                            ('closed-form model', rows['closed']),
+                            ('Pinocchio (rnea)', rows['pin'])],
+                [f'{name} ({unit})' for name, unit in EFFORTS], path, title)
 
 
 def plot_positions(rows: dict, path: pathlib.Path, title: str) -> None:
-    figure, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
-    for k, (axis, (name, unit)) in enumerate(zip(axes, JOINTS)):
-        axis.plot(rows['t'], rows['q_ref'][:, k], label='reference', linewidth=2.5, alpha=0.6)
-        axis.plot(rows['t'], rows['q'][:, k], '--', label='simulator')
-        axis.set_ylabel(f'{name} ({unit})')
-        axis.grid(True, alpha=0.3)
-    axes[0].legend(loc='upper right', fontsize=8)
-    axes[-1].set_xlabel('time (s)')
-    figure.suptitle(title)
-    figure.tight_layout()
-    figure.savefig(path, dpi=100)
-    plt.close(figure)
+    plot_joints(rows['t'], [('reference', rows['q_ref']), ('simulator', rows['q'])],
+                [f'{name} ({unit})' for name, unit in JOINTS], path, title)
 
 
 def tracking(data: dict, transient: float):
@@ -118,17 +119,8 @@ def tracking(data: dict, transient: float):
 
 
 def plot_tracking(t, error, path: pathlib.Path, title: str) -> None:
-    figure, axes = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
-    for k, (axis, (name, unit)) in enumerate(zip(axes, JOINTS)):
-        axis.plot(t, error[:, k], label=f'e = {name}_ref - {name}')
-        axis.set_ylabel(f'error ({unit})')
-        axis.legend(loc='upper right', fontsize=8)
-        axis.grid(True, alpha=0.3)
-    axes[-1].set_xlabel('time (s)')
-    figure.suptitle(title)
-    figure.tight_layout()
-    figure.savefig(path, dpi=100)
-    plt.close(figure)
+    plot_joints(t, [('e = q_ref - q', error)],
+                [f'{name} error ({unit})' for name, unit in JOINTS], path, title)
 
 
 def plot_bag(bag, outdir, name: str = '', transient: float = 3.0) -> dict:
