@@ -2,17 +2,8 @@
 from __future__ import annotations
 
 import numpy as np
-from scara_kinematics.checks import InputError, NonFiniteInput
 from scara_kinematics.joint_state import JointStateReader
-
-
-def _field(values, order, count: int, what: str) -> np.ndarray:
-    if len(values) != count:
-        raise InputError(f'{what} has {len(values)} values for {count} names')
-    array = np.asarray(values, dtype=float)[order]
-    if not np.isfinite(array).all():
-        raise NonFiniteInput(f'{what} {array.tolist()} is not finite')
-    return array
+from scara_kinematics.joint_state import mapped_field as _field
 
 
 def read_setpoint(reader: JointStateReader, msg) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -69,6 +69,7 @@ class JointStateSimulator(Node):
                     'Coulomb friction per joint (N | N*m)', minimum=0.0)))
         except ValueError as error:
             raise StartupError(str(error)) from None
+        self.command_timeout_ns = int(self.command_timeout * 1e9)
         self.simulator = JointSimulator(self.description, settings)
         self.period_ns = int(round(1e9 / rate))
         self.dt = self.period_ns * 1e-9
@@ -121,8 +122,6 @@ class JointStateSimulator(Node):
     def on_tick(self, k: int) -> None:
         if not self.context.ok():
             return
-        now = time.monotonic_ns()
-        timeout_ns = self.command_timeout * 1e9
         sim = self.simulator
         stamp = self.schedule.stamp_ns(k)
         if self.mode == 'kinematic':
@@ -135,7 +134,8 @@ class JointStateSimulator(Node):
             effort = sim.required_effort(q, qd, qdd)
         else:
             command = self.command
-            fresh = command is not None and now - command[1] <= timeout_ns
+            fresh = (command is not None
+                     and time.monotonic_ns() - command[1] <= self.command_timeout_ns)
             effort = sim.set_effort(command[0] if fresh else np.zeros(4))
             if k > 0 and not sim.step(self.dt):
                 self.log.error('step', 'simulation step went non-finite: state kept')

@@ -43,16 +43,18 @@ class JointStateReader:
         """(q, qd) in joint order; qd is None when ``velocity`` is empty. InputError if bad."""
         order = self.order(names)
         count = len(self._names)
-        if len(position) != count:
-            raise InputError(f'position has {len(position)} values for {count} names')
-        q = np.asarray(position, dtype=float)[order]
-        if not np.isfinite(q).all():
-            raise NonFiniteInput(f'position {q.tolist()} is not finite')
+        q = mapped_field(position, order, count, 'position')
         if len(velocity) == 0:
             return q, None
-        if len(velocity) != count:
-            raise InputError(f'velocity has {len(velocity)} values for {count} names')
-        qd = np.asarray(velocity, dtype=float)[order]
-        if not np.isfinite(qd).all():
-            raise NonFiniteInput(f'velocity {qd.tolist()} is not finite')
-        return q, qd
+        return q, mapped_field(velocity, order, count, 'velocity')
+
+
+def mapped_field(values, order, count: int, what: str) -> np.ndarray:
+    """One array field of a message with ``count`` names, put in joint order by ``order``
+    (from JointStateReader.order); InputError on a wrong length, NonFiniteInput on NaN/inf."""
+    if len(values) != count:
+        raise InputError(f'{what} has {len(values)} values for {count} names')
+    array = np.asarray(values, dtype=float)[order]
+    if not np.isfinite(array).all():
+        raise NonFiniteInput(f'{what} {array.tolist()} is not finite')
+    return array

@@ -177,6 +177,3 @@ class StreamExecutor:
         except Exception:  # the node lives on; the bug is reported
             if self.nodes[0].context.ok():  # at shutdown a publish fails, harmlessly
                 log.error('callback', f'callback failed:\n{traceback.format_exc()}')
-
-    def shutdown(self, timeout_sec: float | None = None) -> bool:
-        return True
