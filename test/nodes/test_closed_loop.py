@@ -123,7 +123,10 @@ class Loop:
         watchdog has its own test)."""
         for attempt in range(attempts):
             marks = self.marks()
-            self.wait(seconds)
+            # counted, not timed: a window holds ``seconds`` worth of joint states
+            self.rx.wait_for('/scara/joint_states', marks['/scara/joint_states']
+                             + int(seconds * 1000), timeout=20 + 10 * seconds)
+            self.wait(0.0)
             error, stamps, dense = self.tracking_error(marks)
             assert len(error) > 0.5 * seconds * 1000, f'only {len(error)} joint states'
             answers = self.since(marks, '/scara/controller_state')

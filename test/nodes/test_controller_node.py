@@ -191,9 +191,9 @@ def test_without_joint_states_the_watchdog_publishes_the_safe_output(link):
     link.setpoint(now, q)
     link.state(now, q)
     before = link.out.count('/scara/effort_command')
-    time.sleep(0.5)  # silence: the watchdog ticks every TIMEOUT / 2
+    # silence: the watchdog ticks every TIMEOUT / 2 and answers each tick
+    link.out.wait_for('/scara/effort_command', before + 3, timeout=10)
     efforts = link.out.messages('/scara/effort_command', before)
-    assert len(efforts) >= 3
     np.testing.assert_allclose(efforts[-1][1].data, gravity(q), atol=1e-12)
     state = link.out.messages('/scara/controller_state')[-1][1]
     assert state.mode == ControllerState.MODE_SAFE

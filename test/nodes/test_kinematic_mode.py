@@ -1,8 +1,6 @@
 """The seed's Part 6 over DDS: in kinematic mode the simulator follows the reference
 exactly and reports the effort that motion needs; it must equal the closed form's
 tau = M qdd + C qd + g along the reference (the simulator computes it by rnea)."""
-import time
-
 import numpy as np
 import pytest
 from conftest import CONFIG
@@ -22,7 +20,7 @@ def test_reported_effort_is_the_inverse_dynamics_along_the_reference(start_node,
     rx = capture({'/scara/joint_states': JointState, '/scara/reference': JointSetpoint})
     rx.wait_for_publishers()
     rx.wait_for('/scara/joint_states', 10)
-    time.sleep(1.5)
+    rx.wait_for('/scara/joint_states', 1500, timeout=30)  # counted, not timed: 1.5 s
     refs = {stamp_of(m): m for _, m in rx.messages('/scara/reference')}
     states = [m for _, m in rx.messages('/scara/joint_states') if stamp_of(m) in refs]
     assert len(states) > 500

@@ -1,6 +1,8 @@
 """joint_state_simulator over DDS: the published state obeys the commanded effort
-(accelerations recovered from the positions), clamping, timeout, bad commands."""
+(accelerations recovered from the positions), clamping, timeout, bad commands, and
+it stays the state at its stamp across a stall."""
 import math
+import signal
 import time
 
 import numpy as np
@@ -17,28 +19,35 @@ HOLD = -M4 * G  # N: the quill's weight, upwards (b4 grows downwards)
 
 
 class Sim:
-    def __init__(self, ros_client, start_node, capture):
-        self.process = start_node('scara_dynamics', 'joint_state_simulator')
+    def __init__(self, ros_client, start_node, capture, namespace='/scara', *ros_args):
+        self.process = start_node('scara_dynamics', 'joint_state_simulator', *ros_args,
+                                  namespace=namespace)
         node, _ = ros_client
-        self.commands = node.create_publisher(Float64MultiArray, '/scara/effort_command',
+        self.topic = f'{namespace}/joint_states'
+        self.commands = node.create_publisher(Float64MultiArray, f'{namespace}/effort_command',
                                               STREAM_QOS)
-        self.rx = capture({'/scara/joint_states': JointState})
+        self.rx = capture({self.topic: JointState})
         self.rx.wait_for_publishers()
         deadline = time.monotonic() + 20.0
         while self.commands.get_subscription_count() == 0:
             assert time.monotonic() < deadline, 'simulator did not subscribe effort_command'
             time.sleep(0.05)
-        self.rx.wait_for('/scara/joint_states', 10)
+        self.rx.wait_for(self.topic, 10)
 
-    def command(self, effort, seconds, rate=200.0):
-        """Send ``effort`` at ``rate`` for ``seconds``; the states published meanwhile."""
-        start = self.rx.count('/scara/joint_states')
-        end = time.monotonic() + seconds
-        while time.monotonic() < end:
+    def states(self, start: int) -> list:
+        return [m for _, m in self.rx.messages(self.topic, start)]
+
+    def command(self, effort, states: int, rate=200.0, timeout=20.0):
+        """Send ``effort`` at ``rate`` until ``states`` more joint states (1 ms each)
+        have come; those states. Counted, not timed: a stalled machine only slows it."""
+        start = self.rx.count(self.topic)
+        deadline = time.monotonic() + timeout
+        while self.rx.count(self.topic) < start + states:
+            assert time.monotonic() < deadline, f'{states} joint states not seen in {timeout} s'
             self.commands.publish(Float64MultiArray(data=[float(v) for v in effort]))
             time.sleep(1.0 / rate)
         assert self.process.alive(), self.process.output()[-2000:]
-        return [m for _, m in self.rx.messages('/scara/joint_states', start)]
+        return self.states(start)
 
 
 @pytest.fixture(scope='module')
@@ -47,8 +56,7 @@ def sim(ros_client, start_node, capture):
 
 
 def test_states_are_complete_and_stamped_on_the_1_ms_grid(sim):
-    states = sim.command([0.0, 0.0, 0.0, HOLD], 0.3)
-    assert len(states) > 100
+    states = sim.command([0.0, 0.0, 0.0, HOLD], 300)
     for msg in states:
         assert msg.name == ['joint1', 'joint2', 'joint3', 'joint4']
         assert len(msg.position) == len(msg.velocity) == len(msg.effort) == 4
@@ -59,8 +67,8 @@ def test_states_are_complete_and_stamped_on_the_1_ms_grid(sim):
 
 def test_the_quill_moves_as_the_net_force_says(sim):
     # hold it at its stop first, then pull 0.5 N more than its weight: b4'' = -0.5 / m4
-    sim.command([0.0, 0.0, 0.0, HOLD], 0.3)
-    states = sim.command([0.0, 0.0, 0.0, HOLD - 0.5], 0.25)[50:]  # settled on the command
+    sim.command([0.0, 0.0, 0.0, HOLD], 300)
+    states = sim.command([0.0, 0.0, 0.0, HOLD - 0.5], 250)[50:]  # settled on the command
     t = np.array([stamp_of(m) for m in states]) * 1e-9
     b4 = np.array([m.position[3] for m in states])
     moving = b4 < 0.2 - 1e-6
@@ -71,16 +79,16 @@ def test_the_quill_moves_as_the_net_force_says(sim):
 
 
 def test_effort_is_clamped_to_the_limits(sim):
-    states = sim.command([1e4, -1e4, 0.0, HOLD], 0.1)
+    states = sim.command([1e4, -1e4, 0.0, HOLD], 100)
     np.testing.assert_allclose(states[-1].effort, [200.0, -50.0, 0.0, HOLD], atol=1e-12)
-    sim.command([0.0, 0.0, 0.0, HOLD], 0.1)
+    sim.command([0.0, 0.0, 0.0, HOLD], 100)
 
 
 @pytest.mark.parametrize('bad', [[1.0, 2.0, 3.0], [0.0, math.nan, 0.0, 0.0],
                                  [0.0, 0.0, math.inf, 0.0], []])
 def test_bad_commands_are_dropped_and_the_last_good_one_stays(sim, bad):
-    sim.command([0.0, 0.0, 0.0, HOLD], 0.1)
-    states = sim.command(bad, 0.05)
+    sim.command([0.0, 0.0, 0.0, HOLD], 100)
+    states = sim.command(bad, 50)
     assert states, 'no joint states while bad commands came'
     np.testing.assert_allclose(states[-1].effort, [0.0, 0.0, 0.0, HOLD], atol=1e-12)
     assert all(np.isfinite(m.position).all() and np.isfinite(m.velocity).all()
@@ -88,11 +96,45 @@ def test_bad_commands_are_dropped_and_the_last_good_one_stays(sim, bad):
 
 
 def test_a_stale_command_counts_as_zero_effort(sim):
-    sim.command([0.0, 0.0, 0.0, HOLD], 0.1)
-    start = sim.rx.count('/scara/joint_states')
-    time.sleep(0.4)  # command_timeout is 0.1 s
-    states = [m for _, m in sim.rx.messages('/scara/joint_states', start)]
-    assert states[-1].effort.tolist() == [0.0, 0.0, 0.0, 0.0]
+    sim.command([0.0, 0.0, 0.0, HOLD], 100)
+    start = sim.rx.count(sim.topic)
+    time.sleep(0.2)  # command_timeout is 0.1 s: then the effort falls to zero
+    sim.rx.wait_for(sim.topic, start + 500)  # and the quill onto its stop
+    states = sim.states(start)
     np.testing.assert_allclose(states[0].effort, [0.0, 0.0, 0.0, HOLD], atol=1e-12)
+    assert states[-1].effort.tolist() == [0.0, 0.0, 0.0, 0.0]
     assert states[-1].position[3] == pytest.approx(0.2)  # fallen onto its stop, held there
     assert states[-1].velocity[3] == 0.0
+
+
+@pytest.fixture(scope='module')
+def patient_sim(ros_client, start_node, capture):
+    """A second simulator whose commands stay fresh for 2 s: a stall can be survived."""
+    return Sim(ros_client, start_node, capture, '/scara_patient', '-p', 'command_timeout:=2.0')
+
+
+def test_a_stalled_simulator_catches_up_with_the_physics_of_its_stamps(patient_sim):
+    """SIGSTOP the process for 0.3 s (beyond the schedule's 100-period lag): its stamps
+    jump ahead, and the state after the gap is still the state at its stamp."""
+    sim = patient_sim
+    sim.command([0.0, 0.0, 0.0, HOLD], 100)  # at rest on its stop, held
+    pull = HOLD - 0.05  # 0.05 N up beyond the weight: b4'' = -0.05 / m4 = -0.1 m/s^2
+    before = sim.command([0.0, 0.0, 0.0, pull], 100)
+    sim.process.process.send_signal(signal.SIGSTOP)
+    try:
+        time.sleep(0.3)
+    finally:
+        sim.process.process.send_signal(signal.SIGCONT)
+    after = sim.command([0.0, 0.0, 0.0, pull], 100)
+    states = [m for m in before + after
+              if m.effort[3] == pytest.approx(pull, abs=1e-12) and m.position[3] < 0.2 - 1e-6]
+    stamps = np.array([stamp_of(m) for m in states])
+    assert np.diff(stamps).max() >= 100_000_000, 'no stall seen in the stamps'
+    t = (stamps - stamps[0]) * 1e-9
+    b4 = np.array([m.position[3] for m in states])
+    # one parabola b0 + v0 t + a t^2 / 2 through both sides of the gap, with a from
+    # the net force; had the simulator not integrated the gap, the two sides would
+    # sit 0.3 s apart in time and not on one parabola
+    fit = np.polyfit(t, b4, 2)
+    assert fit[0] * 2 == pytest.approx(-0.05 / M4, rel=1e-3)
+    np.testing.assert_allclose(np.polyval(fit, t), b4, atol=1e-9)

@@ -77,6 +77,7 @@ class JointStateSimulator(Node):
         self.command = None  # (effort array, monotonic ns received)
         self.setpoints = SetpointBuffer()
         self.dropped = 0
+        self.integrated_k = 0  # the tick the simulated state stands at
         self.log = ThrottledLog(self.get_logger())
         self.out = JointState()
         self.out.name = list(self.description.joint_names)
@@ -137,8 +138,13 @@ class JointStateSimulator(Node):
             fresh = (command is not None
                      and time.monotonic_ns() - command[1] <= self.command_timeout_ns)
             effort = sim.set_effort(command[0] if fresh else np.zeros(4))
-            if k > 0 and not sim.step(self.dt):
-                self.log.error('step', 'simulation step went non-finite: state kept')
+            # every period since the last tick, also those a stall skipped: the
+            # state published is always the state at its stamp
+            for _ in range(k - self.integrated_k):
+                if not sim.step(self.dt):
+                    self.log.error('step', 'simulation step went non-finite: state kept')
+                    break
+            self.integrated_k = k
         self.publish(stamp, sim.q, sim.qd, effort)
 
     def publish(self, stamp: int, q, qd, effort) -> None:
