@@ -47,10 +47,14 @@ def test_quintic_and_cartesian_defaults_start(tmp_path):
     for profile in ('quintic', 'cartesian'):
         node = NodeProcess('scara_dynamics', 'reference_generator', '-p', f'profile:={profile}',
                            '-r', f'__ns:=/{profile}_defaults', log_dir=tmp_path)
-        time.sleep(3.0)
+        started = f'{profile} reference at 1000 Hz (4 s, then holds)'
+        deadline = time.monotonic() + 20.0
+        while started not in node.output() and node.alive() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        time.sleep(0.5)  # and it goes on
         assert node.alive(), node.output()
         assert node.stop() == 0
-        assert f'{profile} reference at 1000 Hz (4 s, then holds)' in node.output()
+        assert started in node.output()
 
 
 def test_a_quintic_from_parameters_ends_at_its_waypoint(start_node, capture):
