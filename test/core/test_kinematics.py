@@ -240,13 +240,17 @@ def test_manipulability_and_condition():
 def test_batch_forms_equal_the_scalar_ones():
     rng = np.random.default_rng(RNG_SEED + 4)
     q = random_q(rng, 500, wide=True)
+    given = q.copy()
     positions, gamma = forward_batch(MODEL, q)
+    assert positions.shape == (500, 3) and gamma.shape == (500,)
+    assert (q == given).all()  # it works in place, on its own copy
     jacobians = jacobian_batch(MODEL, q)
     solutions, reachable, within = inverse_batch(MODEL, positions, gamma)
     assert reachable.all()
     for i in range(len(q)):
         pose = forward(MODEL, q[i])
         np.testing.assert_allclose(positions[i], pose.position, atol=1e-15)
+        assert gamma[i] == pytest.approx(pose.gamma, abs=1e-15)
         np.testing.assert_allclose(jacobians[i], jacobian(MODEL, q[i]), atol=1e-15)
         result = ik.inverse(MODEL, pose.position, pose.rotation, ignore_limits=True)
         for branch in range(2):
