@@ -9,7 +9,9 @@ absolute deadlines run by its executor.
 - mode ``dynamic``: integrates the forward dynamics under the newest
   ``effort_command`` (std_msgs/Float64MultiArray, joint order; clamped to the
   effort limits); a command older than ``command_timeout`` counts as zero.
-  ``effort`` reports the effort applied.
+  ``effort`` reports the effort applied. After a stall of the process (its
+  schedule skips ahead, with a throttled warning) the periods skipped are
+  integrated too, under the effort held: a state is always the state at its stamp.
 - mode ``kinematic``: follows ``reference`` (scara_interfaces/JointSetpoint)
   exactly: each tick publishes the setpoint of its stamp (the reference ticks
   on the same grid, two periods ahead; one that came late is carried by its
