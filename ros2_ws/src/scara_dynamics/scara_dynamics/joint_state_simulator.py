@@ -11,7 +11,8 @@ absolute deadlines run by its executor.
   effort limits); a command older than ``command_timeout`` counts as zero.
   ``effort`` reports the effort applied. After a stall of the process (its
   schedule skips ahead, with a throttled warning) the periods skipped are
-  integrated too, under the effort held: a state is always the state at its stamp.
+  integrated too, under the effort of the tick that catches up: a state is always
+  the state at its stamp.
 - mode ``kinematic``: follows ``reference`` (scara_interfaces/JointSetpoint)
   exactly: each tick publishes the setpoint of its stamp (the reference ticks
   on the same grid, two periods ahead; one that came late is carried by its
