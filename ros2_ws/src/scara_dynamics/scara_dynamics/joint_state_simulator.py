@@ -11,8 +11,8 @@ absolute deadlines run by its executor.
   effort limits); a command older than ``command_timeout`` counts as zero.
   ``effort`` reports the effort applied. After a stall of the process (its
   schedule skips ahead, with a throttled warning) the periods skipped are
-  integrated too, under the effort of the tick that catches up: a state is always
-  the state at its stamp.
+  integrated too (up to 10 000 of them), under the effort of the tick that
+  catches up: a state is always the state at its stamp.
 - mode ``kinematic``: follows ``reference`` (scara_interfaces/JointSetpoint)
   exactly: each tick publishes the setpoint of its stamp (the reference ticks
   on the same grid, two periods ahead; one that came late is carried by its
@@ -43,6 +43,7 @@ from .loop_support import add_schedule
 from .setpoints import SetpointBuffer
 from .simulator import INTEGRATORS, JointSimulator, SimulatorSettings
 
+CATCH_UP_LIMIT = 10_000  # periods integrated at most after a stall (~0.2 s of CPU)
 MODES = ('dynamic', 'kinematic')
 
 
@@ -142,8 +143,13 @@ class JointStateSimulator(Node):
                      and time.monotonic_ns() - command[1] <= self.command_timeout_ns)
             effort = sim.set_effort(command[0] if fresh else np.zeros(4))
             # every period since the last tick, also those a stall skipped: the
-            # state published is always the state at its stamp
-            for _ in range(k - self.integrated_k):
+            # state published is always the state at its stamp (up to 10 s of them)
+            steps = k - self.integrated_k
+            if steps > CATCH_UP_LIMIT:
+                self.log.warning('catch-up', f'stalled for {steps * self.dt:.1f} s: simulated '
+                                 f'{CATCH_UP_LIMIT * self.dt:.1f} s of it')
+                steps = CATCH_UP_LIMIT
+            for _ in range(steps):
                 if not sim.step(self.dt):
                     self.log.error('step', 'simulation step went non-finite: state kept')
                     break
