@@ -90,6 +90,9 @@ class Loop:
 
     def wait(self, seconds):
         time.sleep(seconds)
+        self.assert_alive()
+
+    def assert_alive(self):
         for node in self.processes:
             assert node.alive(), f'{node.name} died:\n{node.output()[-2000:]}'
 
@@ -126,7 +129,7 @@ class Loop:
             # counted, not timed: a window holds ``seconds`` worth of joint states
             self.rx.wait_for('/scara/joint_states', marks['/scara/joint_states']
                              + int(seconds * 1000), timeout=20 + 10 * seconds)
-            self.wait(0.0)
+            self.assert_alive()
             error, stamps, dense = self.tracking_error(marks)
             assert len(error) > 0.5 * seconds * 1000, f'only {len(error)} joint states'
             answers = self.since(marks, '/scara/controller_state')

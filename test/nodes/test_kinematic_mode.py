@@ -49,8 +49,7 @@ def test_reported_effort_is_the_inverse_dynamics_along_the_reference(start_node,
               if ref_stamps[0] <= stamp_of(m) <= ref_stamps[-1]]
     assert len(states) > 1000
     model = ClosedFormDynamics(ROBOT)
-    exact, worst = 0, 0.0
-    unknown = 0
+    exact, unknown, worst = 0, 0, 0.0
     for state in states:
         found = followed(refs, ref_stamps, state)
         if found is None:
