@@ -8,8 +8,8 @@ import sys
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from scara_interfaces.srv import ComputeFK, ComputeIK, ComputeJacobian
-from scara_kinematics.rotations import arm_quaternion
-from scara_kinematics.service_call import ServiceTimeout, call, wait_for_service
+from scara_kinematics.core.rotations import arm_quaternion
+from scara_kinematics.runtime.services import ServiceTimeout, call, wait_for_service
 
 
 def _joints(text: list[str]) -> list[float]:

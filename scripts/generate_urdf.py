@@ -6,8 +6,8 @@ import argparse
 import pathlib
 import sys
 
-from scara_dynamics.urdf import urdf_text
-from scara_kinematics.description import ConfigError, load_description
+from scara_dynamics.core.urdf import urdf_text
+from scara_kinematics.core.description import ConfigError, load_description
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 

@@ -19,16 +19,10 @@ import subprocess
 import sys
 import time
 
+from scara_dynamics.nodes import SUITE
+
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 INSTALL = ROOT / 'ros2_ws' / 'install'
-NODES = {  # container name: (package, executable)
-    'reference': ('scara_dynamics', 'reference_generator'),
-    'simulator': ('scara_dynamics', 'joint_state_simulator'),
-    'controller': ('scara_dynamics', 'computed_torque_controller'),
-    'jacobian': ('scara_kinematics', 'jacobian_publisher'),
-    'kinematics': ('scara_kinematics', 'kinematics_server'),
-    'dynamics': ('scara_dynamics', 'dynamics_server'),
-}
 _PR_SET_PDEATHSIG = 1
 
 
@@ -84,10 +78,10 @@ def commands(args) -> list[tuple[str, list[str]]]:
            '-p', f'profile:={args.profile}']
     if args.deployment == 'container':
         started = [('scara_container', [executable('scara_dynamics', 'scara_container'),
-                                        '--nodes', ','.join(NODES), *ros])]
+                                        '--nodes', ','.join(n.key for n in SUITE), *ros])]
     else:
-        started = [(name, [executable(*NODES[key]), *ros])
-                   for key, (_, name) in NODES.items()]
+        started = [(n.executable, [executable(n.package, n.executable), *ros])
+                   for n in SUITE]
     return started
 
 

@@ -34,6 +34,7 @@ def read_bag(bag: pathlib.Path, namespace: str = '/scara') -> dict:
     from rclpy.serialization import deserialize_message
     from rosbags.rosbag2 import Reader
     from scara_interfaces.msg import ControllerState, JointSetpoint
+    from scara_kinematics.core.stamps import stamp_ns
     from sensor_msgs.msg import JointState
 
     types = {f'{namespace}/joint_states': JointState, f'{namespace}/reference': JointSetpoint,
@@ -43,16 +44,15 @@ def read_bag(bag: pathlib.Path, namespace: str = '/scara') -> dict:
         connections = [c for c in reader.connections if c.topic in types]
         for connection, _, raw in reader.messages(connections):
             msg = deserialize_message(raw, types[connection.topic])
-            stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-            out[connection.topic].append((stamp, msg))
+            out[connection.topic].append((stamp_ns(msg.header.stamp), msg))
     return {topic.rsplit('/', 1)[1]: sorted(v, key=lambda x: x[0]) for topic, v in out.items()}
 
 
 def effort_figures(data: dict) -> dict | None:
     """Matched (t, simulator effort, closed form, Pinocchio, q, q_ref) or None."""
-    from scara_dynamics.closed_form import ClosedFormDynamics
-    from scara_dynamics.pinocchio_dynamics import PinocchioDynamics
-    from scara_kinematics.description import load_description
+    from scara_dynamics.core.closed_form import ClosedFormDynamics
+    from scara_dynamics.core.pinocchio_dynamics import PinocchioDynamics
+    from scara_kinematics.core.description import load_description
 
     refs = {stamp: msg for stamp, msg in data['reference']}
     pairs = [(stamp, state, refs[stamp]) for stamp, state in data['joint_states']

@@ -85,7 +85,7 @@ def ros_client():
 
 def service_client(ros_client, service_type, name: str, timeout: float = 20.0):
     """A client of ``name`` on the test node, returned once the service is discovered."""
-    from scara_kinematics.service_call import wait_for_service
+    from scara_kinematics.runtime.services import wait_for_service
 
     node, executor = ros_client
     client = node.create_client(service_type, name)
@@ -126,7 +126,7 @@ class Capture:
 
         import rclpy
         from rclpy.qos import QoSProfile, ReliabilityPolicy
-        from scara_kinematics.stream_executor import StreamExecutor
+        from scara_kinematics.runtime.stream_executor import StreamExecutor
 
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
@@ -191,4 +191,20 @@ def capture():
 
 def stamp_of(msg) -> int:
     """header.stamp in integer nanoseconds."""
-    return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+    from scara_kinematics.core.stamps import stamp_ns
+
+    return stamp_ns(msg.header.stamp)
+
+
+def set_parameters(ros_client, node: str, values: dict, timeout: float = 20.0) -> list:
+    """Set parameters of the running ``node`` (full name) through its SetParameters
+    service, as ``ros2 param set`` does; returns one SetParametersResult per value."""
+    from rcl_interfaces.srv import SetParameters
+    from rclpy.parameter import Parameter
+    from scara_kinematics.runtime.services import call
+
+    client = service_client(ros_client, SetParameters, f'{node}/set_parameters', timeout)
+    request = SetParameters.Request(parameters=[
+        Parameter(name, value=value).to_parameter_msg() for name, value in values.items()])
+    _, executor = ros_client
+    return list(call(executor, client, request, timeout).results)

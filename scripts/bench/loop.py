@@ -49,8 +49,8 @@ def _cpu_seconds(pid: int) -> float:
 def realtime_factor(integrator: str, seconds: float = 2.0, repeat: int = 5) -> float:
     """Simulated seconds per wall second of the simulator core at 1 kHz (no ROS):
     the best of ``repeat`` runs of ``seconds`` simulated (as timeit does)."""
-    from scara_dynamics.simulator import JointSimulator, SimulatorSettings
-    from scara_kinematics.description import load_description
+    from scara_dynamics.core.simulator import JointSimulator, SimulatorSettings
+    from scara_kinematics.core.description import load_description
 
     sim = JointSimulator(load_description(str(CONFIG)), SimulatorSettings(integrator))
     best = float('inf')
@@ -86,7 +86,9 @@ class Observer:
 
 
 def _stamp(msg) -> int:
-    return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+    from scara_kinematics.core.stamps import stamp_ns
+
+    return stamp_ns(msg.header.stamp)
 
 
 def measure(deployment: str, seconds: float, observer: Observer) -> dict:

@@ -44,13 +44,13 @@ def machine() -> dict:
 
 def bench_kinematics() -> dict:
     import pinocchio as pin
-    from scara_kinematics import inverse as ik
-    from scara_kinematics.batch import forward_batch, inverse_batch, jacobian_batch
-    from scara_kinematics.description import load_description
-    from scara_kinematics.forward import forward
-    from scara_kinematics.jacobian import jacobian
-    from scara_kinematics.model import kinematic_model
-    from scara_kinematics.pinocchio_model import build_pinocchio_model
+    from scara_kinematics.core import inverse as ik
+    from scara_kinematics.core.batch import forward_batch, inverse_batch, jacobian_batch
+    from scara_kinematics.core.description import load_description
+    from scara_kinematics.core.forward import forward
+    from scara_kinematics.core.jacobian import jacobian
+    from scara_kinematics.core.model import kinematic_model
+    from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 
     robot = load_description(str(CONFIG))
     model = kinematic_model(robot)
@@ -148,9 +148,9 @@ def show(group: str, result: dict) -> None:
 
 def bench_dynamics() -> dict:
     import pinocchio as pin
-    from scara_dynamics.closed_form import ClosedFormDynamics
-    from scara_kinematics.description import load_description
-    from scara_kinematics.pinocchio_model import build_pinocchio_model
+    from scara_dynamics.core.closed_form import ClosedFormDynamics
+    from scara_kinematics.core.description import load_description
+    from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 
     robot = load_description(str(CONFIG))
     ours = ClosedFormDynamics(robot)

@@ -12,7 +12,7 @@ import time
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
-from scara_kinematics.service_call import ServiceTimeout, call, wait_for_service
+from scara_kinematics.runtime.services import ServiceTimeout, call, wait_for_service
 
 Q = [0.08, 0.3, 0.2, 0.05]
 
@@ -23,7 +23,7 @@ def requests():
     from scara_interfaces.srv import ComputeDynamics, ComputeFK, ComputeIK, ComputeJacobian
     from std_srvs.srv import Trigger
 
-    from scara_kinematics.rotations import arm_quaternion
+    from scara_kinematics.core.rotations import arm_quaternion
 
     pose = Pose()  # the tool pose at Q (DESIGN §1 sanity figures), gamma = 0.5
     pose.position.x, pose.position.y, pose.position.z = 0.601530, -0.307700, 0.318064

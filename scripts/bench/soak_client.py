@@ -20,9 +20,9 @@ import pinocchio as pin
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from scara_interfaces.srv import ComputeIK
-from scara_kinematics.description import load_description
-from scara_kinematics.pinocchio_model import build_pinocchio_model
-from scara_kinematics.service_call import ServiceTimeout, call, wait_for_service
+from scara_kinematics.core.description import load_description
+from scara_kinematics.core.pinocchio_model import build_pinocchio_model
+from scara_kinematics.runtime.services import ServiceTimeout, call, wait_for_service
 
 CONFIG = sys.path[0] + '/../../config/scara.yaml'
 R = ComputeIK.Response

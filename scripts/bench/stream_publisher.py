@@ -10,7 +10,7 @@ import sys
 import time
 
 import rclpy
-from scara_kinematics.node_support import PUBLISH_QOS
+from scara_kinematics.runtime.qos import PUBLISH_QOS
 from sensor_msgs.msg import JointState
 
 

@@ -1,19 +1,60 @@
-"""The core never imports rclpy: importing every core module leaves rclpy unloaded."""
+"""The rooms keep their promise: nothing under ``core/`` (nor the bag writer) imports rclpy,
+and every executable's module lives under ``nodes/`` (or ``bag/`` for the recorder).
+
+The modules are discovered from the tree, so a new core module is checked without
+being listed here.
+"""
+import ast
 import subprocess
 import sys
 
-CORE = ['description', 'model', 'forward', 'inverse', 'jacobian', 'batch', 'dh',
-        'rotations', 'checks', 'joint_state', 'pinocchio_model']
-DYNAMICS_CORE = ['closed_form', 'pinocchio_dynamics', 'backends', 'urdf', 'simulator', 'profiles',
-                 'control_law', 'setpoints', 'trajectory', 'rate_loop', 'conversions',
-                 'mcap_bag']
+from conftest import ROOT
+
+SRC = ROOT / 'ros2_ws' / 'src'
+PACKAGES = ('scara_kinematics', 'scara_dynamics')
+
+
+def _module(path) -> str:
+    package = path.relative_to(SRC).parts[0]  # ros2_ws/src/<package>/<package>/...
+    return '.'.join(path.relative_to(SRC / package).with_suffix('').parts)
+
+
+def ros_free_modules() -> list[str]:
+    paths = []
+    for package in PACKAGES:
+        paths += sorted((SRC / package / package / 'core').glob('*.py'))
+    paths += [SRC / 'scara_dynamics/scara_dynamics/bag/mcap_writer.py']
+    return [_module(p) for p in paths if p.name != '__init__.py']
+
+
+def test_every_core_module_is_found():
+    found = ros_free_modules()
+    # one module of each room's known members, so a broken discovery cannot pass
+    assert 'scara_kinematics.core.description' in found
+    assert 'scara_dynamics.core.supervisor' in found
+    assert len(found) >= 20
 
 
 def test_core_modules_do_not_import_rclpy():
     code = ('import sys\n'
-            + ''.join(f'import scara_kinematics.{m}\n' for m in CORE)
-            + ''.join(f'import scara_dynamics.{m}\n' for m in DYNAMICS_CORE)
+            + ''.join(f'import {m}\n' for m in ros_free_modules())
             + 'print(sorted(m for m in sys.modules if m.split(".")[0] == "rclpy"))')
     result = subprocess.run([sys.executable, '-c', code], capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == '[]'
+
+
+def test_every_entry_point_is_a_nodes_module_with_main():
+    for package in PACKAGES:
+        setup = ast.parse((SRC / package / 'setup.py').read_text())
+        scripts = [node.value for node in ast.walk(setup)
+                   if isinstance(node, ast.Constant) and isinstance(node.value, str)
+                   and ' = ' in node.value]
+        assert scripts, package
+        for script in scripts:
+            name, target = script.split(' = ')
+            module, function = target.split(':')
+            room = module.split('.')[1]
+            assert room == 'nodes' or module == 'scara_dynamics.bag.recorder', script
+            path = SRC / package / (module.replace('.', '/') + '.py')
+            assert f'def {function}(' in path.read_text(), script

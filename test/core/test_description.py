@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 from conftest import CONFIG
-from scara_kinematics.description import (
+from scara_kinematics.core.description import (
     ConfigError, from_parameters, load_description, parameters_from_yaml)
 
 

@@ -4,10 +4,10 @@ import math
 import numpy as np
 import pytest
 from conftest import CONFIG
-from scara_dynamics.profiles import ProfileError, check_profile, make_profile
-from scara_kinematics.description import load_description
-from scara_kinematics.forward import forward
-from scara_kinematics.model import kinematic_model
+from scara_dynamics.core.profiles import ProfileError, check_profile, make_profile
+from scara_kinematics.core.description import load_description
+from scara_kinematics.core.forward import forward
+from scara_kinematics.core.model import kinematic_model
 
 ROBOT = load_description(str(CONFIG))
 Q0 = ROBOT.initial_positions

@@ -4,9 +4,9 @@ import math
 import numpy as np
 import pytest
 from conftest import CONFIG
-from scara_dynamics.closed_form import ClosedFormDynamics
-from scara_dynamics.simulator import JointSimulator, SimulatorSettings
-from scara_kinematics.description import load_description
+from scara_dynamics.core.closed_form import ClosedFormDynamics
+from scara_dynamics.core.simulator import JointSimulator, SimulatorSettings
+from scara_kinematics.core.description import load_description
 
 ROBOT = load_description(str(CONFIG))
 G = 9.80665
@@ -68,7 +68,7 @@ def test_hard_stops_hold_with_zero_velocity():
     sim.set_effort([-200.0, 50.0, 0.0, 0.0])
     for _ in range(1000):
         sim.step(1e-3)
-        assert ROBOT.within_limits(sim.q, tol=0.0)
+        assert np.all(sim.q >= ROBOT.lower) and np.all(sim.q <= ROBOT.upper)  # exactly
         assert np.isfinite(sim.x).all()
     np.testing.assert_array_equal(sim.q[[0, 1, 3]], [0.0, 2.9, 0.2])
     np.testing.assert_array_equal(sim.qd[[0, 1, 3]], [0.0, 0.0, 0.0])

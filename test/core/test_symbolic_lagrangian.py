@@ -8,7 +8,7 @@ This is the suite's Simscape: the same model reached another way.
 import numpy as np
 import pytest
 import sympy as sp
-from scara_dynamics.closed_form import ClosedFormDynamics
+from scara_dynamics.core.closed_form import ClosedFormDynamics
 from test_dynamics import random_robot, random_state
 
 

@@ -5,8 +5,8 @@ import sys
 import numpy as np
 import pinocchio as pin
 from conftest import CONFIG, ROOT
-from scara_dynamics.pinocchio_dynamics import PinocchioDynamics
-from scara_kinematics.description import load_description
+from scara_dynamics.core.pinocchio_dynamics import PinocchioDynamics
+from scara_kinematics.core.description import load_description
 
 URDF = ROOT / 'config' / 'scara.urdf'
 

@@ -12,13 +12,13 @@ import pytest
 from builtin_interfaces.msg import Duration
 from conftest import CONFIG
 from ros_support import NodeProcess, stamp_of
-from scara_dynamics.backends import make_dynamics
-from scara_dynamics.control_law import ComputedTorqueLaw, critically_damped
-from scara_dynamics.profiles import make_profile
-from scara_dynamics.simulator import JointSimulator
+from scara_dynamics.core.backends import make_dynamics
+from scara_dynamics.core.control_law import ComputedTorqueLaw, critically_damped
+from scara_dynamics.core.profiles import make_profile
+from scara_dynamics.core.simulator import JointSimulator
 from scara_interfaces.msg import ControllerState, JointSetpoint
-from scara_kinematics.description import load_description
-from scara_kinematics.node_support import STREAM_QOS
+from scara_kinematics.core.description import load_description
+from scara_kinematics.runtime.qos import STREAM_QOS
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
@@ -274,7 +274,7 @@ def test_with_the_model_20_percent_heavy_tracking_is_bounded_and_reported(loop, 
 @pytest.mark.parametrize('args, words', [
     (['--nodes', 'simulator,teleporter'], 'each of'),
     (['--nodes', 'simulator,simulator'], 'at most once'),
-    (['--frobnicate'], "unknown argument '--frobnicate'"),
+    (['--frobnicate'], 'unrecognized arguments: --frobnicate'),
 ])
 def test_the_container_refuses_bad_arguments(args, words, tmp_path):
     node = NodeProcess('scara_dynamics', 'scara_container', log_dir=tmp_path, arguments=args)

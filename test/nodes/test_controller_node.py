@@ -8,11 +8,12 @@ import pinocchio as pin
 import pytest
 from builtin_interfaces.msg import Duration
 from conftest import CONFIG
-from ros_support import stamp_of
+from ros_support import set_parameters, stamp_of
 from scara_interfaces.msg import ControllerState, JointSetpoint
-from scara_kinematics.description import load_description
-from scara_kinematics.node_support import STREAM_QOS, set_stamp
-from scara_kinematics.pinocchio_model import build_pinocchio_model
+from scara_kinematics.core.description import load_description
+from scara_kinematics.core.stamps import set_stamp
+from scara_kinematics.runtime.qos import STREAM_QOS
+from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -26,12 +27,12 @@ MODEL = build_pinocchio_model(ROBOT)
 DATA = MODEL.createData()
 
 
-def expected_effort(q, qd, q_ref, qd_ref, qdd_ref):
+def expected_effort(q, qd, q_ref, qd_ref, qdd_ref, kp=KP, kd=KD):
     """tau = M (qdd_d + Kd e' + Kp e) + C qd + g by Pinocchio (crba, rnea), clipped."""
     mass = pin.crba(MODEL, DATA, q)
     mass = np.triu(mass) + np.triu(mass, 1).T
     bias = pin.rnea(MODEL, DATA, q, qd, np.zeros(4))
-    tau = mass @ (qdd_ref + KD * (qd_ref - qd) + KP * (q_ref - q)) + bias
+    tau = mass @ (qdd_ref + kd * (qd_ref - qd) + kp * (q_ref - q)) + bias
     return np.clip(tau, -ROBOT.effort_limit, ROBOT.effort_limit)
 
 
@@ -243,3 +244,74 @@ def test_bad_trajectories_are_refused_and_reference_goes_on(link, bad):
     state, _ = link.state(now, [0.2, 0.1, 0.1, 0.1])
     np.testing.assert_allclose(state.reference, [0.2, 0.1, 0.1, 0.1], atol=1e-12)
     assert state.mode == ControllerState.MODE_TRACKING
+
+
+CONTROLLER = '/scara/computed_torque_controller'
+
+
+def answer(link, q_ref, q, qd=np.zeros(4), stamp=None):
+    """Send a setpoint and a joint state of one stamp; the (state, effort) answering it."""
+    stamp = time.time_ns() if stamp is None else stamp
+    link.setpoint(stamp, q_ref)
+    return link.state(stamp, q, qd)
+
+
+def test_gains_set_live_change_the_next_answer(link, ros_client):
+    q_ref, q, qd = np.array([0.1, 0.2, 0.1, 0.05]), np.array([0.11, 0.18, 0.12, 0.04]), \
+        np.array([0.05, -0.1, 0.2, 0.0])
+    results = set_parameters(ros_client, CONTROLLER, {'gains.kp': [100.0, 0.0, 50.0, 10.0],
+                                                      'gains.kd': [0.0] * 4})
+    assert all(r.successful for r in results), results
+    try:
+        state, effort = answer(link, q_ref, q, qd)
+        kp = np.array([100.0, 0.0, 50.0, 10.0])
+        np.testing.assert_allclose(effort, expected_effort(q, qd, q_ref, np.zeros(4),
+                                                           np.zeros(4), kp, 0.0), atol=1e-9)
+        mass = pin.crba(MODEL, DATA, q)
+        mass = np.triu(mass) + np.triu(mass, 1).T
+        # Kd = 0: the feedback is M Kp e alone
+        np.testing.assert_allclose(state.feedback_effort, mass @ (kp * (q_ref - q)), atol=1e-9)
+    finally:
+        set_parameters(ros_client, CONTROLLER, {'gains.kp': [KP] * 4, 'gains.kd': [KD] * 4})
+    _, effort = answer(link, q_ref, q, qd)
+    np.testing.assert_allclose(effort, expected_effort(q, qd, q_ref, np.zeros(4),
+                                                       np.zeros(4)), atol=1e-9)
+
+
+@pytest.mark.parametrize('values, words', [
+    ({'gains.kp': [400.0, -1.0, 400.0, 400.0]}, 'every value must be >= 0'),
+    ({'gains.kd': [40.0, 40.0]}, 'expected 4 values'),
+    ({'watchdog.safe_mode': 'limp'}, 'expected gravity | zero'),
+    ({'watchdog.timeout': 0.0}, 'watchdog.timeout'),
+    ({'backend': 'pinocchio'}, 'read-only'),
+    ({'robot.links.mass': [1.0, 1.0, 1.0, 1.0]}, 'read-only'),
+])
+def test_a_refused_value_says_why_and_leaves_the_old_one_in_force(
+        link, ros_client, values, words):
+    results = set_parameters(ros_client, CONTROLLER, values)
+    assert len(results) == 1 and not results[0].successful
+    assert words in results[0].reason, results[0].reason
+    q_ref, q = np.array([0.1, 0.2, 0.1, 0.05]), np.array([0.11, 0.18, 0.12, 0.04])
+    _, effort = answer(link, q_ref, q)
+    np.testing.assert_allclose(effort, expected_effort(q, np.zeros(4), q_ref, np.zeros(4),
+                                                       np.zeros(4)), atol=1e-9)
+
+
+def test_watchdog_settings_set_live(link, ros_client):
+    q = np.array([0.1, 0.0, 0.0, 0.1])
+    old = time.time_ns() - 500_000_000  # stamped half a second ago
+    state, _ = answer(link, q, q, stamp=old)
+    assert state.mode == ControllerState.MODE_SAFE  # 0.5 s > the default 0.1 s
+    assert all(r.successful for r in set_parameters(
+        ros_client, CONTROLLER, {'watchdog.timeout': 2.0}))
+    try:
+        state, _ = answer(link, q, q, stamp=old)
+        assert state.mode == ControllerState.MODE_TRACKING  # 0.5 s < 2 s
+        assert all(r.successful for r in set_parameters(
+            ros_client, CONTROLLER, {'watchdog.timeout': 0.1, 'watchdog.safe_mode': 'zero'}))
+        state, effort = answer(link, q, q, stamp=old)
+        assert state.mode == ControllerState.MODE_SAFE
+        np.testing.assert_array_equal(effort, np.zeros(4))  # zero, not g(q)
+    finally:
+        set_parameters(ros_client, CONTROLLER, {'watchdog.timeout': 0.1,
+                                                'watchdog.safe_mode': 'gravity'})

@@ -4,11 +4,11 @@ import math
 import numpy as np
 import pytest
 from conftest import CONFIG
-from scara_dynamics.pinocchio_dynamics import PinocchioDynamics
+from scara_dynamics.core.pinocchio_dynamics import PinocchioDynamics
 from scara_interfaces.srv import ComputeDynamics
-from scara_kinematics.description import load_description
+from scara_kinematics.core.description import load_description
 from ros_support import service_client
-from scara_kinematics.service_call import call
+from scara_kinematics.runtime.services import call
 
 pytestmark = pytest.mark.ros
 PIN = PinocchioDynamics(load_description(str(CONFIG)))

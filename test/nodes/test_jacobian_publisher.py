@@ -7,9 +7,9 @@ import pytest
 from conftest import CONFIG
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from scara_interfaces.msg import JacobianStamped
-from scara_kinematics.description import load_description
-from scara_kinematics.jacobian import jacobian, jacobian_dot
-from scara_kinematics.model import kinematic_model
+from scara_kinematics.core.description import load_description
+from scara_kinematics.core.jacobian import jacobian, jacobian_dot
+from scara_kinematics.core.model import kinematic_model
 from sensor_msgs.msg import JointState
 
 pytestmark = pytest.mark.ros

@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from conftest import CONFIG
 from ros_support import stamp_of
-from scara_dynamics.closed_form import ClosedFormDynamics
+from scara_dynamics.core.closed_form import ClosedFormDynamics
 from scara_interfaces.msg import JointSetpoint
-from scara_kinematics.description import load_description
+from scara_kinematics.core.description import load_description
 from sensor_msgs.msg import JointState
 
 pytestmark = pytest.mark.ros

@@ -5,13 +5,13 @@ import numpy as np
 import pytest
 from conftest import CONFIG
 from scara_interfaces.srv import ComputeFK, ComputeIK, ComputeJacobian
-from scara_kinematics import inverse as ik
-from scara_kinematics.description import load_description
-from scara_kinematics.forward import forward
-from scara_kinematics.jacobian import jacobian
-from scara_kinematics.model import kinematic_model
+from scara_kinematics.core import inverse as ik
+from scara_kinematics.core.description import load_description
+from scara_kinematics.core.forward import forward
+from scara_kinematics.core.jacobian import jacobian
+from scara_kinematics.core.model import kinematic_model
 from ros_support import service_client
-from scara_kinematics.service_call import call
+from scara_kinematics.runtime.services import call
 
 ROBOT = load_description(str(CONFIG))
 MODEL = kinematic_model(ROBOT)
@@ -124,4 +124,33 @@ def test_bad_jacobian_requests_are_answered(clients, positions):
     executor, _, jac_client, server = clients
     response = call(executor, jac_client, ComputeJacobian.Request(positions=positions))
     assert not response.success and response.message
+    assert server.alive()
+
+
+def test_ik_tolerances_and_the_singularity_threshold_are_set_live(clients, ros_client):
+    from ros_support import set_parameters
+
+    executor, ik_client, jac_client, server = clients
+    pose = forward(MODEL, np.array([0.1, 0.3, 0.2, 0.05]))
+    scaled = tuple(1.0001 * v for v in pose.quaternion)  # norm 1.0001: off by 1e-4
+    request = _ik_request(pose.position.tolist(), scaled)
+    refused = call(executor, ik_client, request)
+    assert not refused.success and 'tolerance 1e-06' in refused.message
+    node = '/scara/kinematics_server'
+    try:
+        result, = set_parameters(ros_client, node, {'ik.quaternion_tolerance': 1e-3})
+        assert result.successful, result.reason
+        accepted = call(executor, ik_client, request)
+        assert accepted.success, accepted.message
+        # theta2 = 0.3: |sin 0.3| = 0.296 is near singular below a threshold of 0.5 only
+        jac = ComputeJacobian.Request(positions=[0.1, 0.3, 0.2, 0.05])
+        assert not call(executor, jac_client, jac).near_singular
+        result, = set_parameters(ros_client, node, {'singularity_threshold': 0.5})
+        assert result.successful, result.reason
+        assert call(executor, jac_client, jac).near_singular
+        result, = set_parameters(ros_client, node, {'singularity_threshold': 1.5})
+        assert not result.successful  # outside the descriptor's range [0, 1]
+    finally:
+        set_parameters(ros_client, node, {'ik.quaternion_tolerance': 1e-6,
+                                          'singularity_threshold': 0.05})
     assert server.alive()

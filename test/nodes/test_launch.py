@@ -1,7 +1,6 @@
 """scripts/launch.sh: the suite starts, answers, records; SIGINT/SIGTERM stop all of it
 (exit 0, no process left behind); a dying node is named and the rest stopped (exit 1).
 And the ROS 2 launch file names executables and parameters that exist."""
-import ast
 import os
 import re
 import signal
@@ -109,21 +108,25 @@ def test_bad_arguments_are_refused(tmp_path, args, words):
 
 def test_the_launch_file_names_what_exists():
     path = ROOT / 'ros2_ws/src/scara_dynamics/launch/scara.launch.py'
-    tree = ast.parse(path.read_text())
-    nodes = next(n.value for n in tree.body if isinstance(n, ast.Assign)
-                 and getattr(n.targets[0], 'id', '') == 'NODES')
-    named = [tuple(x.value for x in t.elts) for t in nodes.elts]
-    for package, executable, _ in named:
-        assert (INSTALL / package / 'lib' / package / executable).exists(), executable
+    source = path.read_text()
+    # one node table: the launch file, scripts/launch.py and the container all read SUITE
+    from scara_dynamics.nodes import SUITE
+    assert 'from scara_dynamics.nodes import SUITE' in source
+    assert 'from scara_dynamics.nodes import SUITE' in (ROOT / 'scripts/launch.py').read_text()
+    for node in SUITE:
+        assert (INSTALL / node.package / 'lib' / node.package / node.executable).exists()
+        # the executable's entry point is the module that holds the node class
+        module = node.target.split(':')[0]
+        setup = (ROOT / 'ros2_ws/src' / node.package / 'setup.py').read_text()
+        assert f"'{node.executable} = {module}:main'" in setup, node
+        assert node.node_class().__module__ == module
     assert (INSTALL / 'scara_dynamics/lib/scara_dynamics/scara_container').exists()
-    from scara_dynamics.container import NODES as CONTAINER
-    assert [name for *_, name in named] == list(CONTAINER)
     # the parameters it overrides are declared by the nodes
     source = path.read_text()
     for parameter, module in (('mode', 'joint_state_simulator'),
                               ('profile', 'reference_generator')):
         assert f"'{parameter}': LaunchConfiguration" in source
-        code = (ROOT / f'ros2_ws/src/scara_dynamics/scara_dynamics/{module}.py').read_text()
+        code = (ROOT / f'ros2_ws/src/scara_dynamics/scara_dynamics/nodes/{module}.py').read_text()
         assert f"'{parameter}'" in code
     for argument in ('params_file', 'namespace', 'mode', 'profile', 'record', 'deployment'):
         assert f"DeclareLaunchArgument('{argument}'" in source

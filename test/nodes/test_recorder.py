@@ -9,7 +9,7 @@ from mcap_ros2.decoder import DecoderFactory
 from ros_support import NodeProcess
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
-from scara_kinematics.node_support import PUBLISH_QOS
+from scara_kinematics.runtime.qos import PUBLISH_QOS
 from sensor_msgs.msg import JointState
 
 pytestmark = pytest.mark.ros

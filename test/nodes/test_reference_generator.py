@@ -7,7 +7,7 @@ import pytest
 from conftest import CONFIG
 from ros_support import NodeProcess, stamp_of
 from scara_interfaces.msg import JointSetpoint
-from scara_kinematics.description import load_description
+from scara_kinematics.core.description import load_description
 
 pytestmark = pytest.mark.ros
 ROBOT = load_description(str(CONFIG))
@@ -91,3 +91,37 @@ def test_bad_profiles_stop_the_node_with_the_reason(args, words, tmp_path):
     node.process.wait(30)
     assert node.process.returncode == 2
     assert words in node.output(), node.output()
+
+
+def test_the_sine_is_set_live_and_a_sine_that_leaves_the_limits_is_refused(
+        start_node, capture, ros_client):
+    from ros_support import set_parameters
+
+    start_node('scara_dynamics', 'reference_generator', namespace='/live_ref')
+    node = '/live_ref/reference_generator'
+    rx = capture({'/live_ref/reference': JointSetpoint}, 'live_ref')
+    rx.wait_for_publishers()
+    rx.wait_for('/live_ref/reference', 10)
+    for values, words in (({'sine.amplitude': [-0.1, 0.5, 0.5, 0.02]},
+                           'limits of joint1 at t = '),  # b1 = 0.08 - 0.2 at t = 1 s
+                          ({'sine.frequency': 2.0}, 'velocity limit of joint2'),
+                          ({'profile': 'hold'}, 'read-only'),
+                          ({'rate_hz': 10.0}, 'read-only')):
+        result, = set_parameters(ros_client, node, values)
+        assert not result.successful and words in result.reason, result.reason
+    result, = set_parameters(ros_client, node, {'sine.amplitude': [0.0] * 4})
+    assert result.successful, result.reason
+    set_at = time.time_ns()
+    # stamps are on the wall clock: a setpoint stamped 50 ms after the answer was made
+    # after the new sine was in force (it is published 2 ms before its stamp)
+    later = []
+    deadline = time.monotonic() + 30.0
+    while len(later) < 100:
+        assert time.monotonic() < deadline, f'{len(later)} setpoints after the change'
+        time.sleep(0.05)
+        later = [m for _, m in rx.messages('/live_ref/reference')
+                 if stamp_of(m) > set_at + 50_000_000]
+    # A = 0: from the next tick on, q0 + 0 (1 - cos 2 pi f t) is q0 exactly, at rest
+    for msg in later:
+        np.testing.assert_array_equal(msg.position, ROBOT.initial_positions)
+        np.testing.assert_array_equal(msg.velocity, np.zeros(4))

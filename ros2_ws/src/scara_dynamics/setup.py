@@ -20,12 +20,12 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'dynamics_server = scara_dynamics.dynamics_server:main',
-            'joint_state_simulator = scara_dynamics.joint_state_simulator:main',
-            'reference_generator = scara_dynamics.reference_generator:main',
-            'computed_torque_controller = scara_dynamics.computed_torque_controller:main',
-            'scara_container = scara_dynamics.container:main',
-            'bag_recorder = scara_dynamics.bag_recorder:main',
+            'dynamics_server = scara_dynamics.nodes.dynamics_server:main',
+            'joint_state_simulator = scara_dynamics.nodes.joint_state_simulator:main',
+            'reference_generator = scara_dynamics.nodes.reference_generator:main',
+            'computed_torque_controller = scara_dynamics.nodes.computed_torque_controller:main',
+            'scara_container = scara_dynamics.nodes.container:main',
+            'bag_recorder = scara_dynamics.bag.recorder:main',
         ],
     },
 )

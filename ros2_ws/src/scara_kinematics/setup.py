@@ -18,8 +18,8 @@ setup(
     license='Apache-2.0',
     entry_points={
         'console_scripts': [
-            'kinematics_server = scara_kinematics.kinematics_server:main',
-            'jacobian_publisher = scara_kinematics.jacobian_publisher:main',
+            'kinematics_server = scara_kinematics.nodes.kinematics_server:main',
+            'jacobian_publisher = scara_kinematics.nodes.jacobian_publisher:main',
         ],
     },
 )

@@ -16,16 +16,7 @@ from launch.actions import DeclareLaunchArgument, ExecuteProcess, GroupAction
 from launch.conditions import IfCondition, LaunchConfigurationEquals
 from launch.substitutions import LaunchConfiguration, PythonExpression
 from launch_ros.actions import Node, PushRosNamespace
-
-#: (package, executable, node name) of every node, in the container's order.
-NODES = [
-    ('scara_dynamics', 'reference_generator', 'reference'),
-    ('scara_dynamics', 'joint_state_simulator', 'simulator'),
-    ('scara_dynamics', 'computed_torque_controller', 'controller'),
-    ('scara_kinematics', 'jacobian_publisher', 'jacobian'),
-    ('scara_kinematics', 'kinematics_server', 'kinematics'),
-    ('scara_dynamics', 'dynamics_server', 'dynamics'),
-]
+from scara_dynamics.nodes import SUITE  # the one node table (container, launch.sh, here)
 
 
 def generate_launch_description():
@@ -34,11 +25,11 @@ def generate_launch_description():
     namespace = LaunchConfiguration('namespace')
     overrides = {'mode': LaunchConfiguration('mode'),
                  'profile': LaunchConfiguration('profile')}
-    separate = [Node(package=package, executable=executable, output='screen',
+    separate = [Node(package=node.package, executable=node.executable, output='screen',
                      parameters=[params_file, overrides])
-                for package, executable, _ in NODES]
+                for node in SUITE]
     container = Node(package='scara_dynamics', executable='scara_container', output='screen',
-                     arguments=['--nodes', ','.join(name for _, _, name in NODES)],
+                     arguments=['--nodes', ','.join(node.key for node in SUITE)],
                      parameters=[params_file, overrides])
     return LaunchDescription([
         DeclareLaunchArgument('params_file',

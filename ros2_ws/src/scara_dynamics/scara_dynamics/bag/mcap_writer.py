@@ -1,0 +1,227 @@
+"""Writing rosbag2-compatible MCAP bags from serialized (CDR) messages. No rclpy here.
+
+A bag is a directory: ``metadata.yaml`` (rosbag2_bagfile_information, version 9,
+storage ``mcap``) and ``<name>_0.mcap`` with profile ``ros2``: one schema per
+type in ``ros2msg`` encoding (the .msg text with every dependency appended in
+rosbag2's ``MSG:`` sections), one ``cdr`` channel per topic carrying its
+``offered_qos_profiles``, zstd chunks, a ``rosbag2`` metadata record and, on
+``close``, the summary with statistics. ``metadata.yaml`` is written when the
+bag opens and again when it closes.
+
+After a hard kill the file has no summary; ``recover`` rewrites it from the
+chunks that reached the disk and writes metadata.yaml again.
+"""
+from __future__ import annotations
+
+import os
+import pathlib
+import re
+import struct
+from typing import Callable, Iterable
+
+import yaml
+from mcap.exceptions import EndOfFile
+from mcap.reader import NonSeekingReader
+from mcap.writer import CompressionType, Writer
+
+ROS_DISTRO = 'jazzy'
+#: rmw's infinite duration, as rosbag2 writes it
+INFINITE = {'sec': 9223372036, 'nsec': 854775807}
+_SEPARATOR = '=' * 80
+_PRIMITIVES = {'bool', 'byte', 'char', 'float32', 'float64', 'int8', 'uint8', 'int16',
+               'uint16', 'int32', 'uint32', 'int64', 'uint64', 'string', 'wstring'}
+
+
+class BagError(RuntimeError):
+    """The bag cannot be written or recovered; the message says why."""
+
+
+def _field_types(text: str, package: str) -> list[str]:
+    """The message types (pkg/Type) a .msg text refers to, in order of appearance."""
+    found = []
+    for line in text.splitlines():
+        line = line.split('#', 1)[0].strip()
+        if not line:
+            continue
+        parts = line.split()
+        if len(parts) < 2 or '=' in parts[1]:
+            continue  # a constant: always primitive
+        base = re.sub(r'\[.*\]$', '', parts[0])
+        base = re.sub(r'<=\d+$', '', base)
+        if base in _PRIMITIVES:
+            continue
+        if base == 'Header':
+            name = 'std_msgs/Header'
+        elif '/' in base:
+            name = base.replace('/msg/', '/')
+        else:
+            name = f'{package}/{base}'
+        found.append(name)
+    return found
+
+
+def message_definition(type_name: str, read_msg: Callable[[str, str], str]) -> str:
+    """The ros2msg text of ``type_name`` (pkg/msg/Type) with its dependencies appended as
+    rosbag2 writes them; ``read_msg(package, type)`` returns one .msg file's text."""
+    package, _, name = type_name.split('/')
+    text = read_msg(package, name)
+    parts = [text.rstrip('\n')]
+    seen = {f'{package}/{name}'}
+    pending = _field_types(text, package)
+    while pending:
+        dependency = pending.pop(0)
+        if dependency in seen:
+            continue
+        seen.add(dependency)
+        dep_package, dep_name = dependency.split('/')
+        dep_text = read_msg(dep_package, dep_name)
+        parts.append(f'{_SEPARATOR}\nMSG: {dependency}\n{dep_text.rstrip(chr(10))}')
+        pending += _field_types(dep_text, dep_package)
+    return '\n'.join(parts) + '\n'
+
+
+def share_msg_reader(prefixes: Iterable[str]) -> Callable[[str, str], str]:
+    """read_msg over ament prefixes (e.g. $AMENT_PREFIX_PATH): <prefix>/share/<pkg>/msg/<T>.msg."""
+    prefixes = [pathlib.Path(p) for p in prefixes if p]
+
+    def read_msg(package: str, name: str) -> str:
+        for prefix in prefixes:
+            path = prefix / 'share' / package / 'msg' / f'{name}.msg'
+            if path.exists():
+                return path.read_text()
+        raise BagError(f'no definition of {package}/msg/{name} under the ament prefixes')
+    return read_msg
+
+
+def qos_yaml(profiles: list[dict]) -> str:
+    return yaml.safe_dump(profiles, sort_keys=False)
+
+
+class BagWriter:
+    """One bag directory being written. ``add_topic`` once per topic, then ``write``."""
+
+    def __init__(self, directory, chunk_size: int = 256 * 1024,
+                 file_name: str | None = None) -> None:
+        self.directory = pathlib.Path(directory)
+        if file_name is None and self.directory.exists() and any(self.directory.iterdir()):
+            raise BagError(f'{self.directory}: exists and is not empty (a bag is never '
+                           'overwritten)')
+        self.directory.mkdir(parents=True, exist_ok=True)
+        self.file_name = file_name or f'{self.directory.name}_0.mcap'
+        self._stream = open(self.directory / self.file_name, 'wb')
+        self._writer = Writer(self._stream, chunk_size=chunk_size,
+                              compression=CompressionType.ZSTD)
+        self._writer.start(profile='ros2', library='scara-suite bag_recorder')
+        self._schemas: dict[str, int] = {}
+        self.topics: dict[str, dict] = {}
+        self.first = self.last = None
+        self.closed = False
+        self.write_metadata()
+
+    def add_topic(self, topic: str, type_name: str, definition: str,
+                  offered_qos: list[dict], type_hash: str = '') -> int:
+        """Register a topic (its schema once per type); returns the channel id."""
+        if topic in self.topics:
+            return self.topics[topic]['channel']
+        if type_name not in self._schemas:
+            self._schemas[type_name] = self._writer.register_schema(
+                name=type_name, encoding='ros2msg', data=definition.encode())
+        channel = self._writer.register_channel(
+            topic=topic, message_encoding='cdr', schema_id=self._schemas[type_name],
+            metadata={'offered_qos_profiles': qos_yaml(offered_qos)})
+        self.topics[topic] = {'channel': channel, 'type': type_name, 'qos': offered_qos,
+                              'hash': type_hash, 'count': 0, 'sequence': 0}
+        return channel
+
+    def write(self, topic: str, data: bytes, log_time_ns: int,
+              publish_time_ns: int | None = None, sequence: int | None = None) -> None:
+        entry = self.topics[topic]
+        entry['count'] += 1
+        entry['sequence'] = sequence if sequence is not None else entry['count']
+        self._writer.add_message(entry['channel'], log_time=log_time_ns, data=data,
+                                 publish_time=publish_time_ns or log_time_ns,
+                                 sequence=entry['sequence'] & 0xFFFFFFFF)
+        if self.first is None:
+            self.first = log_time_ns
+        self.first = min(self.first, log_time_ns)
+        self.last = max(self.last or log_time_ns, log_time_ns)
+
+    def metadata(self) -> dict:
+        count = sum(t['count'] for t in self.topics.values())
+        start = self.first or 0
+        duration = (self.last - self.first) if self.first is not None else 0
+        return {'rosbag2_bagfile_information': {
+            'version': 9,
+            'storage_identifier': 'mcap',
+            'duration': {'nanoseconds': duration},
+            'starting_time': {'nanoseconds_since_epoch': start},
+            'message_count': count,
+            'topics_with_message_count': [
+                {'topic_metadata': {'name': name, 'type': t['type'],
+                                    'serialization_format': 'cdr',
+                                    'offered_qos_profiles': t['qos'],
+                                    'type_description_hash': t['hash']},
+                 'message_count': t['count']}
+                for name, t in self.topics.items()],
+            'compression_format': '',
+            'compression_mode': '',
+            'relative_file_paths': [self.file_name],
+            'files': [{'path': self.file_name,
+                       'starting_time': {'nanoseconds_since_epoch': start},
+                       'duration': {'nanoseconds': duration},
+                       'message_count': count}],
+            'custom_data': {},
+            'ros_distro': ROS_DISTRO,
+        }}
+
+    def write_metadata(self) -> None:
+        path = self.directory / 'metadata.yaml'
+        temporary = path.with_suffix('.yaml.tmp')
+        temporary.write_text(yaml.safe_dump(self.metadata(), sort_keys=False))
+        os.replace(temporary, path)
+
+    def close(self) -> dict:
+        """Finish the file (rosbag2 metadata record, summary, statistics) and metadata.yaml."""
+        if self.closed:
+            return self.metadata()
+        self.closed = True
+        self._writer.add_metadata('rosbag2', {
+            'serialized_metadata': yaml.safe_dump(self.metadata(), sort_keys=False)})
+        self._writer.finish()
+        self._stream.close()
+        self.write_metadata()
+        return self.metadata()
+
+
+def recover(directory) -> dict:
+    """Rewrite a bag whose recorder was killed: every message of the chunks that reached
+    the disk is kept (the damaged file stays beside it as ``*.mcap.damaged``), and the
+    summary and metadata.yaml are written again. Returns the metadata."""
+    directory = pathlib.Path(directory)
+    files = sorted(directory.glob('*.mcap'))
+    if len(files) != 1:
+        raise BagError(f'{directory}: expected one .mcap file, found {len(files)}')
+    original = files[0]
+    damaged = original.with_name(original.name + '.damaged')
+    os.replace(original, damaged)
+    metadata_path = directory / 'metadata.yaml'
+    known = {}
+    if metadata_path.exists():
+        info = yaml.safe_load(metadata_path.read_text())['rosbag2_bagfile_information']
+        known = {t['topic_metadata']['name']: t['topic_metadata']
+                 for t in info['topics_with_message_count']}
+    bag = BagWriter(directory, file_name=original.name)
+    with open(damaged, 'rb') as stream:
+        try:
+            for schema, channel, message in NonSeekingReader(stream).iter_messages(
+                    log_time_order=False):
+                meta = known.get(channel.topic, {})
+                offered = meta.get('offered_qos_profiles') or yaml.safe_load(
+                    channel.metadata.get('offered_qos_profiles', '[]'))
+                bag.add_topic(channel.topic, schema.name, schema.data.decode(), offered,
+                              meta.get('type_description_hash', ''))
+                bag.write(channel.topic, message.data, message.log_time,
+                          message.publish_time, message.sequence)
+        except (EndOfFile, struct.error):  # the truncated tail: everything before it is kept
+            pass  # (a short read in a record's body, or in its opcode and length)
+    return bag.close()

@@ -1,0 +1,19 @@
+"""Choosing a dynamics backend by name: ``closed_form`` or ``pinocchio``."""
+from __future__ import annotations
+
+from scara_kinematics.core.description import RobotDescription
+
+from .closed_form import ClosedFormDynamics
+from .pinocchio_dynamics import PinocchioDynamics
+
+BACKENDS = {'closed_form': ClosedFormDynamics, 'pinocchio': PinocchioDynamics}
+
+
+def make_dynamics(description: RobotDescription, backend: str = 'closed_form'):
+    """The model of ``description`` computed by ``backend``; ValueError names the choices."""
+    try:
+        cls = BACKENDS[backend]
+    except KeyError:
+        raise ValueError(f'unknown backend {backend!r} (expected one of '
+                         f'{", ".join(sorted(BACKENDS))})') from None
+    return cls(description)

@@ -1,0 +1,158 @@
+"""The torque-driven simulated arm: forward dynamics (Pinocchio's aba) integrated in time.
+
+State x = (q, qd) in joint order. One ``step(dt)`` advances it under the
+applied effort (set by ``set_effort``, clamped to the effort limits) with
+fixed-step RK4 or semi-implicit Euler, in ``substeps`` equal parts. Friction
+tau_f = -viscous qd - coulomb sign(qd) is added to the effort. Joint limits
+are hard stops: a joint past a limit is put back on it and its velocity into
+the stop is zeroed. The state is never non-finite: a step that would produce
+NaN or inf is refused and the state kept (``step`` returns False).
+No rclpy import here.
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+
+import numpy as np
+import pinocchio as pin
+from scara_kinematics.core.description import RobotDescription
+from scara_kinematics.core.pinocchio_model import build_pinocchio_model
+
+INTEGRATORS = ('rk4', 'semi_implicit')
+_RK4_WEIGHTS = np.array([1.0, 2.0, 2.0, 1.0]) / 6.0
+
+
+@dataclasses.dataclass(frozen=True)
+class SimulatorSettings:
+    """How the simulator integrates; friction per joint (N*s/m | N*m*s/rad, N | N*m)."""
+
+    integrator: str = 'rk4'
+    substeps: int = 1
+    viscous: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
+    coulomb: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        if self.integrator not in INTEGRATORS:
+            raise ValueError(f'integrator {self.integrator!r}: expected one of '
+                             f'{" | ".join(INTEGRATORS)}')
+        if int(self.substeps) != self.substeps or self.substeps < 1:
+            raise ValueError(f'substeps = {self.substeps}: expected an integer >= 1')
+        for name in ('viscous', 'coulomb'):
+            values = np.asarray(getattr(self, name), dtype=float)
+            if values.shape != (4,) or not np.isfinite(values).all() or (values < 0).any():
+                raise ValueError(f'{name} = {list(getattr(self, name))}: expected 4 finite '
+                                 'values >= 0 in joint order')
+
+
+class JointSimulator:
+    """The simulated PRRP SCARA. ``q``, ``qd`` and ``effort`` are the state and input."""
+
+    def __init__(self, description: RobotDescription,
+                 settings: SimulatorSettings = SimulatorSettings()) -> None:
+        self.description = description
+        self.settings = settings
+        self.model = build_pinocchio_model(description)
+        self.data = self.model.createData()
+        self.lower = np.array(description.lower, dtype=float)
+        self.upper = np.array(description.upper, dtype=float)
+        self.effort_limit = np.array(description.effort_limit, dtype=float)
+        self._lower, self._upper = self.lower.tolist(), self.upper.tolist()
+        self.viscous = np.array(settings.viscous, dtype=float)
+        self.coulomb = np.array(settings.coulomb, dtype=float)
+        self.has_friction = bool(self.viscous.any() or self.coulomb.any())
+        self._stages = np.empty((4, 8))
+        # the hot path calls aba directly when there is no friction to add
+        self._accelerate = self.acceleration if self.has_friction else functools.partial(
+            pin.aba, self.model, self.data)
+        self.x = np.zeros(8)
+        self.effort = np.zeros(4)
+        self.reset(description.initial_positions)
+
+    @property
+    def q(self) -> np.ndarray:
+        return self.x[:4]
+
+    @property
+    def qd(self) -> np.ndarray:
+        return self.x[4:]
+
+    def reset(self, q, qd=(0.0, 0.0, 0.0, 0.0)) -> None:
+        """Put the arm at (q, qd) (q clamped to the limits) with zero effort."""
+        self.x = np.concatenate((np.clip(np.asarray(q, dtype=float), self.lower, self.upper),
+                                 np.asarray(qd, dtype=float)))
+        self.effort = np.zeros(4)
+
+    def set_effort(self, effort) -> np.ndarray:
+        """Apply ``effort`` (joint order; N | N*m), clamped to the limits; returns it."""
+        self.effort = np.clip(np.asarray(effort, dtype=float),
+                              -self.effort_limit, self.effort_limit)
+        return self.effort
+
+    def acceleration(self, q, qd, effort) -> np.ndarray:
+        """qdd = M(q)^-1 (tau + tau_friction - C(q, qd) qd - g(q)), by aba."""
+        if self.has_friction:
+            effort = effort - self.viscous * qd - self.coulomb * np.sign(qd)
+        return pin.aba(self.model, self.data, q, qd, effort)
+
+    def required_effort(self, q, qd, qdd) -> np.ndarray:
+        """The effort a prescribed motion needs (kinematic mode): rnea plus friction."""
+        q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
+        tau = pin.rnea(self.model, self.data, q, qd, np.asarray(qdd, dtype=float)).copy()
+        if self.has_friction:
+            tau += self.viscous * qd + self.coulomb * np.sign(qd)
+        return tau
+
+    def _rk4(self, x: np.ndarray, h: float) -> np.ndarray:
+        k, tau, f = self._stages, self.effort, self._accelerate
+        half = 0.5 * h
+        k[0, :4] = x[4:]
+        k[0, 4:] = f(x[:4], x[4:], tau)
+        y = x + half * k[0]
+        k[1, :4] = y[4:]
+        k[1, 4:] = f(y[:4], y[4:], tau)
+        y = x + half * k[1]
+        k[2, :4] = y[4:]
+        k[2, 4:] = f(y[:4], y[4:], tau)
+        y = x + h * k[2]
+        k[3, :4] = y[4:]
+        k[3, 4:] = f(y[:4], y[4:], tau)
+        return x + h * (_RK4_WEIGHTS @ k)
+
+    def _semi_implicit(self, x: np.ndarray, h: float) -> np.ndarray:
+        qd = x[4:] + h * self._accelerate(x[:4], x[4:], self.effort)
+        return np.concatenate((x[:4] + h * qd, qd))
+
+    def step(self, dt: float) -> bool:
+        """Advance by ``dt`` seconds; False (state kept) if the step went non-finite."""
+        substeps = self.settings.substeps
+        h = dt / substeps
+        advance = self._rk4 if self.settings.integrator == 'rk4' else self._semi_implicit
+        x = self.x
+        for _ in range(substeps):
+            x = advance(x, h)
+            values = x.tolist()  # scalar compares: cheaper than numpy on 4 values
+            if not math.isfinite(sum(values)):  # any NaN or inf makes the sum non-finite
+                return False
+            lo, hi = self._lower, self._upper
+            if not (lo[0] <= values[0] <= hi[0] and lo[1] <= values[1] <= hi[1]
+                    and lo[2] <= values[2] <= hi[2] and lo[3] <= values[3] <= hi[3]):
+                x = self._stop(values)
+        self.x = x
+        return True
+
+    def _stop(self, values: list[float]) -> np.ndarray:
+        """Hard stops: clamp q to the limits, zero the velocity that pushes into them."""
+        for k, (lo, hi) in enumerate(zip(self._lower, self._upper)):
+            if values[k] < lo:
+                values[k], values[k + 4] = lo, max(values[k + 4], 0.0)
+            elif values[k] > hi:
+                values[k], values[k + 4] = hi, min(values[k + 4], 0.0)
+        return np.array(values)
+
+    def energy(self) -> float:
+        """Kinetic plus potential energy of the current state (J), by Pinocchio."""
+        q, qd = self.x[:4], self.x[4:]
+        return float(pin.computeKineticEnergy(self.model, self.data, q, qd)
+                     + pin.computePotentialEnergy(self.model, self.data, q))

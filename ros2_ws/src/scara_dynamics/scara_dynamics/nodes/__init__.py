@@ -1,0 +1,43 @@
+"""The suite's nodes, one module per executable, and SUITE: the one table of them.
+
+The container (nodes.container), scripts/launch.py and launch/scara.launch.py
+all start the nodes from SUITE, in its order: setpoints are published before
+the joint states of a tick, and the controller answers last.
+"""
+from __future__ import annotations
+
+import dataclasses
+import importlib
+
+
+@dataclasses.dataclass(frozen=True)
+class SuiteNode:
+    """One node of the suite: its short name in the container, where its executable is,
+    and its Node class as ``module:Class``."""
+
+    key: str
+    package: str
+    executable: str
+    target: str
+
+    def node_class(self):
+        module, name = self.target.split(':')
+        return getattr(importlib.import_module(module), name)
+
+
+SUITE: tuple[SuiteNode, ...] = (
+    SuiteNode('reference', 'scara_dynamics', 'reference_generator',
+              'scara_dynamics.nodes.reference_generator:ReferenceGenerator'),
+    SuiteNode('simulator', 'scara_dynamics', 'joint_state_simulator',
+              'scara_dynamics.nodes.joint_state_simulator:JointStateSimulator'),
+    SuiteNode('controller', 'scara_dynamics', 'computed_torque_controller',
+              'scara_dynamics.nodes.computed_torque_controller:ComputedTorqueController'),
+    SuiteNode('jacobian', 'scara_kinematics', 'jacobian_publisher',
+              'scara_kinematics.nodes.jacobian_publisher:JacobianPublisher'),
+    SuiteNode('kinematics', 'scara_kinematics', 'kinematics_server',
+              'scara_kinematics.nodes.kinematics_server:KinematicsServer'),
+    SuiteNode('dynamics', 'scara_dynamics', 'dynamics_server',
+              'scara_dynamics.nodes.dynamics_server:DynamicsServer'),
+)
+#: The nodes of the control loop, the container's default.
+LOOP = ('reference', 'simulator', 'controller')

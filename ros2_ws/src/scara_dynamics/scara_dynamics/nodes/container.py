@@ -1,0 +1,53 @@
+"""scara_container: several nodes of the suite in one process, on one executor.
+
+    ros2 run scara_dynamics scara_container --nodes simulator,reference,controller \
+        --ros-args --params-file config/scara.yaml -r __ns:=/scara
+
+The rclpy counterpart of an rclcpp component container (DESIGN §3): each node
+keeps its name, parameters and topics, but they share one process, one DDS
+participant (messages between them skip the network stack) and one
+StreamExecutor thread, so a 1 kHz loop wakes one process instead of three.
+Topics between hosted nodes are delivered in-process (runtime.intra_process;
+``--no-intra-process`` turns it off) and over DDS to every outside subscriber.
+Node selection: ``--nodes`` with names from nodes.SUITE (default: the control loop).
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from rclpy.utilities import remove_ros_args
+from scara_kinematics.runtime.startup import run
+
+from . import LOOP, SUITE
+
+_BY_KEY = {node.key: node for node in SUITE}
+
+
+def parse(argv: list[str]) -> argparse.Namespace:
+    """The container's own arguments (the ROS ones removed); exits 2 with usage if bad."""
+    parser = argparse.ArgumentParser(
+        prog='scara_container', description='Several nodes of the SCARA suite in one process.',
+        epilog=f'nodes: {", ".join(_BY_KEY)}; ROS arguments follow --ros-args')
+    parser.add_argument('--nodes', action='append', default=[], metavar='NAME[,NAME...]',
+                        help=f'nodes to host, in any order (default: {",".join(LOOP)})')
+    parser.add_argument('--no-intra-process', action='store_true',
+                        help='deliver the hosted nodes\' topics to one another over DDS too')
+    args = parser.parse_args(remove_ros_args(argv)[1:])
+    names = [n for group in args.nodes for n in group.split(',') if n] or list(LOOP)
+    unknown = [n for n in names if n not in _BY_KEY]
+    if unknown or len(set(names)) != len(names):
+        parser.error(f'--nodes {",".join(names)}: each of {", ".join(_BY_KEY)} at most once')
+    args.nodes = sorted(names, key=list(_BY_KEY).index)
+    return args
+
+
+def main(args=None) -> int:
+    argv = sys.argv if args is None else args
+    options = parse(argv)
+    return run([_BY_KEY[name].node_class() for name in options.nodes], argv,
+               intra_process=not options.no_intra_process)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

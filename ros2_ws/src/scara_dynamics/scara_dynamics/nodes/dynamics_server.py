@@ -1,0 +1,64 @@
+"""dynamics_server: inverse dynamics, M, C qd and g of the PRRP SCARA as a service.
+
+    ros2 run scara_dynamics dynamics_server --ros-args \
+        --params-file config/scara.yaml -r __ns:=/scara
+
+Service compute_dynamics (scara_interfaces/srv/ComputeDynamics); backend per
+request (closed_form | pinocchio) or from the ``backend`` parameter.
+"""
+from __future__ import annotations
+
+from rclpy.node import Node
+from scara_interfaces.srv import ComputeDynamics
+from scara_kinematics.core.checks import InputError, joint_vector
+from scara_kinematics.runtime.parameters import declare_choice, declare_robot
+from scara_kinematics.runtime.services import serve
+from scara_kinematics.runtime.startup import run
+
+from ..core.backends import BACKENDS, make_dynamics
+
+
+class DynamicsServer(Node):
+    """Thin adapter: request arrays to the chosen backend, results to the response."""
+
+    def __init__(self) -> None:
+        super().__init__('dynamics_server')
+        self.description = declare_robot(self)
+        self.models = {name: make_dynamics(self.description, name) for name in BACKENDS}
+        self.backend = declare_choice(self, 'backend', 'closed_form', sorted(BACKENDS),
+                                      'default dynamics backend')
+        serve(self, ComputeDynamics, 'compute_dynamics', self.on_dynamics)
+        self.get_logger().info(f'serving compute_dynamics (default backend {self.backend})')
+
+    def on_dynamics(self, request: ComputeDynamics.Request,
+                    response: ComputeDynamics.Response):
+        backend = request.backend or self.backend
+        model = self.models.get(backend)
+        try:
+            if model is None:
+                raise InputError(f'backend {backend!r}: unknown (expected '
+                                 f'{" | ".join(sorted(self.models))})')
+            q = joint_vector(request.positions, 'positions')
+            qd = joint_vector(request.velocities, 'velocities')
+            qdd = joint_vector(request.accelerations, 'accelerations')
+        except InputError as error:
+            response.success, response.message = False, str(error)
+            return response
+        mass = model.mass_matrix(q)
+        coriolis = model.coriolis(q, qd)
+        gravity = model.gravity(q)
+        response.effort = (mass @ qdd + coriolis + gravity).tolist()
+        response.mass_matrix = mass.reshape(-1).tolist()
+        response.coriolis = coriolis.tolist()
+        response.gravity = gravity.tolist()
+        response.success = True
+        response.message = f'computed by {backend}'
+        return response
+
+
+def main(args=None) -> int:
+    return run(DynamicsServer, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

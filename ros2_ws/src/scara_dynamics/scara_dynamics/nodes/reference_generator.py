@@ -1,0 +1,123 @@
+"""reference_generator: the joint-space reference the controller tracks.
+
+    ros2 run scara_dynamics reference_generator --ros-args \
+        --params-file config/scara.yaml -r __ns:=/scara [-p profile:=quintic ...]
+
+Publishes ``reference`` (scara_interfaces/JointSetpoint: position, velocity,
+acceleration; header.stamp = the time the setpoint is for, on the wall clock's grid
+of 1 / rate_hz) at ``rate_hz``, each published ``publish_ahead`` before its stamp
+(default two periods: a DDS hop between processes takes ~0.6 ms here, so the
+setpoint is there before the joint state of that stamp).
+Profiles (scara_dynamics.core.profiles): ``sine`` (default, the seed's test),
+``quintic`` (joint waypoints), ``cartesian`` (tool waypoints x, y, z, gamma by IK),
+``hold``. A profile that
+leaves the joint or velocity limits is refused at start, with when and which
+joint. After a finite profile ends it holds its last point.
+With the sine, ``sine.amplitude`` and ``sine.frequency`` are live: a new value is
+checked over a whole period first (refused, with the time and the joint, if the
+new sine would leave the limits) and followed from the next tick, on the same
+clock (so the reference moves to the new curve at once). Every other
+parameter is read-only.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from rclpy.node import Node
+from scara_interfaces.msg import JointSetpoint
+from scara_kinematics.core.checks import float_array
+from scara_kinematics.core.stamps import set_stamp
+from scara_kinematics.runtime.parameters import (LiveSettings, declare_choice, declare_float,
+                                                 declare_floats, declare_robot)
+from scara_kinematics.runtime.qos import PUBLISH_QOS
+from scara_kinematics.runtime.startup import run
+from scara_kinematics.runtime.stream_executor import add_schedule
+from scara_kinematics.runtime.throttled_log import ThrottledLog
+
+from ..core.profiles import PROFILES, ProfileError, checked_profile
+
+ZERO = np.zeros(4)
+#: Default waypoints (what they hold, values) of the profiles that need some.
+EXAMPLES = {
+    'quintic': ('joint positions b1 theta2 theta3 b4 (m | rad)',
+                [0.2, 0.5, -0.5, 0.1, 0.1, -0.5, 0.5, 0.05]),
+    'cartesian': ('tool x y z (m, frame 0) and gamma (rad)',
+                  [0.45, -0.35, 0.40, -0.1, 0.35, -0.30, 0.60, 0.4]),
+}
+
+
+class ReferenceGenerator(Node):
+    """Thin adapter: the profile core sampled on a fixed-rate grid, JointSetpoint out."""
+
+    def __init__(self) -> None:
+        super().__init__('reference_generator')
+        self.description = declare_robot(self)
+        name = declare_choice(self, 'profile', 'sine', PROFILES, 'reference profile')
+        rate = declare_float(self, 'rate_hz', 1000.0, 'reference rate (Hz)', 1.0, 20000.0)
+        start = declare_floats(self, 'start_positions', self.description.initial_positions,
+                               'q0, where every profile starts (default robot.initial_positions)')
+        sine = name == 'sine'
+        declare_floats(self, 'sine.amplitude', [0.05, 0.5, 0.5, 0.02],
+                       'A in q0 + A (1 - cos 2 pi f t) (m | rad)', live=sine)
+        declare_float(self, 'sine.frequency', 0.5, 'f (Hz)', 1e-6, 1e3, live=sine)
+        options = {}
+        if name in ('quintic', 'cartesian'):
+            what, waypoints = EXAMPLES[name]
+            options['waypoints'] = declare_floats(
+                self, f'{name}.waypoints', waypoints, f'waypoints, 4 values each: {what}',
+                size=0)
+            options['durations'] = declare_floats(
+                self, f'{name}.durations', [2.0] * (len(waypoints) // 4),
+                'seconds per segment, one per waypoint (s)', size=0, minimum=0.0)
+        self.period_ns = int(round(1e9 / rate))
+        self.dt = self.period_ns * 1e-9
+
+        def build(values):
+            """The profile, checked on the publishing grid (ProfileError is a ValueError)."""
+            return checked_profile(
+                name, self.description, self.dt, start, amplitude=float_array(
+                    'sine.amplitude', values['sine.amplitude']),
+                frequency=values['sine.frequency'], **options)
+        self.profile = LiveSettings(self, ('sine.amplitude', 'sine.frequency'), build)
+        self.last = None
+        self.log = ThrottledLog(self.get_logger())
+        self.out = JointSetpoint()
+        self.out.name = list(self.description.joint_names)
+        self.publisher = self.create_publisher(JointSetpoint, 'reference', PUBLISH_QOS)
+        lead = declare_float(self, 'publish_ahead', 2.0 / rate,
+                             'publish each setpoint this long (s) before its stamp, so it '
+                             'reaches the controller before the joint state it answers',
+                             0.0, 1.0)
+        self.schedule = add_schedule(self, self.period_ns, self.on_tick, int(lead * 1e9))
+        duration = self.profile.current.duration
+        length = ('periodic' if sine else
+                  f'{duration:g} s, then holds' if math.isfinite(duration) and duration > 0
+                  else 'constant')
+        self.get_logger().info(f'{name} reference at {rate:g} Hz ({length})')
+
+    def on_tick(self, k: int) -> None:
+        if not self.context.ok():
+            return
+        try:
+            q, qd, qdd = self.profile.current.sample(k * self.dt)
+            self.last = q
+        except ProfileError as error:  # not expected after check_profile; hold, never crash
+            self.log.error('profile', f'{error}: holding the last setpoint')
+            if self.last is None:
+                return
+            q, qd, qdd = self.last, ZERO, ZERO
+        out = self.out
+        set_stamp(out.header.stamp, self.schedule.stamp_ns(k))
+        out.position = q.tolist()
+        out.velocity = qd.tolist()
+        out.acceleration = qdd.tolist()
+        self.publisher.publish(out)
+
+
+def main(args=None) -> int:
+    return run(ReferenceGenerator, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,45 @@
+"""Rotation helpers: quaternions (ROS order x, y, z, w) and the arm's rotation family."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+_HALF_SQRT2 = math.sqrt(0.5)
+#: Rotation of DH frame 1 in frame 0: Rx(pi/2).
+R1 = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]])
+R1.setflags(write=False)
+
+
+def arm_rotation(angle: float) -> np.ndarray:
+    """Rx(pi/2) Rz(angle): the orientation of frames 2..4 (angle = theta2 or gamma)."""
+    c = math.cos(angle)
+    s = math.sin(angle)
+    return np.array([[c, -s, 0.0], [0.0, 0.0, -1.0], [s, c, 0.0]])
+
+
+def arm_quaternion(angle: float) -> tuple[float, float, float, float]:
+    """Quaternion (x, y, z, w) of Rx(pi/2) Rz(angle).
+
+    (w, x, y, z) of Rx(pi/2) is sqrt(1/2) (1, 1, 0, 0); of Rz(angle) it is
+    (cos(angle/2), 0, 0, sin(angle/2)); their product is
+    sqrt(1/2) (c, c, -s, s) with c, s = cos, sin of angle/2.
+    """
+    c = _HALF_SQRT2 * math.cos(0.5 * angle)
+    s = _HALF_SQRT2 * math.sin(0.5 * angle)
+    return (c, -s, s, c)
+
+
+def quaternion_to_rotation(x: float, y: float, z: float, w: float) -> np.ndarray:
+    """Rotation matrix of a unit quaternion (x, y, z, w)."""
+    return np.array([
+        [1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y - z * w), 2.0 * (x * z + y * w)],
+        [2.0 * (x * y + z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z - x * w)],
+        [2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)],
+    ])
+
+
+def wrap_angle(angle: float) -> float:
+    """Angle wrapped into (-pi, pi]."""
+    wrapped = math.remainder(angle, 2.0 * math.pi)
+    return math.pi if wrapped == -math.pi else wrapped

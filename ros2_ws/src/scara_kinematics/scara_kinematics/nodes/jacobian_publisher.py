@@ -1,0 +1,68 @@
+"""jacobian_publisher: the tool Jacobian of every joint state.
+
+Subscribes ``joint_states`` (sensor_msgs/JointState), publishes ``jacobian``
+(scara_interfaces/JacobianStamped) with the input's stamp. Joints are mapped by
+name; ``data_dot`` (dJ/dt) is filled when the state carries velocities. A
+malformed state is dropped with a throttled warning.
+"""
+from __future__ import annotations
+
+from rclpy.node import Node
+from scara_interfaces.msg import JacobianStamped
+from sensor_msgs.msg import JointState
+
+from ..core.checks import InputError
+from ..core.jacobian import jacobian, jacobian_dot, manipulability, near_singular
+from ..core.joint_state import JointStateReader
+from ..core.model import kinematic_model
+from ..runtime.parameters import LiveSettings, declare_float, declare_robot
+from ..runtime.qos import PUBLISH_QOS, STREAM_QOS
+from ..runtime.startup import run
+from ..runtime.throttled_log import ThrottledLog
+
+
+class JacobianPublisher(Node):
+    """Thin adapter: JointState to arrays, the Jacobian core, arrays to JacobianStamped."""
+
+    def __init__(self) -> None:
+        super().__init__('jacobian_publisher')
+        self.description = declare_robot(self)
+        self.model = kinematic_model(self.description)
+        declare_float(self, 'singularity_threshold', 0.05,
+                      '|sin theta2| below which near_singular is set (det Jr = a2 sin '
+                      'theta2; dimensionless)', 0.0, 1.0, live=True)
+        self.threshold = LiveSettings(self, ('singularity_threshold',),
+                                      lambda values: values['singularity_threshold'])
+        self.reader = JointStateReader(self.description.joint_names)
+        self.joint_names = list(self.description.joint_names)  # built once, not per message
+        self.publisher = self.create_publisher(JacobianStamped, 'jacobian', PUBLISH_QOS)
+        self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
+        self.dropped = 0
+        self.log = ThrottledLog(self.get_logger())
+
+    def on_state(self, state: JointState) -> None:
+        try:
+            q, qd = self.reader.read(state.name, state.position, state.velocity)
+        except InputError as error:
+            self.dropped += 1
+            self.log.warning('drop', f'joint state dropped ({self.dropped} so far): {error}')
+            return
+        out = JacobianStamped()
+        out.header.stamp = state.header.stamp
+        out.header.frame_id = self.description.base_frame
+        out.joint_names = self.joint_names
+        out.rows, out.cols = 6, 4
+        out.data = jacobian(self.model, q).reshape(-1).tolist()
+        if qd is not None:
+            out.data_dot = jacobian_dot(self.model, q, qd).reshape(-1).tolist()
+        out.manipulability = manipulability(self.model, q)
+        out.near_singular = near_singular(self.model, q, self.threshold.current)
+        self.publisher.publish(out)
+
+
+def main(args=None) -> int:
+    return run(JacobianPublisher, args, executor='stream')
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,88 @@
+"""A fixed-rate schedule on absolute deadlines: which ticks are due, and when the next is.
+
+A plain 1 ms rclpy timer does not hold 1 kHz here (it drifts to 850-970 Hz,
+DESIGN §4). ``FixedRate`` runs tick k at start + k * period, so the rate is
+exact on average; late ticks are all run at once (catching up: a stream
+stamped start + k * period has no gaps), and after a stall of more than
+``max_lag`` periods it skips ahead and reports how many ticks it skipped.
+Ticks sit on the wall clock's grid (multiples of the period since the epoch),
+so a reference generator and a simulator of the same rate produce the same
+stamps; ``lead_ns`` runs a schedule that much ahead of its stamps (a setpoint
+published before the joint state it will be compared with).
+It holds no thread: the executor that spins the node waits until
+``next_deadline()`` and calls ``run_due(now)`` (runtime.stream_executor, whose
+``add_schedule`` attaches one to a node).
+No rclpy import here.
+"""
+from __future__ import annotations
+
+import time
+from typing import Callable
+
+
+class FixedRate:
+    """Calls ``tick(k)`` for k = 0, 1, 2, ... at ``start_ns + k * period_ns`` (monotonic).
+
+    An exception in ``tick`` goes to ``on_error`` (the schedule goes on); without
+    ``on_error`` it propagates.
+    """
+
+    def __init__(self, period_ns: int, tick: Callable[[int], None],
+                 on_skip: Callable[[int], None] | None = None, max_lag: int = 100,
+                 on_error: Callable[[Exception], None] | None = None,
+                 lead_ns: int = 0) -> None:
+        if period_ns <= 0:
+            raise ValueError(f'period {period_ns} ns: must be positive')
+        self.period_ns = int(period_ns)
+        self.lead_ns = int(lead_ns)
+        self.wall0_ns = 0
+        self.tick = tick
+        self.on_skip = on_skip
+        self.on_error = on_error
+        self.max_lag = max_lag
+        self.start_ns: int | None = None
+        self.k = 0
+
+    def start(self, start_ns: int | None = None) -> None:
+        """Tick 0 is due at ``start_ns`` (monotonic). By default the ticks are put on the
+        wall clock's grid of multiples of the period, ``lead_ns`` early: two schedules
+        of one period, in one process or in two, then tick for the same stamps."""
+        if start_ns is None:
+            wall, monotonic = time.time_ns(), time.monotonic_ns()
+            self.wall0_ns = (wall // self.period_ns + 1) * self.period_ns
+            start_ns = self.wall0_ns - (wall - monotonic) - self.lead_ns
+        else:
+            self.wall0_ns = int(start_ns)
+        self.start_ns = int(start_ns)
+        self.k = 0
+
+    def stamp_ns(self, k: int) -> int:
+        """The wall-clock time tick ``k`` stands for (ns since the epoch, on the grid)."""
+        return self.wall0_ns + k * self.period_ns
+
+    def next_deadline(self) -> int | None:
+        if self.start_ns is None:
+            return None
+        return self.start_ns + self.k * self.period_ns
+
+    def run_due(self, now_ns: int) -> int:
+        """Run every tick whose deadline is <= ``now_ns``; returns how many ran."""
+        if self.start_ns is None:
+            return 0
+        period = self.period_ns
+        behind = (now_ns - (self.start_ns + self.k * period)) // period
+        if behind > self.max_lag:
+            self.k += behind
+            if self.on_skip is not None:
+                self.on_skip(behind)
+        ran = 0
+        while self.start_ns + self.k * period <= now_ns:
+            try:
+                self.tick(self.k)
+            except Exception as error:
+                if self.on_error is None:
+                    raise
+                self.on_error(error)
+            self.k += 1
+            ran += 1
+        return ran

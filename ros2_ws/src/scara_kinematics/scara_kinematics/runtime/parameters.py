@@ -1,0 +1,155 @@
+"""Node parameters: declared once with descriptors, either read-only or live.
+
+A read-only parameter is fixed for the node's life: ``ros2 param set`` is refused
+by rclpy with the reason. A live one is validated before it takes effect: the
+node's settings are one frozen object, rebuilt from the parameters by a ROS-free
+``build(values)`` of the node's core (ValueError says what is wrong), and
+swapped in whole once every value is set (``LiveSettings``). A node reads
+``settings.current`` at the top of each message or tick, so a change applies
+from the next one, as ``try_get_params`` does in ros2_controllers.
+"""
+from __future__ import annotations
+
+from typing import Any, Callable, Generic, Iterable, Mapping, TypeVar
+
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                ParameterType, SetParametersResult)
+from rclpy.exceptions import ParameterException
+from rclpy.node import Node
+
+from ..core.checks import choice, float_array
+from ..core.description import PARAMETERS, ConfigError, RobotDescription, from_parameters
+from .startup import StartupError
+
+_TYPES = {
+    'string': ParameterType.PARAMETER_STRING,
+    'string[]': ParameterType.PARAMETER_STRING_ARRAY,
+    'double[]': ParameterType.PARAMETER_DOUBLE_ARRAY,
+}
+Settings = TypeVar('Settings')
+
+
+def _declare(node: Node, name: str, default, descriptor: ParameterDescriptor):
+    try:
+        return node.declare_parameter(name, default, descriptor).value
+    except (ParameterException, TypeError, ValueError) as error:  # a bad override
+        raise StartupError(f'{name}: {error}') from None
+
+
+def declare_robot(node: Node) -> RobotDescription:
+    """Declare the ``robot.*`` parameters (read-only, with descriptors) and validate them.
+
+    Raises StartupError with one line naming the bad parameter.
+    """
+    values = {}
+    for spec in PARAMETERS:
+        descriptor = ParameterDescriptor(
+            type=_TYPES[spec.kind], description=spec.description,
+            read_only=spec.read_only, dynamic_typing=True)
+        parameter = node.declare_parameter(spec.name, None, descriptor)
+        if parameter.type_ != parameter.Type.NOT_SET:
+            values[spec.name] = parameter.value
+    if 'robot.joint_names' not in values:
+        raise StartupError('robot.joint_names: missing; start the node with '
+                           '--ros-args --params-file config/scara.yaml')
+    try:
+        return from_parameters(values)
+    except ConfigError as error:
+        raise StartupError(str(error)) from None
+
+
+def declare_float(node: Node, name: str, default: float, description: str,
+                  low: float, high: float, *, live: bool = False) -> float:
+    """Declare a double parameter in [low, high] (rclpy refuses values outside it)."""
+    descriptor = ParameterDescriptor(
+        type=ParameterType.PARAMETER_DOUBLE, description=description, read_only=not live,
+        floating_point_range=[FloatingPointRange(from_value=low, to_value=high)])
+    return float(_declare(node, name, float(default), descriptor))
+
+
+def declare_floats(node: Node, name: str, default, description: str, size: int = 4,
+                   minimum: float | None = None, *, live: bool = False) -> list[float]:
+    """Declare a double[] parameter of ``size`` finite values (>= ``minimum``)."""
+    constraints = ', '.join(
+        ([f'{size} values in joint order'] if size else [])
+        + ([f'each >= {minimum:g}'] if minimum is not None else []))
+    descriptor = ParameterDescriptor(type=ParameterType.PARAMETER_DOUBLE_ARRAY,
+                                     description=description, read_only=not live,
+                                     additional_constraints=constraints,
+                                     dynamic_typing=True)  # [0, 1] in YAML is an int[]
+    value = _declare(node, name, [float(v) for v in default], descriptor)
+    try:
+        return float_array(name, value, size, minimum)
+    except ValueError as error:
+        raise StartupError(str(error)) from None
+
+
+def declare_choice(node: Node, name: str, default: str, choices, description: str, *,
+                   live: bool = False) -> str:
+    """Declare a string parameter that must be one of ``choices``."""
+    listed = ' | '.join(choices)
+    descriptor = ParameterDescriptor(type=ParameterType.PARAMETER_STRING, read_only=not live,
+                                     description=f'{description}: {listed}',
+                                     additional_constraints=f'one of {listed}')
+    value = _declare(node, name, default, descriptor)
+    try:
+        return choice(name, value, choices)
+    except ValueError as error:
+        raise StartupError(str(error)) from None
+
+
+def declare_int(node: Node, name: str, default: int, description: str,
+                low: int, high: int) -> int:
+    """Declare a read-only integer parameter in [low, high]."""
+    descriptor = ParameterDescriptor(
+        type=ParameterType.PARAMETER_INTEGER, description=description, read_only=True,
+        integer_range=[IntegerRange(from_value=low, to_value=high, step=1)])
+    return int(_declare(node, name, int(default), descriptor))
+
+
+class LiveSettings(Generic[Settings]):
+    """A node's live parameters as one frozen settings object, swapped in whole.
+
+    ``build(values)`` (the node core's constructor of its settings, ROS-free) gets
+    ``{name: value}`` of every name in ``names`` and raises ValueError for a bad
+    combination: a ``param set`` is then refused with that reason and the old
+    settings stay in force. ``on_change(settings)`` runs after each swap.
+    """
+
+    def __init__(self, node: Node, names: Iterable[str],
+                 build: Callable[[Mapping[str, Any]], Settings],
+                 on_change: Callable[[Settings], None] | None = None) -> None:
+        self._node = node
+        self._names = tuple(names)
+        self._build = build
+        self._on_change = on_change
+        try:
+            self.current: Settings = build(self._values())
+        except ValueError as error:
+            raise StartupError(str(error)) from None
+        node.add_on_set_parameters_callback(self._validate)
+        node.add_post_set_parameters_callback(self._swap)
+
+    def _values(self, changes=()) -> dict[str, Any]:
+        values = {name: self._node.get_parameter(name).value for name in self._names}
+        values.update((p.name, p.value) for p in changes if p.name in values)
+        return values
+
+    def _validate(self, parameters) -> SetParametersResult:
+        if not any(p.name in self._names for p in parameters):
+            return SetParametersResult(successful=True)
+        try:
+            self._build(self._values(parameters))
+        except ValueError as error:
+            return SetParametersResult(successful=False, reason=str(error))
+        return SetParametersResult(successful=True)
+
+    def _swap(self, parameters) -> None:
+        if not any(p.name in self._names for p in parameters):
+            return
+        self.current = self._build(self._values())
+        changed = ', '.join(f'{p.name} = {p.value!r}' for p in parameters
+                            if p.name in self._names)
+        self._node.get_logger().info(f'parameters set: {changed}')
+        if self._on_change is not None:
+            self._on_change(self.current)

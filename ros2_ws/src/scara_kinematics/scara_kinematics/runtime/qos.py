@@ -1,0 +1,15 @@
+"""The QoS profiles of the suite's topics, explicit at every publisher and subscription."""
+from __future__ import annotations
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+#: Streams (joint states, setpoints, efforts, Jacobians): reliable, volatile, keep last 10.
+#: A reliable publisher matches both reliable and best-effort subscribers.
+STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
+                        reliability=ReliabilityPolicy.RELIABLE,
+                        durability=DurabilityPolicy.VOLATILE)
+#: The same for the stream publishers, keeping the last 100 (0.1 s at 1 kHz): a reliable
+#: reader (a recorder, an observer) that falls behind by less than that loses nothing.
+PUBLISH_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.VOLATILE)

@@ -1,0 +1,207 @@
+"""A lean executor for stream nodes: one rcl wait set, absolute-deadline schedules, no tasks.
+
+rclpy's SingleThreadedExecutor rebuilds its entity lists, an ExitStack and a
+wait set, and wraps every callback in a coroutine Task, on each spin: at
+1 kHz that overhead is most of a node's CPU (DESIGN §4). EventsExecutor is
+cheaper but never ran the callbacks of a node with several subscriptions here
+and ignored SIGTERM. ``StreamExecutor`` keeps one wait set for the
+subscriptions, timers and services of its nodes, takes *every* message that is
+ready (in the order the subscriptions were created, so a node can ask for its
+setpoints before its states) and calls the callbacks directly.
+
+Fixed-rate work runs here too, without a thread: a node lists schedules in
+``node.rate_schedules`` (objects with ``start()``, ``next_deadline()`` in
+monotonic ns and ``run_due(now)``: runtime.fixed_rate.FixedRate, attached with
+``add_schedule``);
+the wait ends at the earliest deadline and the due ticks run first. Several
+nodes can share one executor (one process, one thread: the container).
+
+Entities created while spinning (a recorder subscribing to topics as they are
+discovered) join within PARAMETER_POLL_NS. Services are answered: the node's
+own at once, the six parameter services every
+node has within PARAMETER_POLL_NS (rmw_wait attaches each waited entity on each
+call, so they join the wait set every 50 ms only). Clients, guard conditions and
+waitables (QoS event handlers) are not waited on: nodes with clients use the
+SingleThreadedExecutor.
+A callback that raises is logged with its traceback (throttled) and the node goes on;
+a service callback that raises is answered with success = false and the error
+(runtime.services.failure_response), never left without an answer. SIGINT and
+SIGTERM shut the context down (rclpy's handlers); the wait wakes within
+``poll`` seconds and spin() returns.
+"""
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import time
+import traceback
+from typing import Callable
+
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.node import Node
+from rclpy.subscription import Subscription
+
+from .fixed_rate import FixedRate
+from .services import failure_response
+from .throttled_log import ThrottledLog
+
+_PR_SET_TIMERSLACK = 29
+#: How often (ns) the parameter services of the nodes are waited on.
+PARAMETER_POLL_NS = 50_000_000
+_PARAMETER_SERVICES = ('describe_parameters', 'get_parameter_types', 'get_parameters',
+                       'list_parameters', 'set_parameters', 'set_parameters_atomically')
+
+
+def _is_parameter_service(service) -> bool:
+    return service.srv_name.rsplit('/', 1)[-1] in _PARAMETER_SERVICES
+
+
+def reduce_timer_slack(nanoseconds: int = 1000) -> None:
+    """Linux wakes a waiting thread up to its timer slack (50 us by default) late; 1 us
+    halves the median lateness of a 1 kHz schedule here. Best effort: elsewhere a no-op."""
+    try:
+        ctypes.CDLL(None).prctl(_PR_SET_TIMERSLACK, nanoseconds, 0, 0, 0)
+    except (OSError, AttributeError):
+        pass
+
+
+class StreamExecutor:
+    """Spins its nodes' subscriptions, timers, services and schedules until shutdown."""
+
+    def __init__(self, poll: float = 0.1) -> None:
+        self.poll_ns = int(poll * 1e9)
+        self.nodes: list[Node] = []
+
+    def add_node(self, node: Node) -> None:
+        if list(node.clients):
+            raise ValueError(f'{node.get_name()}: StreamExecutor does not serve clients; '
+                             'use the SingleThreadedExecutor')
+        self.nodes.append(node)
+
+    def _entity_counts(self) -> tuple[int, ...]:
+        return tuple(len(list(entities)) for n in self.nodes
+                     for entities in (n.subscriptions, n.timers, n.services))
+
+    def spin(self) -> None:
+        reduce_timer_slack()
+        context = self.nodes[0].context
+        schedules = [s for n in self.nodes for s in getattr(n, 'rate_schedules', ())]
+        for schedule in schedules:
+            schedule.start()
+        try:
+            while context.ok():  # again whenever a node adds or removes an entity
+                self._spin_entities(context, schedules)
+        except Exception:
+            if context.ok():
+                raise
+            # shut down by SIGINT/SIGTERM in the middle of a wait or a take: done
+
+    def _spin_entities(self, context, schedules) -> None:
+        counts = self._entity_counts()
+        subscriptions = [(s, ThrottledLog(n.get_logger())) for n in self.nodes
+                         for s in n.subscriptions]
+        timers = [(t, ThrottledLog(n.get_logger())) for n in self.nodes for t in n.timers]
+        services = [(s, ThrottledLog(n.get_logger())) for n in self.nodes for s in n.services]
+        # rmw_wait attaches every entity on every call: the parameter services (six per
+        # node) join the wait only every PARAMETER_POLL seconds, the rest every time
+        calls = [s for s in services if not _is_parameter_service(s[0])]
+        with contextlib.ExitStack() as stack:
+            stack.enter_context(context.handle)
+            for entity, _ in subscriptions + timers + services:
+                stack.enter_context(entity.handle)
+            fast = _rclpy.WaitSet(len(subscriptions), 0, len(timers), 0, len(calls), 0,
+                                  context.handle)
+            full = _rclpy.WaitSet(len(subscriptions), 0, len(timers), 0, len(services), 0,
+                                  context.handle)
+            next_full = 0
+            while context.ok():
+                now = time.monotonic_ns()
+                if now >= next_full:
+                    if self._entity_counts() != counts:
+                        return  # rebuild the wait sets
+                    wait_set, waiting, next_full = full, services, now + PARAMETER_POLL_NS
+                else:
+                    wait_set, waiting = fast, calls
+                wait_set.clear_entities()
+                for sub, _ in subscriptions:
+                    wait_set.add_subscription(sub.handle)
+                for timer, _ in timers:
+                    wait_set.add_timer(timer.handle)
+                for service, _ in waiting:
+                    wait_set.add_service(service.handle)
+                timeout = min(self.poll_ns, next_full - now)
+                if schedules:
+                    deadline = min(s.next_deadline() for s in schedules)
+                    timeout = min(timeout, deadline - now)
+                wait_set.wait(max(0, timeout))
+                if not context.ok():
+                    return
+                if schedules:
+                    now = time.monotonic_ns()
+                    for schedule in schedules:
+                        schedule.run_due(now)
+                ready = wait_set.get_ready_entities('subscription')
+                for sub, log in subscriptions:
+                    if sub.handle.pointer in ready:
+                        self._drain(sub, log)
+                ready = wait_set.get_ready_entities('timer')
+                for timer, log in timers:
+                    if timer.handle.pointer in ready and timer.handle.is_timer_ready():
+                        timer.handle.call_timer()
+                        self._call(log, timer.callback)
+                ready = wait_set.get_ready_entities('service')
+                for service, log in waiting:
+                    if service.handle.pointer in ready:
+                        self._answer(service, log)
+
+    def _drain(self, sub, log: ThrottledLog) -> None:
+        handle, msg_type, raw, callback = sub.handle, sub.msg_type, sub.raw, sub.callback
+        with_info = sub._callback_type is Subscription.CallbackType.WithMessageInfo
+        while True:  # spin() checks the context between rounds
+            taken = handle.take_message(msg_type, raw)
+            if taken is None:
+                return
+            if with_info:  # (message, {source/received timestamps, sequence numbers})
+                self._call(log, callback, taken[0], taken[1])
+            else:
+                self._call(log, callback, taken[0])
+
+    def _answer(self, service, log: ThrottledLog) -> None:
+        request, header = service.handle.service_take_request(service.srv_type.Request)
+        if header is None:
+            return
+        try:
+            response = service.callback(request, service.srv_type.Response())
+        except Exception as error:
+            log.error('service', f'{service.srv_name} failed:\n{traceback.format_exc()}')
+            response = failure_response(service.srv_type, error)
+        service.send_response(response, header)
+
+    def _call(self, log: ThrottledLog, callback, *args) -> None:
+        try:
+            callback(*args)
+        except Exception:  # the node lives on; the bug is reported
+            if self.nodes[0].context.ok():  # at shutdown a publish fails, harmlessly
+                log.error('callback', f'callback failed:\n{traceback.format_exc()}')
+
+
+def add_schedule(node: Node, period_ns: int, tick: Callable[[int], None],
+                 lead_ns: int = 0) -> FixedRate:
+    """Run ``tick(k)`` every ``period_ns`` on the node's StreamExecutor; stalls and
+    failures go to the node's log, throttled, with the traceback."""
+    log = ThrottledLog(node.get_logger())
+
+    def on_skip(ticks: int) -> None:
+        log.warning('skip', f'fell {ticks} periods ({ticks * period_ns * 1e-6:.1f} ms) behind '
+                    'real time: skipped ahead')
+
+    def on_error(error: Exception) -> None:
+        if node.context.ok():  # a publish racing shutdown fails harmlessly
+            log.error('tick', 'loop step failed:\n' + ''.join(
+                traceback.format_exception(error)))
+
+    schedule = FixedRate(period_ns, tick, on_skip, on_error=on_error, lead_ns=lead_ns)
+    if not hasattr(node, 'rate_schedules'):
+        node.rate_schedules = []
+    node.rate_schedules.append(schedule)
+    return schedule

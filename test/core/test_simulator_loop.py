@@ -1,0 +1,108 @@
+"""SimulatorLoop without ROS: which effort a tick applies, how many periods it integrates
+(also after a stall), and the kinematic mode's setpoint-or-rest. A second simulator,
+stepped by hand, or Pinocchio gives each expected value."""
+import re
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import CONFIG
+from scara_dynamics.core.simulator import JointSimulator
+from scara_dynamics.core.simulator_loop import CATCH_UP_LIMIT, SimulatorLoop
+from scara_kinematics.core.checks import InputError
+from scara_kinematics.core.description import load_description
+from scara_kinematics.core.pinocchio_model import build_pinocchio_model
+
+ROBOT = load_description(str(CONFIG))
+MS = 1_000_000
+TIMEOUT = 100 * MS
+EFFORT = np.array([5.0, 1.0, -0.5, 2.0])
+
+
+def loop(mode='dynamic') -> SimulatorLoop:
+    return SimulatorLoop(JointSimulator(ROBOT), mode, MS, TIMEOUT)
+
+
+def stepped(effort, steps: int) -> JointSimulator:
+    """The reference: a fresh simulator under ``effort`` for ``steps`` periods of 1 ms."""
+    sim = JointSimulator(ROBOT)
+    sim.set_effort(effort)
+    for _ in range(steps):
+        sim.step(1e-3)
+    return sim
+
+
+def test_a_fresh_command_is_applied_for_one_period_per_tick():
+    sim = loop()
+    sim.on_command(EFFORT.tolist(), monotonic_ns=0)
+    tick = sim.tick(1, stamp_ns=MS, monotonic_ns=MS)
+    np.testing.assert_array_equal(tick.effort, EFFORT)
+    expected = stepped(EFFORT, 1)
+    np.testing.assert_array_equal(tick.q, expected.q)
+    np.testing.assert_array_equal(tick.qd, expected.qd)
+
+
+def test_a_command_older_than_the_timeout_counts_as_zero():
+    sim = loop()
+    sim.on_command(EFFORT.tolist(), monotonic_ns=0)
+    tick = sim.tick(1, stamp_ns=MS, monotonic_ns=TIMEOUT + 1)
+    np.testing.assert_array_equal(tick.effort, np.zeros(4))
+    np.testing.assert_array_equal(tick.q, stepped(np.zeros(4), 1).q)
+
+
+def test_a_stall_is_integrated_period_by_period():
+    sim = loop()
+    sim.on_command(EFFORT.tolist(), monotonic_ns=0)
+    sim.tick(1, MS, 0)
+    tick = sim.tick(51, 51 * MS, 0)  # the schedule skipped 49 ticks
+    assert tick.skipped == 0
+    np.testing.assert_allclose(tick.q, stepped(EFFORT, 51).q, rtol=0, atol=1e-15)
+
+
+def test_a_stall_beyond_the_limit_says_how_much_was_not_simulated():
+    sim = loop()
+    tick = sim.tick(CATCH_UP_LIMIT + 7, 0, 0)
+    assert tick.skipped == 7
+    np.testing.assert_allclose(tick.q, stepped(np.zeros(4), CATCH_UP_LIMIT).q, atol=1e-15)
+
+
+@pytest.mark.parametrize('data, words', [([1.0, 2.0], '2 values, expected 4'),
+                                         ([1.0, float('nan'), 0.0, 0.0], 'not finite')])
+def test_a_bad_command_is_refused_and_the_last_good_one_stays(data, words):
+    sim = loop()
+    sim.on_command(EFFORT.tolist(), monotonic_ns=0)
+    with pytest.raises(InputError, match=words):
+        sim.on_command(data, monotonic_ns=1)
+    np.testing.assert_array_equal(sim.tick(1, MS, MS).effort, EFFORT)
+
+
+def test_kinematic_mode_follows_the_setpoint_and_reports_the_effort_it_needs():
+    sim = loop('kinematic')
+    q, qd, qdd = np.array([0.1, 0.3, -0.2, 0.05]), np.array([0.1, 0.5, -0.3, 0.02]), \
+        np.array([0.2, 1.0, -1.0, 0.1])
+    sim.add_setpoint(10 * MS, q, qd, qdd)
+    tick = sim.tick(10, 10 * MS + MS // 2, 0)  # half a period after the setpoint's stamp
+    dt = 0.0005
+    carried = q + qd * dt + qdd * dt * dt / 2
+    np.testing.assert_allclose(tick.q, carried, atol=1e-15)
+    model = build_pinocchio_model(ROBOT)
+    required = pin.rnea(model, model.createData(), carried, qd + qdd * dt, qdd)
+    np.testing.assert_allclose(tick.effort, required, atol=1e-9)
+
+
+def test_kinematic_mode_rests_where_it_is_without_a_recent_setpoint():
+    sim = loop('kinematic')
+    q = np.array([0.2, 0.1, 0.0, 0.1])
+    sim.add_setpoint(0, q, np.zeros(4), np.zeros(4))
+    sim.tick(0, 0, 0)
+    tick = sim.tick(200, 200 * MS, 0)  # the setpoint is 200 ms old: rest at q
+    np.testing.assert_array_equal(tick.q, q)
+    np.testing.assert_array_equal(tick.qd, np.zeros(4))
+    model = build_pinocchio_model(ROBOT)
+    np.testing.assert_allclose(tick.effort, pin.computeGeneralizedGravity(
+        model, model.createData(), q), atol=1e-12)
+
+
+def test_an_unknown_mode_is_refused():
+    with pytest.raises(ValueError, match=re.escape('expected dynamic | kinematic')):
+        loop('teleport')
