@@ -9,6 +9,7 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from scara_interfaces.srv import ComputeFK, ComputeIK, ComputeJacobian
 from scara_kinematics.core.rotations import arm_quaternion
+from scara_kinematics.runtime.cli import ArgumentParser
 from scara_kinematics.runtime.services import ServiceTimeout, call, wait_for_service
 
 
@@ -17,7 +18,7 @@ def _joints(text: list[str]) -> list[float]:
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(
+    parser = ArgumentParser(
         prog='scripts/call.sh', description='Call the SCARA suite services over ROS 2.')
     parser.add_argument('--namespace', default='/scara', help='namespace (default /scara)')
     parser.add_argument('--timeout', type=float, default=10.0,
@@ -31,7 +32,15 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ik.add_argument('--ignore-limits', action='store_true')
     jac = commands.add_parser('jacobian', help='Jacobian: b1 theta2 theta3 b4 (m, rad)')
     jac.add_argument('q', nargs=4, type=float, metavar='Q')
-    return parser.parse_args(argv)
+    args = parser.parse_args(argv)
+    if not args.timeout > 0:
+        parser.error(f'--timeout {args.timeout:g}: expected a positive number of seconds')
+    if not args.namespace.startswith('/') or '//' in args.namespace:
+        parser.error(f'--namespace {args.namespace!r}: expected an absolute name like /scara')
+    values = sum((list(getattr(args, n, None) or []) for n in ('q', 'target', 'seed')), [])
+    if any(not math.isfinite(v) for v in values):
+        parser.error('every value must be a finite number')
+    return args
 
 
 def _fmt(values) -> str:
@@ -84,10 +93,6 @@ def show(command: str, response) -> None:
 
 def main(argv: list[str]) -> int:
     args = parse(argv)
-    if any(not math.isfinite(v) for v in sum((list(getattr(args, n, None) or [])
-                                              for n in ('q', 'target', 'seed')), [])):
-        print('call.sh: every value must be a finite number', file=sys.stderr)
-        return 2
     service_type, name, request = request_for(args)
     rclpy.init()
     node = rclpy.create_node('scara_call')

@@ -2,18 +2,18 @@
 
     python scripts/generate_urdf.py [--params-file F] [--output F] [--check]
 """
-import argparse
 import pathlib
 import sys
 
 from scara_dynamics.core.urdf import urdf_text
 from scara_kinematics.core.description import ConfigError, load_description
+from scara_kinematics.runtime.cli import ArgumentParser
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 
 
 def main(argv) -> int:
-    parser = argparse.ArgumentParser(prog='scripts/generate_urdf.py')
+    parser = ArgumentParser(prog='scripts/generate_urdf.py')
     parser.add_argument('--params-file', default=str(ROOT / 'config' / 'scara.yaml'))
     parser.add_argument('--output', default=str(ROOT / 'config' / 'scara.urdf'))
     parser.add_argument('--check', action='store_true',

@@ -19,10 +19,14 @@ import subprocess
 import sys
 import time
 
-from scara_dynamics.nodes import SUITE
+import yaml
+from scara_dynamics.nodes import SUITE, layered_parameter_files
+from scara_kinematics.core.parameter_files import ParameterFileError, check_readable
+from scara_kinematics.runtime.cli import ArgumentParser
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 INSTALL = ROOT / 'ros2_ws' / 'install'
+DEFAULT_PARAMS = ROOT / 'config' / 'scara.yaml'
 _PR_SET_PDEATHSIG = 1
 
 
@@ -39,12 +43,17 @@ def _die_with_parent() -> None:
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(
+    parser = ArgumentParser(
         prog='scripts/launch.sh', description='Run the SCARA suite: simulator, reference '
         'generator, computed-torque controller, Jacobian publisher, kinematics and dynamics '
         'servers.')
-    parser.add_argument('--params-file', default=str(ROOT / 'config' / 'scara.yaml'),
-                        help='ROS 2 parameter file (default: config/scara.yaml)')
+    parser.add_argument('--params-file', action='append', default=[], metavar='FILE',
+                        help='a ROS 2 parameter file applied on top of config/scara.yaml; '
+                        'may be given several times, later files winning')
+    parser.add_argument('--no-default-params', action='store_true',
+                        help='start from nothing instead of config/scara.yaml')
+    parser.add_argument('--print-params', action='store_true',
+                        help='print the parameters each node ends up with, then exit')
     parser.add_argument('--namespace', default='/scara', help='namespace (default: /scara)')
     parser.add_argument('--mode', choices=['dynamic', 'kinematic'], default='dynamic',
                         help='simulator mode (default: dynamic)')
@@ -59,8 +68,13 @@ def parse(argv: list[str]) -> argparse.Namespace:
                         default='container', help='one scara_container (default) or a '
                         'process per node')
     args = parser.parse_args(argv)
-    if not pathlib.Path(args.params_file).is_file():
-        parser.error(f'--params-file {args.params_file}: no such file')
+    args.params_files = [str(pathlib.Path(f).resolve()) for f in layered_parameter_files(
+        str(DEFAULT_PARAMS), args.params_file, not args.no_default_params)]
+    for path in args.params_file:
+        try:
+            check_readable(path)
+        except ParameterFileError as error:
+            parser.error(f'--params-file {error}')
     if not args.namespace.startswith('/') or args.namespace.endswith('/') and \
             args.namespace != '/':
         parser.error(f'--namespace {args.namespace!r}: expected an absolute name like /scara')
@@ -72,10 +86,41 @@ def parse(argv: list[str]) -> argparse.Namespace:
     return args
 
 
+def ros_arguments(args) -> list[str]:
+    """Every node's ROS arguments: the layered parameter files, namespace and overrides."""
+    ros = ['--ros-args']
+    for path in args.params_files:
+        ros += ['--params-file', path]
+    return ros + ['-r', f'__ns:={args.namespace}', '-p', f'mode:={args.mode}',
+                  '-p', f'profile:={args.profile}']
+
+
+def print_params(args) -> int:
+    """The parameters each node ends up with, as a ROS 2 parameter file on stdout."""
+    from scara_kinematics.runtime.startup import StartupError, parameters_of, report
+
+    try:
+        found = parameters_of([n.node_class() for n in SUITE],
+                              ['scripts/launch.sh', *ros_arguments(args)])
+    except StartupError as error:
+        return report(['launch.sh'], str(error))
+    document = {}
+    for node, values in found.items():
+        nested: dict = {}
+        for name, value in values.items():
+            *path, leaf = name.split('.')
+            place = nested
+            for key in path:
+                place = place.setdefault(key, {})
+            place[leaf] = value
+        document[node] = {'ros__parameters': nested}
+    print(f'# what each node gets from {", ".join(args.params_files) or "no file"}')
+    print(yaml.safe_dump(document, sort_keys=False, default_flow_style=None), end='')
+    return 0
+
+
 def commands(args) -> list[tuple[str, list[str]]]:
-    ros = ['--ros-args', '--params-file', str(pathlib.Path(args.params_file).resolve()),
-           '-r', f'__ns:={args.namespace}', '-p', f'mode:={args.mode}',
-           '-p', f'profile:={args.profile}']
+    ros = ros_arguments(args)
     if args.deployment == 'container':
         started = [('scara_container', [executable('scara_dynamics', 'scara_container'),
                                         '--nodes', ','.join(n.key for n in SUITE), *ros])]
@@ -147,17 +192,25 @@ class Launcher:
             if died or (end is not None and time.monotonic() >= end):
                 break
             time.sleep(0.1)
+        startup_error = None
         if died:
             name, code = died
-            tail = (self.log_dir / f'{name}.log').read_text(errors='replace')[-1500:]
-            print(f'[launch] {name} died (exit {code}); its log ends:\n{tail}\n'
-                  '[launch] stopping the rest', file=sys.stderr, flush=True)
+            log = (self.log_dir / f'{name}.log').read_text(errors='replace')
+            errors = [line for line in log.splitlines() if line.startswith('[ERROR] ')]
+            if code == 2 and errors:  # it could not start: its one line says why
+                startup_error = errors[-1]
+            else:
+                print(f'[launch] {name} died (exit {code}); its log ends:\n{log[-1500:]}\n'
+                      '[launch] stopping the rest', file=sys.stderr, flush=True)
         clean = self.stop(self.nodes)
         if self.recorder is not None:
             clean = self.stop({'bag_recorder': self.recorder}) and clean
             if died is None or died[0] != 'bag_recorder':
                 print(f'[launch] bag written to {pathlib.Path(args.record).resolve()}',
                       flush=True)
+        if startup_error is not None:
+            print(startup_error, file=sys.stderr, flush=True)
+            return 2
         if died:
             return 1
         print('[launch] all stopped' + ('' if clean else ' (not all cleanly)'), flush=True)
@@ -165,7 +218,10 @@ class Launcher:
 
 
 def main(argv: list[str]) -> int:
-    return Launcher(parse(argv)).run()
+    args = parse(argv)
+    if args.print_params:
+        return print_params(args)
+    return Launcher(args).run()
 
 
 if __name__ == '__main__':

@@ -12,7 +12,6 @@ efforts, tracking RMS after the transient.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import pathlib
 import sys
@@ -22,6 +21,7 @@ import numpy as np
 
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402 (after choosing the backend)
+from scara_kinematics.runtime.cli import ArgumentParser  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CONFIG = ROOT / 'config' / 'scara.yaml'
@@ -115,7 +115,10 @@ def tracking(data: dict, transient: float):
     t0 = data['controller_state'][0][0]
     t = np.array([(stamp - t0) * 1e-9 for stamp, _ in states])
     error = np.array([msg.error for _, msg in states])
-    return t, error, np.sqrt(np.mean(error[t >= transient] ** 2, axis=0))
+    judged = error[t >= transient]
+    if not len(judged):  # an RMS over no sample is undefined: None, said in words
+        return t, error, None
+    return t, error, np.sqrt(np.mean(judged ** 2, axis=0))
 
 
 def plot_tracking(t, error, path: pathlib.Path, title: str) -> None:
@@ -149,14 +152,19 @@ def plot_bag(bag, outdir, name: str = '', transient: float = 3.0) -> dict:
         path = outdir / f'{prefix}tracking.png'
         plot_tracking(t, error, path, f'Computed-torque tracking error ({bag.name})')
         result['plots'].append(path.name)
-        result['tracking_rms'] = rms.tolist()
         result['transient_s'] = transient
+        if rms is None:
+            result['tracking_rms'] = None
+            result['tracking_rms_undefined'] = (
+                f'no tracking sample after the {transient:g} s transient (the bag tracks for '
+                f'{t[-1]:.3g} s)')
+        else:
+            result['tracking_rms'] = rms.tolist()
     return result
 
 
 def main(argv: list[str]) -> int:
-    parser = argparse.ArgumentParser(prog='scripts/plot_bag.py', description=__doc__.split(
-        '\n\n')[0])
+    parser = ArgumentParser(prog='scripts/plot_bag.py', description=__doc__.split('\n\n')[0])
     parser.add_argument('bag')
     parser.add_argument('outdir')
     parser.add_argument('--name', default='', help='prefix of the PNG file names')
@@ -166,12 +174,16 @@ def main(argv: list[str]) -> int:
     args = parser.parse_args(argv)
     if not (pathlib.Path(args.bag) / 'metadata.yaml').exists():
         parser.error(f'{args.bag}: not a bag directory (no metadata.yaml)')
+    if not args.transient >= 0:
+        parser.error(f'--transient {args.transient:g}: expected seconds >= 0')
     result = plot_bag(args.bag, args.outdir, args.name, args.transient)
     if args.json:
         print(json.dumps(result, indent=2))
     else:
         print(f"wrote {', '.join(result['plots']) or 'nothing (no suite topics)'} "
               f"to {args.outdir}")
+        if result.get('tracking_rms_undefined'):
+            print(f"tracking RMS: undefined: {result['tracking_rms_undefined']}")
     return 0
 
 

@@ -5,9 +5,13 @@
 # SIGINT or SIGTERM finishes the bag. Full ROS 2 installs can use `ros2 bag record -s mcap`.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-if [[ $# -lt 1 || "$1" == "-h" || "$1" == "--help" ]]; then
+if [[ $# -ge 1 && ( "$1" == "-h" || "$1" == "--help" ) ]]; then
     sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'
-    [[ $# -ge 1 ]] && exit 0 || exit 2
+    exit 0
+fi
+if [[ $# -lt 1 ]]; then
+    echo "scripts/record.sh: expected DIR [TOPIC ...] or --recover DIR (see scripts/record.sh --help)" >&2
+    exit 2
 fi
 "$root/scripts/setup.sh" >&2
 # shellcheck disable=SC1091

@@ -11,6 +11,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 say() { printf '[setup] %s\n' "$*" >&2; }
+did=  # set when a step had something to do: with nothing to do, set-up is silent
 
 if [ -z "${SCARA_ROS:-}" ]; then
   if [ -f /opt/ros/jazzy/setup.bash ]; then SCARA_ROS=system; else SCARA_ROS=venv; fi
@@ -26,7 +27,7 @@ if [ ! -x .venv/bin/python ]; then
     *) say "Python $version: the ROS 2 Jazzy wheels exist for 3.10, 3.11 and 3.12;" \
            "set PYTHON=python3.12 (or similar)"; exit 1 ;;
   esac
-  say "creating .venv with $python ($version), ROS from: $SCARA_ROS"
+  say "creating .venv with $python ($version), ROS from: $SCARA_ROS"; did=1
   if [ "$SCARA_ROS" = system ]; then
     "$python" -m venv --system-site-packages .venv
   else
@@ -38,7 +39,7 @@ requirements=(requirements.txt)
 [ "$SCARA_ROS" = venv ] && requirements+=(requirements-ros.txt)
 want="$(cat "${requirements[@]}" | sha256sum | cut -d' ' -f1) $SCARA_ROS"
 if [ "$(cat .venv/.scara-requirements 2>/dev/null)" != "$want" ]; then
-  say "installing ${requirements[*]}"
+  say "installing ${requirements[*]}"; did=1
   .venv/bin/python -m pip install --quiet --disable-pip-version-check --upgrade pip
   args=()
   for r in "${requirements[@]}"; do args+=(-r "$r"); done
@@ -49,8 +50,8 @@ fi
 
 # 2. the wheels' CMake exports name the build machine's include dirs
 if [ "$SCARA_ROS" = venv ] && [ ! -f .venv/.scara-cmake-fixed ]; then
-  .venv/bin/python scripts/fix_wheel_cmake.py
-  touch .venv/.scara-cmake-fixed
+  .venv/bin/python scripts/fix_wheel_cmake.py >&2
+  touch .venv/.scara-cmake-fixed; did=1
 fi
 
 # 3. the workspace
@@ -63,7 +64,7 @@ sources="$sources $(sha256sum config/scara.yaml | cut -d' ' -f1)"
 want="$sources $(python -c 'import sys; print(sys.executable)') $SCARA_ROS"
 mkdir -p ros2_ws/log
 if [ "$(cat ros2_ws/install/.scara-build 2>/dev/null)" != "$want" ]; then
-  say "colcon build of ros2_ws"
+  say "colcon build of ros2_ws"; did=1
   rm -f ros2_ws/install/.scara-build
   (cd ros2_ws && colcon --log-base log build --event-handlers console_direct- \
       --cmake-args -DBUILD_TESTING=OFF -DPython3_EXECUTABLE="$(command -v python)" \
@@ -74,4 +75,4 @@ if [ "$(cat ros2_ws/install/.scara-build 2>/dev/null)" != "$want" ]; then
   }
   echo "$want" > ros2_ws/install/.scara-build
 fi
-say "ready: . scripts/env.sh"
+if [ -n "$did" ]; then say "ready: . scripts/env.sh"; fi

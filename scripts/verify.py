@@ -10,16 +10,23 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / 'scripts'))
 from plot_bag import EFFORTS, JOINTS, plot_bag  # noqa: E402
+from scara_kinematics.core.parameter_files import (ParameterFileError,  # noqa: E402
+                                                   check_readable)
+from scara_kinematics.runtime.cli import ArgumentParser  # noqa: E402
 
 TARGET_RMS = 1e-3
 
 
-def run(outdir: pathlib.Path, name: str, mode: str, seconds: float) -> pathlib.Path:
+def run(outdir: pathlib.Path, name: str, mode: str, seconds: float,
+        params: list[str]) -> pathlib.Path:
     bag = outdir / f'{name}_bag'
     command = [str(ROOT / 'scripts' / 'launch.py'), '--mode', mode, '--duration',
-               str(seconds), '--record', str(bag), '--log-dir', str(outdir / f'{name}_logs')]
+               str(seconds), '--record', str(bag), '--log-dir', str(outdir / f'{name}_logs'),
+               *params]
     print(f'[verify] {name}: {mode} simulator on the sine for {seconds:g} s', flush=True)
     result = subprocess.run([sys.executable, *command], stdout=subprocess.DEVNULL)
+    if result.returncode == 2:  # a bad parameter: launch.sh said why, in one line
+        raise SystemExit(2)
     if result.returncode != 0:
         raise SystemExit(f'[verify] {name}: the launch failed (exit {result.returncode}); logs '
                          f'in {outdir / (name + "_logs")}')
@@ -30,22 +37,46 @@ def fmt(values) -> str:
     return ', '.join(f'{v:.3g}' for v in values)
 
 
+def parse(argv: list[str]):
+    parser = ArgumentParser(prog='scripts/verify.sh', description='The seed\'s Part 6 as a '
+                            'report: plots and summary.md in OUTDIR.')
+    parser.add_argument('outdir', metavar='OUTDIR', help='an empty or new directory')
+    parser.add_argument('--params-file', action='append', default=[], metavar='FILE',
+                        help='parameter file on top of config/scara.yaml (repeatable)')
+    parser.add_argument('--no-default-params', action='store_true',
+                        help='start from nothing instead of config/scara.yaml')
+    args = parser.parse_args(argv)
+    for path in args.params_file:
+        try:
+            check_readable(path)
+        except ParameterFileError as error:
+            parser.error(f'--params-file {error}')
+    outdir = pathlib.Path(args.outdir).resolve()
+    if outdir.exists() and (not outdir.is_dir() or any(outdir.iterdir())):
+        parser.error(f'{outdir}: exists and is not an empty directory')
+    try:
+        args.seconds = float(os.environ.get('SCARA_VERIFY_SECONDS', '8'))
+    except ValueError:
+        parser.error(f"SCARA_VERIFY_SECONDS = {os.environ['SCARA_VERIFY_SECONDS']!r}: "
+                     'expected seconds')
+    if not args.seconds > 0:
+        parser.error(f'SCARA_VERIFY_SECONDS = {args.seconds:g}: expected a positive number')
+    args.launch = [a for path in args.params_file for a in ('--params-file', path)] + (
+        ['--no-default-params'] if args.no_default_params else [])
+    return outdir, args
+
+
 def main(argv: list[str]) -> int:
-    if len(argv) != 1 or argv[0].startswith('-'):
-        print('usage: scripts/verify.sh OUTDIR', file=sys.stderr)
-        return 2
-    outdir = pathlib.Path(argv[0]).resolve()
-    if outdir.exists() and any(outdir.iterdir()):
-        print(f'[verify] {outdir}: exists and is not empty', file=sys.stderr)
-        return 2
+    outdir, args = parse(argv)
     outdir.mkdir(parents=True, exist_ok=True)
-    seconds = float(os.environ.get('SCARA_VERIFY_SECONDS', '8'))
-    kinematic = plot_bag(run(outdir, 'kinematic', 'kinematic', seconds), outdir, 'kinematic')
-    closed = plot_bag(run(outdir, 'closed_loop', 'dynamic', seconds), outdir, 'closed_loop',
-                      transient=min(3.0, seconds / 2))
+    seconds = args.seconds
+    kinematic = plot_bag(run(outdir, 'kinematic', 'kinematic', seconds, args.launch), outdir,
+                         'kinematic')
+    closed = plot_bag(run(outdir, 'closed_loop', 'dynamic', seconds, args.launch), outdir,
+                      'closed_loop', transient=min(3.0, seconds / 2))
     names = [n for n, _ in EFFORTS]
     units = [u for _, u in EFFORTS]
-    rms = closed.get('tracking_rms', [float('nan')] * 4)
+    rms = closed.get('tracking_rms') or [float('nan')] * 4  # nan: undefined, FAIL
     ok = (max(kinematic['max_sim_vs_closed_form']) <= 1e-6
           and max(kinematic['max_closed_form_vs_pinocchio']) <= 1e-9
           and max(rms) <= TARGET_RMS)

@@ -4,7 +4,6 @@ Every figure is a ratio to a baseline timed in the same run on the same machine.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import pathlib
@@ -16,6 +15,7 @@ import time
 import timeit
 
 import numpy as np
+from scara_kinematics.runtime.cli import ArgumentParser
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CONFIG = ROOT / 'config' / 'scara.yaml'
@@ -201,7 +201,7 @@ GROUPS = {'kinematics': bench_kinematics, 'dynamics': bench_dynamics,
 
 
 def main(argv: list[str]) -> int:
-    parser = argparse.ArgumentParser(prog='scripts/bench.sh')
+    parser = ArgumentParser(prog='scripts/bench.sh')
     parser.add_argument('groups', nargs='*', choices=[[], *GROUPS], default=[],
                         help='benchmark groups (default: all)')
     args = parser.parse_args(argv)

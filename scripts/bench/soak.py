@@ -68,8 +68,20 @@ def show(report: dict) -> None:
         print(f'    {line}')
 
 
+def parse(argv: list[str]) -> float:
+    from scara_kinematics.runtime.cli import ArgumentParser
+
+    parser = ArgumentParser(prog='scripts/soak.sh', description='Load and soak of compute_ik.')
+    parser.add_argument('seconds', nargs='?', type=float, default=300.0,
+                        help='how long (default 300)')
+    seconds = parser.parse_args(argv).seconds
+    if not seconds > 0:
+        parser.error(f'{seconds:g}: expected a positive number of seconds')
+    return seconds
+
+
 if __name__ == '__main__':
-    result = run_soak(float(sys.argv[1]) if len(sys.argv) > 1 else 300.0)
+    result = run_soak(parse(sys.argv[1:]))
     show(result)
     sys.exit(0 if (not result['wrong'] and not result['unanswered']
                    and result['rss_growth_mb'] <= 10 and result['server_alive']) else 1)

@@ -28,6 +28,13 @@ def link(ros_client, start_node):
     while states.get_subscription_count() == 0 or node.count_publishers('/scara/jacobian') == 0:
         assert time.monotonic() < deadline, 'jacobian_publisher not discovered'
         executor.spin_once(timeout_sec=0.05)
+    # discovery completes on each side in its own time: repeat until a state is answered
+    while not received:
+        assert time.monotonic() < deadline, 'jacobian_publisher never answered'
+        states.publish(_state(1, ['joint1', 'joint2', 'joint3', 'joint4'], [0.1, 0.2, 0.3, 0.0]))
+        _collect(executor, received, 1, timeout=0.2)
+    _collect(executor, received, 10 ** 6, timeout=0.3)  # the answers to earlier tries
+    received.clear()
     return executor, states, received, publisher_node
 
 

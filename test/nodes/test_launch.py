@@ -128,7 +128,10 @@ def test_the_launch_file_names_what_exists():
         assert f"'{parameter}': LaunchConfiguration" in source
         code = (ROOT / f'ros2_ws/src/scara_dynamics/scara_dynamics/nodes/{module}.py').read_text()
         assert f"'{parameter}'" in code
-    for argument in ('params_file', 'namespace', 'mode', 'profile', 'record', 'deployment'):
+    for argument in ('params_file', 'default_params', 'namespace', 'mode', 'profile', 'record',
+                     'deployment'):
         assert f"DeclareLaunchArgument('{argument}'" in source
+    # its files are layered as launch.sh layers them, by the same function
+    assert 'layered_parameter_files(' in source
     assert (INSTALL / 'scara_dynamics/share/scara_dynamics/launch/scara.launch.py').exists()
     assert (INSTALL / 'scara_dynamics/share/scara_dynamics/config/scara.yaml').exists()

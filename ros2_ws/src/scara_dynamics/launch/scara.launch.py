@@ -1,8 +1,13 @@
 """The SCARA suite for full ROS 2 installs (the pip runtime uses scripts/launch.sh).
 
-    ros2 launch scara_dynamics scara.launch.py [params_file:=...] [namespace:=/scara]
+    ros2 launch scara_dynamics scara.launch.py [params_file:=MINE.yaml[,MORE.yaml...]]
+        [default_params:=true|false] [namespace:=/scara]
         [mode:=dynamic|kinematic] [profile:=sine|quintic|cartesian|hold]
         [record:=DIR] [deployment:=container|processes]
+
+``params_file`` layers files on top of the installed config/scara.yaml (later
+files win, as several --params-file do); ``default_params:=false`` starts from
+nothing, as scripts/launch.sh --no-default-params.
 
 The same nodes and arguments as scripts/launch.sh; --duration and --log-dir
 have their launch counterparts (Ctrl-C, ~/.ros/log). ``record`` runs
@@ -12,28 +17,43 @@ import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument, ExecuteProcess, GroupAction
+from launch.actions import DeclareLaunchArgument, ExecuteProcess, GroupAction, OpaqueFunction
 from launch.conditions import IfCondition, LaunchConfigurationEquals
 from launch.substitutions import LaunchConfiguration, PythonExpression
 from launch_ros.actions import Node, PushRosNamespace
-from scara_dynamics.nodes import SUITE  # the one node table (container, launch.sh, here)
+from scara_dynamics.nodes import SUITE, layered_parameter_files  # as scripts/launch.py
 
 
-def generate_launch_description():
-    share = get_package_share_directory('scara_dynamics')
-    params_file = LaunchConfiguration('params_file')
-    namespace = LaunchConfiguration('namespace')
-    overrides = {'mode': LaunchConfiguration('mode'),
-                 'profile': LaunchConfiguration('profile')}
+def _suite(context):
+    """The nodes, with the layered parameter files (known only once the arguments are)."""
+    default = os.path.join(get_package_share_directory('scara_dynamics'), 'config',
+                           'scara.yaml')
+    files = layered_parameter_files(
+        default, LaunchConfiguration('params_file').perform(context),
+        LaunchConfiguration('default_params').perform(context).lower() == 'true')
+    parameters = [*files, {'mode': LaunchConfiguration('mode'),
+                           'profile': LaunchConfiguration('profile')}]
     separate = [Node(package=node.package, executable=node.executable, output='screen',
-                     parameters=[params_file, overrides])
+                     parameters=parameters)
                 for node in SUITE]
     container = Node(package='scara_dynamics', executable='scara_container', output='screen',
                      arguments=['--nodes', ','.join(node.key for node in SUITE)],
-                     parameters=[params_file, overrides])
+                     parameters=parameters)
+    return [GroupAction([
+        PushRosNamespace(LaunchConfiguration('namespace')),
+        GroupAction([container], condition=LaunchConfigurationEquals('deployment', 'container')),
+        GroupAction(separate, condition=LaunchConfigurationEquals('deployment', 'processes')),
+    ])]
+
+
+def generate_launch_description():
+    namespace = LaunchConfiguration('namespace')
     return LaunchDescription([
-        DeclareLaunchArgument('params_file',
-                              default_value=os.path.join(share, 'config', 'scara.yaml')),
+        DeclareLaunchArgument('params_file', default_value='',
+                              description='parameter files on top of config/scara.yaml, '
+                              'comma-separated, later ones winning'),
+        DeclareLaunchArgument('default_params', default_value='true',
+                              choices=['true', 'false']),
         DeclareLaunchArgument('namespace', default_value='/scara'),
         DeclareLaunchArgument('mode', default_value='dynamic',
                               choices=['dynamic', 'kinematic']),
@@ -42,13 +62,7 @@ def generate_launch_description():
         DeclareLaunchArgument('record', default_value=''),
         DeclareLaunchArgument('deployment', default_value='container',
                               choices=['container', 'processes']),
-        GroupAction([
-            PushRosNamespace(namespace),
-            GroupAction([container],
-                        condition=LaunchConfigurationEquals('deployment', 'container')),
-            GroupAction(separate,
-                        condition=LaunchConfigurationEquals('deployment', 'processes')),
-        ]),
+        OpaqueFunction(function=_suite),
         ExecuteProcess(
             cmd=['ros2', 'bag', 'record', '-s', 'mcap', '-o', LaunchConfiguration('record'),
                  '--regex', [namespace, '/.*']],

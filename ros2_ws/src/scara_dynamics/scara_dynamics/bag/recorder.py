@@ -19,9 +19,8 @@ import sys
 
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
-from rclpy.utilities import remove_ros_args
 from scara_kinematics.core.stamps import NS_PER_S
-from scara_kinematics.runtime.startup import StartupError, run
+from scara_kinematics.runtime.startup import StartupError, plain_arguments, report, run
 from scara_kinematics.runtime.throttled_log import ThrottledLog
 
 from .mcap_writer import INFINITE, BagError, BagWriter, message_definition, recover, \
@@ -135,21 +134,21 @@ USAGE = 'usage: bag_recorder OUTPUT_DIR [TOPIC ...] [--ros-args ...] | --recover
 
 def main(args=None) -> int:
     argv = sys.argv if args is None else args
-    plain = remove_ros_args(argv)[1:]
+    try:
+        plain = plain_arguments(argv)[1:]
+    except StartupError as error:
+        return report(argv, str(error))
     if plain[:1] == ['--recover']:
         if len(plain) != 2:
-            print(USAGE, file=sys.stderr)
-            return 2
+            return report(argv, USAGE)
         try:
             metadata = recover(plain[1])['rosbag2_bagfile_information']
         except (BagError, OSError) as error:
-            print(f'[ERROR] {error}', file=sys.stderr)
-            return 2
+            return report(argv, str(error))
         print(f'[bag_recorder] recovered {plain[1]}: {metadata["message_count"]} messages')
         return 0
     if not plain or plain[0].startswith('-') or any(t.startswith('-') for t in plain[1:]):
-        print(USAGE, file=sys.stderr)
-        return 2
+        return report(argv, USAGE)
     return run(lambda: BagRecorder(plain[0], plain[1:]), argv)
 
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+from typing import Sequence
 
 
 @dataclasses.dataclass(frozen=True)
@@ -41,3 +42,14 @@ SUITE: tuple[SuiteNode, ...] = (
 )
 #: The nodes of the control loop, the container's default.
 LOOP = ('reference', 'simulator', 'controller')
+
+
+def layered_parameter_files(default: str, given: Sequence[str] | str = (),
+                            use_default: bool = True) -> list[str]:
+    """The parameter files every node gets, in order (ROS applies several
+    ``--params-file`` in order, later values winning): ``default`` (config/scara.yaml)
+    unless ``use_default`` is false, then ``given`` (a list, or a comma-separated string
+    as a launch argument holds it)."""
+    if isinstance(given, str):
+        given = [path.strip() for path in given.split(',') if path.strip()]
+    return ([default] if use_default else []) + list(given)

@@ -56,8 +56,8 @@ _FALSES = [False] * 4
 class ComputedTorqueController(Node):
     """Thin adapter: messages to arrays, the supervisor core, its steps to messages."""
 
-    def __init__(self) -> None:
-        super().__init__('computed_torque_controller')
+    def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
+        super().__init__('computed_torque_controller', **options)
         self.description = declare_robot(self)
         backend = declare_choice(self, 'backend', 'closed_form', sorted(BACKENDS),
                                  'dynamics model of the law')

@@ -16,8 +16,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from rclpy.utilities import remove_ros_args
-from scara_kinematics.runtime.startup import run
+from scara_kinematics.runtime.cli import ArgumentParser
+from scara_kinematics.runtime.startup import StartupError, plain_arguments, report, run
 
 from . import LOOP, SUITE
 
@@ -25,15 +25,16 @@ _BY_KEY = {node.key: node for node in SUITE}
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
-    """The container's own arguments (the ROS ones removed); exits 2 with usage if bad."""
-    parser = argparse.ArgumentParser(
+    """The container's own arguments (``argv`` without the ROS ones); exits 2 with one line
+    if bad."""
+    parser = ArgumentParser(
         prog='scara_container', description='Several nodes of the SCARA suite in one process.',
         epilog=f'nodes: {", ".join(_BY_KEY)}; ROS arguments follow --ros-args')
     parser.add_argument('--nodes', action='append', default=[], metavar='NAME[,NAME...]',
                         help=f'nodes to host, in any order (default: {",".join(LOOP)})')
     parser.add_argument('--no-intra-process', action='store_true',
                         help='deliver the hosted nodes\' topics to one another over DDS too')
-    args = parser.parse_args(remove_ros_args(argv)[1:])
+    args = parser.parse_args(argv[1:])
     names = [n for group in args.nodes for n in group.split(',') if n] or list(LOOP)
     unknown = [n for n in names if n not in _BY_KEY]
     if unknown or len(set(names)) != len(names):
@@ -44,7 +45,10 @@ def parse(argv: list[str]) -> argparse.Namespace:
 
 def main(args=None) -> int:
     argv = sys.argv if args is None else args
-    options = parse(argv)
+    try:
+        options = parse(plain_arguments(argv))
+    except StartupError as error:
+        return report(argv, str(error))
     return run([_BY_KEY[name].node_class() for name in options.nodes], argv,
                intra_process=not options.no_intra_process)
 

@@ -21,8 +21,8 @@ from ..core.backends import BACKENDS, make_dynamics
 class DynamicsServer(Node):
     """Thin adapter: request arrays to the chosen backend, results to the response."""
 
-    def __init__(self) -> None:
-        super().__init__('dynamics_server')
+    def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
+        super().__init__('dynamics_server', **options)
         self.description = declare_robot(self)
         self.models = {name: make_dynamics(self.description, name) for name in BACKENDS}
         self.backend = declare_choice(self, 'backend', 'closed_form', sorted(BACKENDS),

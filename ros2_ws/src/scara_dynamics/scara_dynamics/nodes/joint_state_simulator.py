@@ -48,8 +48,8 @@ from ..core.simulator_loop import CATCH_UP_LIMIT, MODES, SimulatorLoop
 class JointStateSimulator(Node):
     """Thin adapter: effort commands in, the simulator loop core ticked, joint states out."""
 
-    def __init__(self) -> None:
-        super().__init__('joint_state_simulator')
+    def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
+        super().__init__('joint_state_simulator', **options)
         self.description = declare_robot(self)
         mode = declare_choice(self, 'mode', 'dynamic', MODES, 'what drives the arm')
         rate = declare_float(self, 'rate_hz', 1000.0, 'joint_states rate (Hz)', 1.0, 20000.0)

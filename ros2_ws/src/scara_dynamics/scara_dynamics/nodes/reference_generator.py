@@ -50,8 +50,8 @@ EXAMPLES = {
 class ReferenceGenerator(Node):
     """Thin adapter: the profile core sampled on a fixed-rate grid, JointSetpoint out."""
 
-    def __init__(self) -> None:
-        super().__init__('reference_generator')
+    def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
+        super().__init__('reference_generator', **options)
         self.description = declare_robot(self)
         name = declare_choice(self, 'profile', 'sine', PROFILES, 'reference profile')
         rate = declare_float(self, 'rate_hz', 1000.0, 'reference rate (Hz)', 1.0, 20000.0)

@@ -24,8 +24,8 @@ from ..runtime.throttled_log import ThrottledLog
 class JacobianPublisher(Node):
     """Thin adapter: JointState to arrays, the Jacobian core, arrays to JacobianStamped."""
 
-    def __init__(self) -> None:
-        super().__init__('jacobian_publisher')
+    def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
+        super().__init__('jacobian_publisher', **options)
         self.description = declare_robot(self)
         self.model = kinematic_model(self.description)
         declare_float(self, 'singularity_threshold', 0.05,

@@ -48,8 +48,8 @@ class KinematicsSettings:
 class KinematicsServer(Node):
     """Thin adapter: request fields to arrays, the core, arrays to response fields."""
 
-    def __init__(self) -> None:
-        super().__init__('kinematics_server')
+    def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
+        super().__init__('kinematics_server', **options)
         self.description = declare_robot(self)
         self.model = kinematic_model(self.description)
         self.frame_msgs = [PoseStamped() for _ in range(4)]  # frames 1..4, refilled per call

@@ -10,6 +10,7 @@ from the next one, as ``try_get_params`` does in ros2_controllers.
 """
 from __future__ import annotations
 
+import re
 from typing import Any, Callable, Generic, Iterable, Mapping, TypeVar
 
 from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
@@ -27,13 +28,25 @@ _TYPES = {
     'double[]': ParameterType.PARAMETER_DOUBLE_ARRAY,
 }
 Settings = TypeVar('Settings')
+_NAMED = re.compile(r'([A-Za-z_][\w.]*)')  # the parameter a check's message starts with
+
+
+def _error(node: Node, message: str, name: str | None = None) -> StartupError:
+    """A StartupError for ``node`` about parameter ``name`` (by default: the one that
+    ``message`` starts with), so that ``run`` can say where the value came from."""
+    if name is None:
+        match = _NAMED.match(message)
+        name = match[1] if match else None
+    return StartupError(message, name, node.get_fully_qualified_name())
 
 
 def _declare(node: Node, name: str, default, descriptor: ParameterDescriptor):
     try:
         return node.declare_parameter(name, default, descriptor).value
     except (ParameterException, TypeError, ValueError) as error:  # a bad override
-        raise StartupError(f'{name}: {error}') from None
+        text = str(error)
+        text = text[:-len(name) - 2] if text.endswith(f': {name}') else text  # rclpy's tail
+        raise _error(node, f'{name}: {text}', name) from None
 
 
 def declare_robot(node: Node) -> RobotDescription:
@@ -50,12 +63,12 @@ def declare_robot(node: Node) -> RobotDescription:
         if parameter.type_ != parameter.Type.NOT_SET:
             values[spec.name] = parameter.value
     if 'robot.joint_names' not in values:
-        raise StartupError('robot.joint_names: missing; start the node with '
-                           '--ros-args --params-file config/scara.yaml')
+        raise _error(node, 'robot.joint_names: missing: no parameter file given describes the '
+                     'robot (config/scara.yaml does)')
     try:
         return from_parameters(values)
     except ConfigError as error:
-        raise StartupError(str(error)) from None
+        raise _error(node, str(error)) from None
 
 
 def declare_float(node: Node, name: str, default: float, description: str,
@@ -81,7 +94,7 @@ def declare_floats(node: Node, name: str, default, description: str, size: int =
     try:
         return float_array(name, value, size, minimum)
     except ValueError as error:
-        raise StartupError(str(error)) from None
+        raise _error(node, str(error), name) from None
 
 
 def declare_choice(node: Node, name: str, default: str, choices, description: str, *,
@@ -95,7 +108,7 @@ def declare_choice(node: Node, name: str, default: str, choices, description: st
     try:
         return choice(name, value, choices)
     except ValueError as error:
-        raise StartupError(str(error)) from None
+        raise _error(node, str(error), name) from None
 
 
 def declare_int(node: Node, name: str, default: int, description: str,
@@ -126,7 +139,7 @@ class LiveSettings(Generic[Settings]):
         try:
             self.current: Settings = build(self._values())
         except ValueError as error:
-            raise StartupError(str(error)) from None
+            raise _error(node, str(error)) from None
         node.add_on_set_parameters_callback(self._validate)
         node.add_post_set_parameters_callback(self._swap)
 

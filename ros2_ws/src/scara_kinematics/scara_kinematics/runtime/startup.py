@@ -1,9 +1,10 @@
 """Starting and stopping the suite's nodes: one process, one or several nodes, one executor.
 
 ``run`` is every executable's ``main``: init rclpy, build the node(s), spin until
-SIGINT or SIGTERM, destroy the nodes and shut down. A node that cannot start (a
-bad parameter) raises StartupError; the process then prints that one line and
-exits 2.
+SIGINT or SIGTERM, destroy the nodes and shut down. Whatever stops a start (a
+parameter file missing, unreadable or malformed, a bad ROS argument, a bad
+parameter: StartupError) is said in one line on stderr, naming the file and line
+where the value came from, and the process exits 2: no traceback.
 """
 from __future__ import annotations
 
@@ -13,13 +14,49 @@ from typing import Callable, Sequence
 
 import rclpy
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
+from rclpy.utilities import remove_ros_args
+
+from ..core.parameter_files import (ParameterFileError, check_readable,
+                                    params_file_arguments, rcl_error_line, where_set)
 
 EXECUTORS = ('single', 'stream', 'events')
 
 
 class StartupError(RuntimeError):
-    """A node cannot start (bad configuration); the message is one line for the user."""
+    """A node cannot start (bad configuration); the message is one line for the user.
+
+    ``parameter`` and ``node`` (its full name), when known, let ``run`` say which
+    parameter file and line gave the bad value.
+    """
+
+    def __init__(self, message: str, parameter: str | None = None,
+                 node: str | None = None) -> None:
+        super().__init__(message)
+        self.parameter = parameter
+        self.node = node
+
+
+def report(argv: Sequence[str], text: str) -> int:
+    """Say why the program cannot start, in one line on stderr; the exit code, 2."""
+    program = os.path.basename(argv[0]) if argv else 'scara'
+    print(f'[ERROR] {program}: {text}', file=sys.stderr, flush=True)
+    return 2
+
+
+def plain_arguments(argv: Sequence[str]) -> list[str]:
+    """``argv`` without its ROS arguments (rclpy's remove_ros_args, which parses them all,
+    parameter files included); StartupError in one line when they are bad."""
+    for path in params_file_arguments(argv):
+        try:
+            check_readable(path)
+        except ParameterFileError as error:
+            raise StartupError(str(error)) from None
+    try:
+        return remove_ros_args(list(argv))
+    except _rclpy.RCLError as error:
+        raise StartupError(rcl_error_line(error)) from None
 
 
 def make_executor(kind: str):
@@ -48,7 +85,15 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
     (runtime.intra_process) and over DDS only to outside subscribers.
     """
     factories = [node_factories] if callable(node_factories) else list(node_factories)
-    rclpy.init(args=args)
+    argv = list(sys.argv if args is None else args)
+    files = params_file_arguments(argv)
+    try:
+        plain_arguments(argv)  # every ROS argument and parameter file, checked by rcl
+        rclpy.init(args=argv)
+    except StartupError as error:
+        return report(argv, str(error))
+    except _rclpy.RCLError as error:
+        return report(argv, rcl_error_line(error))
     nodes: list[Node] = []
     try:
         for factory in factories:
@@ -62,8 +107,9 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
             spinner.add_node(node)
         spinner.spin()
     except StartupError as error:
-        print(f'[ERROR] {error}', file=sys.stderr)
-        return 2
+        where = (where_set(files, error.node, error.parameter)
+                 if error.parameter and error.node else None)
+        return report(argv, f'{where}: {error}' if where else str(error))
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
@@ -71,3 +117,40 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
             node.destroy_node()
         rclpy.try_shutdown()
     return 0
+
+
+def parameters_of(node_factories: Sequence[Callable[[], Node]], args: Sequence[str]
+                  ) -> dict[str, dict]:
+    """``{node full name: {parameter: value}}``: what each node ends up with from ``args``
+    (parameter files, overrides, its own defaults), by building the nodes without
+    spinning them. StartupError (one line) when one cannot start."""
+    argv = list(args)
+    files = params_file_arguments(argv)
+    plain_arguments(argv)
+    argv += ['--ros-args', '--log-level', 'warn']  # the nodes' start-up lines are not asked for
+    context = rclpy.Context()
+    try:
+        rclpy.init(args=argv, context=context)
+    except _rclpy.RCLError as error:
+        raise StartupError(rcl_error_line(error)) from None
+    found = {}
+    try:
+        for factory in node_factories:
+            try:
+                node = factory(context=context)
+            except StartupError as error:
+                where = (where_set(files, error.node, error.parameter)
+                         if error.parameter and error.node else None)
+                raise StartupError(f'{where}: {error}' if where else str(error)) from None
+            names = node.list_parameters([], 0).names
+            found[node.get_fully_qualified_name()] = {
+                p.name: _plain(p.value) for p in node.get_parameters(sorted(names))}
+            node.destroy_node()
+    finally:
+        rclpy.try_shutdown(context=context)
+    return found
+
+
+def _plain(value):
+    """A parameter value as YAML writes it (arrays as lists)."""
+    return value if isinstance(value, (bool, int, float, str)) else list(value)
