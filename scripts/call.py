@@ -1,9 +1,11 @@
-"""Service-call helper of the SCARA suite (see call.sh); spins spin_once (DESIGN §4)."""
+"""Service-call and action helper of the SCARA suite (see call.sh); spins spin_once
+(DESIGN §4)."""
 from __future__ import annotations
 
 import argparse
 import math
 import sys
+import time
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
@@ -32,12 +34,26 @@ def parse(argv: list[str]) -> argparse.Namespace:
     ik.add_argument('--ignore-limits', action='store_true')
     jac = commands.add_parser('jacobian', help='Jacobian: b1 theta2 theta3 b4 (m, rad)')
     jac.add_argument('q', nargs=4, type=float, metavar='Q')
+    goal = commands.add_parser(
+        'trajectory', help='a follow_joint_trajectory goal through waypoints (Ctrl-C cancels)')
+    goal.add_argument('--point', action='append', nargs=5, type=float, required=True,
+                      metavar=('T', 'B1', 'THETA2', 'THETA3', 'B4'),
+                      help='a waypoint: seconds from the start, then the joint positions '
+                      '(m, rad, rad, m); repeat for each')
+    goal.add_argument('--goal-tolerance', type=float, default=0.0, metavar='TOL',
+                      help='position tolerance at the end, every joint (default: the '
+                      'controller\'s)')
+    goal.add_argument('--goal-time', type=float, default=0.0, metavar='S',
+                      help='seconds after the end to reach it (default: the controller\'s)')
     args = parser.parse_args(argv)
     if not args.timeout > 0:
         parser.error(f'--timeout {args.timeout:g}: expected a positive number of seconds')
     if not args.namespace.startswith('/') or '//' in args.namespace:
         parser.error(f'--namespace {args.namespace!r}: expected an absolute name like /scara')
     values = sum((list(getattr(args, n, None) or []) for n in ('q', 'target', 'seed')), [])
+    values += [v for p in getattr(args, 'point', None) or [] for v in p]
+    if args.command == 'trajectory' and (args.goal_tolerance < 0 or args.goal_time < 0):
+        parser.error('--goal-tolerance and --goal-time must be >= 0')
     if any(not math.isfinite(v) for v in values):
         parser.error('every value must be a finite number')
     return args
@@ -91,8 +107,95 @@ def show(command: str, response) -> None:
               f'{response.condition_number:.6g}   near singular: {response.near_singular}')
 
 
+def follow(args) -> int:
+    """Send the goal, print its feedback and result; 0 only when it ends SUCCESSFUL."""
+    from control_msgs.action import FollowJointTrajectory
+    from rclpy.action import ActionClient
+    from rclpy.signals import SignalHandlerOptions
+    from scara_kinematics.core.stamps import set_stamp
+    from trajectory_msgs.msg import JointTrajectoryPoint
+
+    goal = FollowJointTrajectory.Goal()
+    goal.trajectory.joint_names = ['joint1', 'joint2', 'joint3', 'joint4']
+    for t, *q in args.point:
+        point = JointTrajectoryPoint(positions=q)
+        set_stamp(point.time_from_start, int(round(t * 1e9)))
+        goal.trajectory.points.append(point)
+    if args.goal_tolerance:
+        from control_msgs.msg import JointTolerance
+        goal.goal_tolerance = [JointTolerance(name=n, position=args.goal_tolerance)
+                               for n in goal.trajectory.joint_names]
+    set_stamp(goal.goal_time_tolerance, int(round(args.goal_time * 1e9)))
+    rclpy.init(signal_handler_options=SignalHandlerOptions.NO)  # Ctrl-C: cancel first
+    node = rclpy.create_node('scara_call')
+    executor = SingleThreadedExecutor()
+    executor.add_node(node)
+    name = f'{args.namespace.rstrip("/")}/computed_torque_controller/follow_joint_trajectory'
+    client = ActionClient(node, FollowJointTrajectory, name)
+
+    def spin_until(future, timeout):
+        deadline = time.monotonic() + timeout
+        while not future.done():
+            if time.monotonic() > deadline:
+                raise ServiceTimeout(f'{name} did not answer in {timeout:g} s')
+            executor.spin_once(timeout_sec=0.05)
+
+    def feedback(msg) -> None:
+        f = msg.feedback
+        print(f'feedback: desired {_fmt(f.desired.positions)}  error {_fmt(f.error.positions)}',
+              flush=True)
+
+    handle = None
+    try:
+        deadline = time.monotonic() + args.timeout
+        while not client.server_is_ready():
+            if time.monotonic() > deadline:
+                raise ServiceTimeout(f'action {name} not available after {args.timeout:g} s')
+            executor.spin_once(timeout_sec=0.05)
+        sent = client.send_goal_async(goal, feedback_callback=feedback)
+        spin_until(sent, args.timeout)
+        handle = sent.result()
+        if not handle.accepted:
+            print('goal rejected')
+            return 1
+        result = handle.get_result_async()
+        end = max(p[0] for p in args.point)
+        spin_until(result, end + args.timeout)
+    except ServiceTimeout as error:
+        print(f'call.sh: {error}', file=sys.stderr)
+        return 3
+    except KeyboardInterrupt:
+        if handle is None:
+            return 130
+        print('Ctrl-C: cancelling the goal', flush=True)
+        cancelled = handle.cancel_goal_async()
+        result = handle.get_result_async()
+        try:
+            spin_until(cancelled, args.timeout)
+            spin_until(result, args.timeout)
+        except ServiceTimeout as error:
+            print(f'call.sh: {error}', file=sys.stderr)
+            return 3
+    finally:
+        executor.shutdown()
+    outcome = result.result()
+    codes = {v: k for k, v in vars(FollowJointTrajectory.Result).items()
+             if k.isupper() and isinstance(v, int)}
+    states = {4: 'SUCCEEDED', 5: 'CANCELED', 6: 'ABORTED'}
+    code = outcome.result.error_code
+    print(f'status: {states.get(outcome.status, outcome.status)}')
+    print(f'error_code: {code} ({codes.get(code, "?")})')
+    if outcome.result.error_string:
+        print(f'error_string: {outcome.result.error_string}')
+    node.destroy_node()
+    rclpy.try_shutdown()
+    return 0 if outcome.status == 4 and code == 0 else 1
+
+
 def main(argv: list[str]) -> int:
     args = parse(argv)
+    if args.command == 'trajectory':
+        return follow(args)
     service_type, name, request = request_for(args)
     rclpy.init()
     node = rclpy.create_node('scara_call')

@@ -3,8 +3,11 @@
 #   scripts/call.sh fk 0.08 0.3 0.2 0.05
 #   scripts/call.sh ik 0.6 -0.3 0.3 0.5 [--seed 0.08 0.3 0.2 0.05] [--ignore-limits]
 #   scripts/call.sh jacobian 0.08 0.3 0.2 0.05
-# Exits 0 on success, 1 when the service answers success = false, 2 on bad usage,
-# 3 when the service is not there. scripts/call.sh --help for the options.
+#   scripts/call.sh trajectory --point 1 0.1 0.3 -0.2 0.05 --point 2 0.2 0.5 -0.5 0.1
+#       (a follow_joint_trajectory goal; prints its feedback; Ctrl-C cancels it)
+# Exits 0 on success (a goal: SUCCESSFUL), 1 when the service answers success = false
+# (a goal ends otherwise), 2 on bad usage, 3 when the service or action is not there.
+# scripts/call.sh --help for the options.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck disable=SC1091

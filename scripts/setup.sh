@@ -57,16 +57,28 @@ fi
 # 3. the workspace
 # shellcheck disable=SC1091
 . scripts/env.sh
+# interface packages the workspace carries for the pip runtime (ros2_ws/src/control_msgs):
+# built only when the ROS environment has none of its own (a full install has them)
+skip=()
+for pkg in control_msgs; do
+  IFS=: read -r -a prefixes <<< "${AMENT_PREFIX_PATH:-}"
+  for prefix in "${prefixes[@]}"; do
+    case "$prefix" in "$root/ros2_ws/install"*) continue ;; esac
+    if [ -f "$prefix/share/$pkg/package.xml" ]; then skip+=("$pkg"); break; fi
+  done
+done
 sources="$( (cd ros2_ws/src && find . -type f ! -name '*.pyc' ! -path '*/__pycache__/*' \
   -print0 | sort -z | xargs -0 sha256sum) | sha256sum | cut -d' ' -f1)"
 # config/scara.yaml is installed too (share/scara_dynamics/config, for the launch file)
 sources="$sources $(sha256sum config/scara.yaml | cut -d' ' -f1)"
-want="$sources $(python -c 'import sys; print(sys.executable)') $SCARA_ROS"
+want="$sources $(python -c 'import sys; print(sys.executable)') $SCARA_ROS skip:${skip[*]:-}"
 mkdir -p ros2_ws/log
 if [ "$(cat ros2_ws/install/.scara-build 2>/dev/null)" != "$want" ]; then
   say "colcon build of ros2_ws"; did=1
   rm -f ros2_ws/install/.scara-build
-  (cd ros2_ws && colcon --log-base log build --event-handlers console_direct- \
+  skipping=()
+  [ ${#skip[@]} -gt 0 ] && skipping=(--packages-skip "${skip[@]}")
+  (cd ros2_ws && colcon --log-base log build --event-handlers console_direct- "${skipping[@]}" \
       --cmake-args -DBUILD_TESTING=OFF -DPython3_EXECUTABLE="$(command -v python)" \
       > log/last_setup_build.txt 2>&1) || {
     say "colcon build failed; the end of ros2_ws/log/last_setup_build.txt:"

@@ -136,6 +136,10 @@ def show(group: str, result: dict) -> None:
         from record import show as show_record
 
         show_record(result)
+    if group == 'action':
+        from action import show as show_action
+
+        show_action(result)
     for row in result.get('per_call', []):
         print(f"{row['call']:<22} ours {row['ours_us']:7.2f} us   Pinocchio "
               f"{row['pinocchio_us']:6.2f} us   ratio {row['ratio']:5.2f} (target "
@@ -196,8 +200,15 @@ def bench_record() -> dict:
     return run_record()
 
 
+def bench_action() -> dict:
+    from action import bench_action as run_action
+
+    return run_action()
+
+
 GROUPS = {'kinematics': bench_kinematics, 'dynamics': bench_dynamics,
-          'services': bench_services, 'loop': bench_loop, 'record': bench_record}
+          'services': bench_services, 'loop': bench_loop, 'record': bench_record,
+          'action': bench_action}
 
 
 def main(argv: list[str]) -> int:

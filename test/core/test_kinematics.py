@@ -100,8 +100,12 @@ def test_ik_round_trip_over_the_whole_range(values):
     pose = forward(MODEL, q)
     result = ik.inverse(MODEL, pose.position, pose.rotation, ignore_limits=True)
     assert result.success, result.message
-    # IK(FK(q)) contains q (branch point: a tolerance that scales with the acos slope)
-    assert any(ik.joint_distance(MODEL, s.positions, q) < 1e-6 for s in result.solutions)
+    # IK(FK(q)) contains q. Near the branch point the two branches are merged when
+    # 1 - |cos theta2| <= 1e-12 (IKTolerances.branch), i.e. |theta2| <= sqrt(2e-12) =
+    # 1.414e-6: the one solution returned then differs from q by 2 |theta2| in theta2 and
+    # theta3 and by 2 a2 |theta2| in b1, a joint distance of at most
+    # 2 * 1.414e-6 * sqrt(2 + 0.4^2) = 4.2e-6 (hypothesis found theta2 = -6.5e-7).
+    assert any(ik.joint_distance(MODEL, s.positions, q) < 4.3e-6 for s in result.solutions)
     for solution in result.solutions:  # FK(IK(p)) = p
         again = forward(MODEL, solution.positions)
         np.testing.assert_allclose(again.position, pose.position, atol=1e-12)

@@ -86,6 +86,8 @@ class ControllerSupervisor:
         self.setpoints = SetpointBuffer()
         self.trajectory: tuple[JointTrajectorySpline, int] | None = None  # (spline, start)
         self.last_q: np.ndarray | None = None
+        self.last_qd: np.ndarray | None = None
+        self.last_stamp_ns: int | None = None
         self.last_state_monotonic: int | None = None
         self.safe_reason: str | None = 'waiting for a setpoint'
         self.apply(settings)
@@ -128,6 +130,12 @@ class ControllerSupervisor:
         self.trajectory = (spline, start_ns or now_ns)
         return spline
 
+    def hold(self, q, now_ns: int) -> None:
+        """Hold ``q`` at rest from now on (a one-point trajectory), e.g. where a goal was
+        cancelled or aborted."""
+        q = np.array(q, dtype=float)
+        self.trajectory = (JointTrajectorySpline([0.0], [q]), now_ns)
+
     def cancel_trajectory(self) -> bool:
         """Back to the reference; True if a trajectory was loaded."""
         loaded = self.trajectory is not None
@@ -148,7 +156,7 @@ class ControllerSupervisor:
 
     def on_state(self, stamp_ns: int, q, qd, now_ns: int, monotonic_ns: int) -> ControlStep:
         """The answer to a good joint state (q, qd) stamped ``stamp_ns``."""
-        self.last_q = q
+        self.last_q, self.last_qd, self.last_stamp_ns = q, qd, stamp_ns
         self.last_state_monotonic = monotonic_ns
         age = (now_ns - stamp_ns) * 1e-9
         if age > self.settings.timeout:

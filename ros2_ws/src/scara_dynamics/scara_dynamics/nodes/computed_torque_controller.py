@@ -21,15 +21,32 @@ non-finite input, gives the safe output (``watchdog.safe_mode``: gravity = g(q),
 zero = no effort) with a throttled warning; tracking resumes by itself when
 good data returns. The decisions are core.supervisor's; this node converts messages.
 
+Action ``~/follow_joint_trajectory`` (control_msgs/action/FollowJointTrajectory,
+so /scara/computed_torque_controller/follow_joint_trajectory), as ros2_controllers'
+joint trajectory controller serves it (core.trajectory_goal): goal checks with
+result codes, the same splines as ``trajectory``, feedback (desired, actual, error)
+at ``action_monitor_rate``, path and goal tolerances from the goal or from
+``constraints.<joint>.trajectory`` / ``.goal``, ``constraints.goal_time`` and
+``constraints.stopped_velocity_tolerance``; a cancelled or aborted goal leaves the
+arm holding where it was; a new goal, or a ``trajectory`` message, preempts the
+active one (aborted, saying so).
+
 Live parameters (``ros2 param set``, validated, in force from the next joint
-state): ``gains.kp``, ``gains.kd``, ``watchdog.timeout``, ``watchdog.safe_mode``.
-``backend`` and the robot are read-only.
+state, or the next goal for the constraints): ``gains.kp``, ``gains.kd``,
+``watchdog.timeout``, ``watchdog.safe_mode``, ``constraints.*``,
+``goal_stamp_tolerance``. ``backend``, ``action_monitor_rate`` and the robot are
+read-only.
 """
 from __future__ import annotations
 
+import dataclasses
 import time
 
+import numpy as np
+from control_msgs.action import FollowJointTrajectory
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.node import Node
+from rclpy.task import Future
 from scara_interfaces.msg import ControllerState, JointSetpoint
 from scara_kinematics.core.checks import InputError, NonFiniteInput
 from scara_kinematics.core.joint_state import (JointStateReader, read_setpoint,
@@ -48,9 +65,20 @@ from ..core.backends import BACKENDS, make_dynamics
 from ..core.control_law import SAFE_MODES, ComputedTorqueLaw, critically_damped
 from ..core.supervisor import ControllerSettings, ControllerSupervisor, ControlStep
 from ..core.trajectory import TrajectoryError
+from ..core.trajectory_goal import (INVALID_GOAL, SUCCESSFUL, GoalError, GoalMonitor, JointPoint,
+                                    Outcome, Tolerances, check_goal)
 
 _ZEROS = [0.0] * 4
 _FALSES = [False] * 4
+
+
+@dataclasses.dataclass
+class ActiveGoal:
+    """The goal being executed: its handle, its monitor, and the future its end sets."""
+
+    handle: object
+    monitor: GoalMonitor
+    done: Future
 
 
 class ComputedTorqueController(Node):
@@ -91,10 +119,52 @@ class ComputedTorqueController(Node):
         self.create_subscription(JointSetpoint, 'reference', self.on_setpoint, STREAM_QOS)
         self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
         self.watchdog_timer = self.create_timer(settings.timeout / 2.0, self.on_watchdog)
+        self.declare_action_parameters()
+        self.active: ActiveGoal | None = None
+        self.feedback = FollowJointTrajectory.Feedback(joint_names=self.joint_names)
+        self.action = ActionServer(
+            self, FollowJointTrajectory, '~/follow_joint_trajectory', self.execute_goal,
+            goal_callback=lambda goal: GoalResponse.ACCEPT,  # a bad goal is aborted, with why
+            handle_accepted_callback=self.on_goal_accepted,
+            cancel_callback=self.on_cancel_request)
+        rate = declare_float(self, 'action_monitor_rate', 20.0,
+                             'feedback rate of follow_joint_trajectory (Hz)', 0.1, 1000.0)
+        self.create_timer(1.0 / rate, self.on_monitor)
         self.get_logger().info(
             f'computed-torque control ({backend}), Kp {settings.kp.tolist()}, Kd '
             f'{settings.kd.tolist()}, watchdog {settings.timeout * 1e3:g} ms -> '
             f'{settings.safe_mode}')
+
+    def declare_action_parameters(self) -> None:
+        """The joint trajectory controller's constraints, live (they apply to the next goal)."""
+        names = []
+        for joint in self.joint_names:
+            for kind, what in (('trajectory', 'path'), ('goal', 'goal')):
+                name = f'constraints.{joint}.{kind}'
+                declare_float(self, name, 0.0, f'{what} position tolerance of {joint} (m | rad; '
+                              '0: not checked)', 0.0, 1e3, live=True)
+                names.append(name)
+        declare_float(self, 'constraints.goal_time', 0.5, 'time after the end of a goal to '
+                      'reach its goal tolerance (s)', 0.0, 3600.0, live=True)
+        declare_float(self, 'constraints.stopped_velocity_tolerance', 0.01, 'velocity below '
+                      'which a joint counts as stopped at the goal (m/s | rad/s; 0: not '
+                      'checked)', 0.0, 1e3, live=True)
+        declare_float(self, 'goal_stamp_tolerance', 0.5, 'how far (s) in the past a goal\'s '
+                      'header.stamp may be (0 means now)', 0.0, 3600.0, live=True)
+        names += ['constraints.goal_time', 'constraints.stopped_velocity_tolerance',
+                  'goal_stamp_tolerance']
+        joints = self.joint_names
+
+        def build(values):
+            path = np.zeros((4, 3))
+            goal = np.zeros((4, 3))
+            for k, joint in enumerate(joints):
+                path[k, 0] = values[f'constraints.{joint}.trajectory']
+                goal[k, 0] = values[f'constraints.{joint}.goal']
+            return (Tolerances(path, goal, values['constraints.goal_time'],
+                               values['constraints.stopped_velocity_tolerance']),
+                    values['goal_stamp_tolerance'])
+        self.constraints = LiveSettings(self, names, build)
 
     def on_settings(self, settings: ControllerSettings) -> None:
         self.supervisor.apply(settings)
@@ -119,6 +189,9 @@ class ComputedTorqueController(Node):
         self.supervisor.add_setpoint(stamp_ns(msg.header.stamp), q, qd, qdd)
 
     def on_trajectory(self, msg: JointTrajectory) -> None:
+        if self.active is not None:
+            self.end_goal('abort', Outcome(SUCCESSFUL, 'preempted by a trajectory message'),
+                          hold=False)
         if not msg.points:
             if self.supervisor.cancel_trajectory():
                 self.get_logger().info('empty trajectory: cancelled, back to reference')
@@ -149,13 +222,101 @@ class ComputedTorqueController(Node):
         except InputError as error:
             self.drop(f'joint state dropped: {error}')
             return
-        self.publish(self.supervisor.on_state(stamp, q, qd, self.get_clock().now().nanoseconds,
-                                              time.monotonic_ns()), msg.header.stamp)
+        step = self.supervisor.on_state(stamp, q, qd, self.get_clock().now().nanoseconds,
+                                        time.monotonic_ns())
+        self.publish(step, msg.header.stamp)
+        if self.active is not None and step.tracking:
+            outcome = self.active.monitor.check(stamp, q, qd, step.setpoint.position,
+                                                step.setpoint.velocity)
+            if outcome is not None:
+                self.end_goal('succeed' if outcome.succeeded else 'abort', outcome,
+                              hold=not outcome.succeeded)
 
     def on_watchdog(self) -> None:
         step = self.supervisor.watchdog(self.get_clock().now().nanoseconds, time.monotonic_ns())
         if step is not None:
             self.publish(step)
+
+    # -- follow_joint_trajectory ----------------------------------------------------------
+
+    def on_goal_accepted(self, handle) -> None:
+        if self.active is not None:
+            self.end_goal('abort', Outcome(SUCCESSFUL, 'preempted by a new goal'), hold=False)
+        handle.execute()
+
+    async def execute_goal(self, handle):
+        goal = handle.request
+        trajectory = goal.trajectory
+        tolerances, stamp_tolerance = self.constraints.current
+        now = self.get_clock().now().nanoseconds
+        stamp = stamp_ns(trajectory.header.stamp)
+        try:
+            points = [JointPoint(stamp_ns(p.time_from_start) * 1e-9, p.positions, p.velocities,
+                                 p.accelerations) for p in trajectory.points]
+            multi_dof = bool(goal.multi_dof_trajectory.joint_names
+                             or goal.multi_dof_trajectory.points)
+            components = bool(goal.component_path_tolerance or goal.component_goal_tolerance)
+            times, read = check_goal(self.description, trajectory.joint_names, points, stamp,
+                                     now, stamp_tolerance, multi_dof, components)
+            tolerances = tolerances.override(
+                self.joint_names,
+                [(t.name, t.position, t.velocity, t.acceleration) for t in goal.path_tolerance],
+                [(t.name, t.position, t.velocity, t.acceleration) for t in goal.goal_tolerance],
+                stamp_ns(goal.goal_time_tolerance) * 1e-9)
+            spline = self.supervisor.load_trajectory(times, read, stamp, now)
+        except (GoalError, TrajectoryError) as error:
+            code = getattr(error, 'code', INVALID_GOAL)
+            self.get_logger().warning(f'follow_joint_trajectory goal refused: {error}')
+            handle.abort()
+            return FollowJointTrajectory.Result(error_code=code, error_string=str(error))
+        active = ActiveGoal(handle, GoalMonitor(self.joint_names, tolerances, stamp or now,
+                                                spline.duration), Future())
+        self.active = active
+        self.get_logger().info(f'follow_joint_trajectory: {len(read)} points, '
+                               f'{spline.duration:g} s (degree {spline.degree})')
+        how, outcome = await active.done
+        if how == 'succeed':
+            handle.succeed()
+        elif how == 'cancel':
+            handle.canceled()
+        else:
+            handle.abort()
+        self.get_logger().info(f'follow_joint_trajectory goal {how}: {outcome.message}')
+        return FollowJointTrajectory.Result(error_code=outcome.code,
+                                            error_string=outcome.message)
+
+    def on_cancel_request(self, handle) -> CancelResponse:
+        if self.active is not None and self.active.handle is handle:
+            self.end_goal('cancel', Outcome(SUCCESSFUL, 'canceled: holding the position where '
+                                            'it was cancelled'), hold=True)
+        return CancelResponse.ACCEPT
+
+    def end_goal(self, how: str, outcome: Outcome, hold: bool) -> None:
+        """End the active goal (its execute task resumes with ``how``); with ``hold`` the arm
+        holds the last measured position."""
+        active, self.active = self.active, None
+        if hold and self.supervisor.last_q is not None:
+            self.supervisor.hold(self.supervisor.last_q, self.get_clock().now().nanoseconds)
+        active.done.set_result((how, outcome))
+
+    def on_monitor(self) -> None:
+        """Feedback of the active goal: desired, actual and error at the last joint state."""
+        sup = self.supervisor
+        if self.active is None or sup.last_q is None:
+            return
+        desired = sup.setpoint_at(sup.last_stamp_ns)
+        if desired is None:
+            return
+        f = self.feedback
+        set_stamp(f.header.stamp, sup.last_stamp_ns)
+        f.desired.positions = desired.position.tolist()
+        f.desired.velocities = desired.velocity.tolist()
+        f.desired.accelerations = desired.acceleration.tolist()
+        f.actual.positions = sup.last_q.tolist()
+        f.actual.velocities = sup.last_qd.tolist()
+        f.error.positions = (desired.position - sup.last_q).tolist()
+        f.error.velocities = (desired.velocity - sup.last_qd).tolist()
+        self.active.handle.publish_feedback(f)
 
     # -- outputs --------------------------------------------------------------------------
 

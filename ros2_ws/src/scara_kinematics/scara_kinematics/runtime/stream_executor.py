@@ -20,9 +20,13 @@ Entities created while spinning (a recorder subscribing to topics as they are
 discovered) join within PARAMETER_POLL_NS. Services are answered: the node's
 own at once, the six parameter services every
 node has within PARAMETER_POLL_NS (rmw_wait attaches each waited entity on each
-call, so they join the wait set every 50 ms only). Clients, guard conditions and
-waitables (QoS event handlers) are not waited on: nodes with clients use the
-SingleThreadedExecutor.
+call, so they join the wait set every 50 ms only). Waitables (an rclpy ActionServer is one) are
+waited on too: when one is ready its data is taken and its ``execute`` runs as a
+task. Tasks (``create_task``, which the action server uses for goal execution)
+are coroutines stepped after every wake until they finish; while one is
+pending the wait lasts at most TASK_POLL_NS. Clients and guard conditions are
+not waited on: nodes with clients use the SingleThreadedExecutor; QoS event
+handlers (also waitables) are skipped.
 A callback that raises is logged with its traceback (throttled) and the node goes on;
 a service callback that raises is answered with success = false and the error
 (runtime.services.failure_response), never left without an answer. SIGINT and
@@ -37,9 +41,11 @@ import time
 import traceback
 from typing import Callable
 
+from rclpy.event_handler import EventHandler
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.subscription import Subscription
+from rclpy.task import Task
 
 from .fixed_rate import FixedRate
 from .services import failure_response
@@ -48,6 +54,8 @@ from .throttled_log import ThrottledLog
 _PR_SET_TIMERSLACK = 29
 #: How often (ns) the parameter services of the nodes are waited on.
 PARAMETER_POLL_NS = 50_000_000
+#: The longest wait while a task is pending (ns).
+TASK_POLL_NS = 1_000_000
 _PARAMETER_SERVICES = ('describe_parameters', 'get_parameter_types', 'get_parameters',
                        'list_parameters', 'set_parameters', 'set_parameters_atomically')
 
@@ -71,16 +79,52 @@ class StreamExecutor:
     def __init__(self, poll: float = 0.1) -> None:
         self.poll_ns = int(poll * 1e9)
         self.nodes: list[Node] = []
+        self._tasks: list[tuple[Task, ThrottledLog | None]] = []
 
     def add_node(self, node: Node) -> None:
+        if node in self.nodes:
+            return
         if list(node.clients):
             raise ValueError(f'{node.get_name()}: StreamExecutor does not serve clients; '
                              'use the SingleThreadedExecutor')
         self.nodes.append(node)
+        node.executor = self  # what an action server asks for its tasks (calls add_node)
+
+    def wake(self) -> None:
+        """rclpy calls this when a node's entities change: the wait sets are rebuilt within
+        PARAMETER_POLL_NS anyway, so there is nothing to do."""
+
+    def remove_node(self, node: Node) -> None:
+        if node in self.nodes:
+            self.nodes.remove(node)
+
+    def create_task(self, callback, *args, **kwargs) -> Task:
+        """Run ``callback(*args, **kwargs)`` (a coroutine function or a plain one) as a task:
+        stepped now and after every wake until done; an exception is logged."""
+        task = Task(callback, args, kwargs, executor=self)
+        self._step(task, None)
+        if not task.done():
+            self._tasks.append((task, None))
+        return task
+
+    def _step(self, task: Task, log: ThrottledLog | None) -> None:
+        task()
+        if task.done() and task.exception() is not None and self.nodes:
+            error = task.exception()
+            (log or ThrottledLog(self.nodes[0].get_logger())).error(
+                'task', 'task failed:\n' + ''.join(traceback.format_exception(error)))
+
+    def _run_tasks(self) -> None:
+        pending = self._tasks
+        self._tasks = []
+        for task, log in pending:
+            self._step(task, log)
+            if not task.done():
+                self._tasks.append((task, log))
 
     def _entity_counts(self) -> tuple[int, ...]:
         return tuple(len(list(entities)) for n in self.nodes
-                     for entities in (n.subscriptions, n.timers, n.services))
+                     for entities in (n.subscriptions, n.timers, n.services, n.waitables))
 
     def spin(self) -> None:
         reduce_timer_slack()
@@ -105,14 +149,26 @@ class StreamExecutor:
         # rmw_wait attaches every entity on every call: the parameter services (six per
         # node) join the wait only every PARAMETER_POLL seconds, the rest every time
         calls = [s for s in services if not _is_parameter_service(s[0])]
+        waitables = [(w, ThrottledLog(n.get_logger())) for n in self.nodes for w in n.waitables
+                     if not isinstance(w, EventHandler)]
+        extra = [0] * 6  # what the waitables hold: subscriptions, guards, timers, clients, ...
+        for waitable, _ in waitables:
+            counts_of = waitable.get_num_entities()
+            for k, name in enumerate(('num_subscriptions', 'num_guard_conditions', 'num_timers',
+                                      'num_clients', 'num_services', 'num_events')):
+                extra[k] += getattr(counts_of, name)
         with contextlib.ExitStack() as stack:
             stack.enter_context(context.handle)
             for entity, _ in subscriptions + timers + services:
                 stack.enter_context(entity.handle)
-            fast = _rclpy.WaitSet(len(subscriptions), 0, len(timers), 0, len(calls), 0,
-                                  context.handle)
-            full = _rclpy.WaitSet(len(subscriptions), 0, len(timers), 0, len(services), 0,
-                                  context.handle)
+            for waitable, _ in waitables:
+                stack.enter_context(waitable)
+            fast = _rclpy.WaitSet(len(subscriptions) + extra[0], extra[1],
+                                  len(timers) + extra[2], extra[3], len(calls) + extra[4],
+                                  extra[5], context.handle)
+            full = _rclpy.WaitSet(len(subscriptions) + extra[0], extra[1],
+                                  len(timers) + extra[2], extra[3], len(services) + extra[4],
+                                  extra[5], context.handle)
             next_full = 0
             while context.ok():
                 now = time.monotonic_ns()
@@ -129,7 +185,11 @@ class StreamExecutor:
                     wait_set.add_timer(timer.handle)
                 for service, _ in waiting:
                     wait_set.add_service(service.handle)
+                for waitable, _ in waitables:
+                    waitable.add_to_wait_set(wait_set)
                 timeout = min(self.poll_ns, next_full - now)
+                if self._tasks:
+                    timeout = min(timeout, TASK_POLL_NS)
                 if schedules:
                     deadline = min(s.next_deadline() for s in schedules)
                     timeout = min(timeout, deadline - now)
@@ -153,6 +213,14 @@ class StreamExecutor:
                 for service, log in waiting:
                     if service.handle.pointer in ready:
                         self._answer(service, log)
+                for waitable, log in waitables:
+                    if waitable.is_ready(wait_set):
+                        task = Task(waitable.execute, (waitable.take_data(),), executor=self)
+                        self._step(task, log)
+                        if not task.done():
+                            self._tasks.append((task, log))
+                if self._tasks:
+                    self._run_tasks()
 
     def _drain(self, sub, log: ThrottledLog) -> None:
         handle, msg_type, raw, callback = sub.handle, sub.msg_type, sub.raw, sub.callback

@@ -1,0 +1,296 @@
+"""follow_joint_trajectory over DDS, with rclpy's ActionClient, against the running
+computed-torque controller (simulator, reference and controller in one container, as
+scripts/launch.sh runs them): goal checks and their result codes, execution with
+feedback, path and goal tolerances, cancel, preemption."""
+import math
+import pathlib
+import signal
+import subprocess
+import time
+
+import numpy as np
+import pytest
+from builtin_interfaces.msg import Duration
+from control_msgs.action import FollowJointTrajectory
+from control_msgs.msg import JointComponentTolerance, JointTolerance
+from conftest import CONFIG
+from rclpy.action import ActionClient
+from ros_support import stamp_of
+from scara_kinematics.core.description import load_description
+from scara_kinematics.core.stamps import set_stamp
+from scara_kinematics.runtime.qos import STREAM_QOS
+from sensor_msgs.msg import JointState
+from trajectory_msgs.msg import (JointTrajectory, JointTrajectoryPoint, MultiDOFJointTrajectory,
+                                 MultiDOFJointTrajectoryPoint)
+
+pytestmark = pytest.mark.ros
+ROBOT = load_description(str(CONFIG))
+NAMES = list(ROBOT.joint_names)
+Result = FollowJointTrajectory.Result
+ABORTED, CANCELED, SUCCEEDED = 6, 5, 4  # action_msgs/GoalStatus
+ACTION = '/scara/computed_torque_controller/follow_joint_trajectory'
+
+
+def spin_until(executor, done, timeout: float, what: str) -> None:
+    deadline = time.monotonic() + timeout
+    while not done():
+        assert time.monotonic() < deadline, f'{what} after {timeout} s'
+        executor.spin_once(timeout_sec=0.02)
+
+
+class Arm:
+    """The action client, and the joint states the simulator publishes."""
+
+    def __init__(self, ros_client, capture):
+        self.node, self.executor = ros_client
+        self.client = ActionClient(self.node, FollowJointTrajectory, ACTION)
+        spin_until(self.executor, self.client.server_is_ready, 30.0, 'no action server')
+        self.states = capture({'/scara/joint_states': JointState}, 'fjt')
+        self.states.wait_for('/scara/joint_states', 100)
+        self.trajectories = self.node.create_publisher(JointTrajectory, '/scara/trajectory',
+                                                       STREAM_QOS)
+
+    def latest(self) -> JointState:
+        count = self.states.count('/scara/joint_states')
+        return self.states.messages('/scara/joint_states', count - 1)[-1][1]
+
+    def send(self, goal, feedback=None):
+        future = self.client.send_goal_async(goal, feedback_callback=feedback)
+        spin_until(self.executor, future.done, 10.0, 'no goal response')
+        handle = future.result()
+        assert handle.accepted
+        return handle
+
+    def result(self, handle, timeout: float = 20.0):
+        future = handle.get_result_async()
+        spin_until(self.executor, future.done, timeout, 'no result')
+        return future.result()
+
+    def run(self, goal, timeout: float = 20.0):
+        return self.result(self.send(goal), timeout)
+
+
+@pytest.fixture(scope='module')
+def arm(ros_client, start_node, capture):
+    start_node('scara_dynamics', 'scara_container',
+               arguments=['--nodes', 'reference,simulator,controller'])
+    return Arm(ros_client, capture)
+
+
+def point(t: float, q, qd=None) -> JointTrajectoryPoint:
+    msg = JointTrajectoryPoint(positions=[float(v) for v in q])
+    if qd is not None:
+        msg.velocities = [float(v) for v in qd]
+    msg.time_from_start = Duration(sec=int(t), nanosec=int(round((t % 1) * 1e9)))
+    return msg
+
+
+def goal_of(points, names=NAMES, **fields) -> FollowJointTrajectory.Goal:
+    goal = FollowJointTrajectory.Goal(**fields)
+    goal.trajectory.joint_names = list(names)
+    goal.trajectory.points = list(points)
+    return goal
+
+
+def tolerances(position: float):
+    return [JointTolerance(name=n, position=position) for n in NAMES]
+
+
+WAYPOINTS = [(1.0, [0.12, 0.3, -0.2, 0.05]), (2.0, [0.2, 0.5, -0.5, 0.1]),
+             (3.0, [0.15, 0.2, 0.1, 0.06])]
+
+
+def test_a_three_point_goal_succeeds_with_feedback(arm):
+    feedback = []
+    goal = goal_of([point(t, q) for t, q in WAYPOINTS], goal_tolerance=tolerances(1e-3),
+                   goal_time_tolerance=Duration(sec=2))
+    result = arm.result(arm.send(goal, lambda msg: feedback.append(msg.feedback)))
+    assert result.status == SUCCEEDED, result.result.error_string
+    assert result.result.error_code == Result.SUCCESSFUL
+    assert 'reached: final position error' in result.result.error_string
+    # the goal tolerance held when it succeeded: the arm is at the last point
+    np.testing.assert_allclose(arm.latest().position, WAYPOINTS[-1][1], atol=1e-3)
+    # feedback at 20 Hz over the 3 s, each with error = desired - actual
+    assert len(feedback) >= 30, len(feedback)
+    for msg in feedback:
+        assert list(msg.joint_names) == NAMES
+        np.testing.assert_allclose(msg.error.positions, np.subtract(msg.desired.positions,
+                                                                    msg.actual.positions),
+                                   atol=1e-12)
+
+
+def _shifted(names):
+    return goal_of([point(1.0, [0.1, 0.2, 0.0, 0.05])], names=names)
+
+
+@pytest.mark.parametrize('goal, code, words', [
+    (_shifted(['joint1', 'joint2', 'joint3', 'elbow']), Result.INVALID_JOINTS,
+     "unknown ['elbow']"),
+    (goal_of([point(1.0, [0.1, 0.2, 0.0])], names=NAMES[:3]), Result.INVALID_JOINTS,
+     "missing ['joint4']"),
+    (_shifted(['joint1', 'joint2', 'joint2', 'joint4']), Result.INVALID_JOINTS,
+     "['joint2'] appear more than once"),
+    (goal_of([]), Result.INVALID_GOAL, 'no points'),
+    (goal_of([point(1.0, [0.1, 0.2, 0.0, 0.05]), point(1.0, [0.1, 0.3, 0.0, 0.05])]),
+     Result.INVALID_GOAL, 'increase strictly'),
+    (goal_of([point(1.0, [0.1, 0.2, 0.0])]), Result.INVALID_GOAL,
+     'points[0].positions has 3 values for 4 joints'),
+    (goal_of([point(1.0, [0.1, math.nan, 0.0, 0.05])]), Result.INVALID_GOAL, 'is not finite'),
+    (goal_of([point(1.0, [0.1, 0.2, 0.0, 0.3])]), Result.INVALID_GOAL,
+     'points[0] joint4 = 0.3 outside the limits [0, 0.2]'),
+    (goal_of([point(1.0, [0.1, 0.2, 0.0, 0.05], [0.0, 3.5, 0.0, 0.0])]), Result.INVALID_GOAL,
+     'joint2 velocity 3.5 beyond the limit 3'),
+    (goal_of([point(1.0, [0.1, 0.2, 0.0, 0.05])],
+             multi_dof_trajectory=MultiDOFJointTrajectory(
+                 joint_names=['base'], points=[MultiDOFJointTrajectoryPoint()])),
+     Result.INVALID_GOAL, 'no multi-DOF joints'),
+    (goal_of([point(1.0, [0.1, 0.2, 0.0, 0.05])],
+             component_path_tolerance=[JointComponentTolerance(joint_name='joint1')]),
+     Result.INVALID_GOAL, 'component_path_tolerance'),
+    (goal_of([point(1.0, [0.1, 0.2, 0.0, 0.05])], path_tolerance=[
+        JointTolerance(name='wrist', position=0.1)]), Result.INVALID_JOINTS,
+     "path_tolerance names unknown joint 'wrist'"),
+])
+def test_a_bad_goal_is_aborted_with_its_code_and_reason(arm, goal, code, words):
+    result = arm.run(goal)
+    assert result.status == ABORTED
+    assert result.result.error_code == code, result.result.error_string
+    assert words in result.result.error_string, result.result.error_string
+
+
+def test_an_old_header_stamp_is_refused(arm):
+    goal = goal_of([point(1.0, [0.1, 0.2, 0.0, 0.05])])
+    set_stamp(goal.trajectory.header.stamp, time.time_ns() - 5_000_000_000)  # 5 s ago
+    result = arm.run(goal)
+    assert result.status == ABORTED
+    assert result.result.error_code == Result.OLD_HEADER_TIMESTAMP
+    assert 's in the past (tolerance 0.5 s' in result.result.error_string
+
+
+def _held(arm, seconds: float = 1.0):
+    """Joint states over ``seconds``, as an (n, 4) array of positions and velocities."""
+    start = arm.states.count('/scara/joint_states')
+    arm.states.wait_for('/scara/joint_states', start + int(seconds * 1000), timeout=30.0)
+    msgs = [m for _, m in arm.states.messages('/scara/joint_states', start)]
+    return np.array([m.position for m in msgs]), np.array([m.velocity for m in msgs])
+
+
+def test_a_path_tolerance_violation_aborts_and_the_arm_holds(arm):
+    # 0.4 rad of theta2 in 0.2 s with a linear spline: the first period's error exceeds
+    # 1e-6 at once
+    start = np.array(arm.latest().position)
+    target = start + [0.0, 0.4, 0.0, 0.0]
+    result = arm.run(goal_of([point(0.2, target)], path_tolerance=tolerances(1e-6)))
+    assert result.status == ABORTED
+    assert result.result.error_code == Result.PATH_TOLERANCE_VIOLATED
+    assert 'position error' in result.result.error_string
+    assert 'beyond the path tolerance 1e-06' in result.result.error_string
+    time.sleep(0.5)  # it comes to rest where it was
+    q, qd = _held(arm)
+    assert np.abs(qd[-100:]).max() < 1e-3
+    assert np.ptp(q[-100:], axis=0).max() < 1e-3
+
+
+def test_a_goal_tolerance_missed_after_goal_time_aborts(arm):
+    q = np.array(arm.latest().position) + [0.05, 0.2, -0.2, 0.02]
+    goal = goal_of([point(0.5, q)], goal_tolerance=tolerances(1e-12),
+                   goal_time_tolerance=Duration(nanosec=200_000_000))
+    result = arm.run(goal)
+    assert result.status == ABORTED
+    assert result.result.error_code == Result.GOAL_TOLERANCE_VIOLATED
+    assert 'after the end (goal_time_tolerance 0.2 s)' in result.result.error_string
+
+
+def test_a_cancelled_goal_holds_where_it_was_cancelled(arm):
+    start = np.array(arm.latest().position)
+    goal = goal_of([point(4.0, start + [0.2, 1.0, -1.0, 0.1])])
+    handle = arm.send(goal)
+    time.sleep(1.5)  # moving at about 0.25 rad/s on theta2 by now
+    at_cancel = np.array(arm.latest().position)
+    cancel = handle.cancel_goal_async()
+    spin_until(arm.executor, cancel.done, 10.0, 'no cancel response')
+    result = arm.result(handle)
+    assert result.status == CANCELED
+    assert result.result.error_code == Result.SUCCESSFUL
+    assert 'canceled' in result.result.error_string
+    time.sleep(0.5)
+    q, qd = _held(arm)
+    assert np.abs(qd[-100:]).max() < 1e-3  # at rest
+    held = q[-1]
+    # where it was cancelled: it moved at most a few ms worth (< 0.25 rad/s * 0.02 s)
+    np.testing.assert_allclose(held, at_cancel, atol=5e-3)
+    assert np.abs(q[-100:] - held).max() < 1e-3  # and stays there
+
+
+def test_a_new_goal_preempts_the_active_one(arm):
+    start = np.array(arm.latest().position)
+    first = arm.send(goal_of([point(4.0, start + [0.1, 0.5, 0.5, 0.05])]))
+    time.sleep(0.3)
+    second = arm.send(goal_of([point(1.0, start)], goal_tolerance=tolerances(1e-3),
+                              goal_time_tolerance=Duration(sec=2)))
+    result = arm.result(first)
+    assert result.status == ABORTED and 'preempted by a new goal' in result.result.error_string
+    result = arm.result(second)
+    assert result.status == SUCCEEDED, result.result.error_string
+
+
+def test_a_trajectory_message_preempts_the_active_goal(arm):
+    start = np.array(arm.latest().position)
+    handle = arm.send(goal_of([point(4.0, start + [0.1, 0.5, 0.5, 0.05])]))
+    time.sleep(0.3)
+    message = JointTrajectory(joint_names=NAMES, points=[point(1.0, start)])
+    arm.trajectories.publish(message)
+    result = arm.result(handle)
+    assert result.status == ABORTED
+    assert 'preempted by a trajectory message' in result.result.error_string
+    # the message's trajectory then runs: back at the start after its 1 s
+    time.sleep(1.5)
+    np.testing.assert_allclose(arm.latest().position, start, atol=1e-3)
+    assert stamp_of(arm.latest()) > 0
+
+
+def test_the_processes_deployment_serves_the_action_too(ros_client, start_node):
+    # the controller in a process of its own, on the suite's executor as in the container
+    for name in ('reference_generator', 'joint_state_simulator', 'computed_torque_controller'):
+        start_node('scara_dynamics', name, namespace='/fjt_processes')
+    node, executor = ros_client
+    client = ActionClient(node, FollowJointTrajectory,
+                          '/fjt_processes/computed_torque_controller/follow_joint_trajectory')
+    spin_until(executor, client.server_is_ready, 30.0, 'no action server')
+    goal = goal_of([point(t, q) for t, q in WAYPOINTS[:2]], goal_tolerance=tolerances(1e-3),
+                   goal_time_tolerance=Duration(sec=2))
+    sent = client.send_goal_async(goal)
+    spin_until(executor, sent.done, 10.0, 'no goal response')
+    result = sent.result().get_result_async()
+    spin_until(executor, result.done, 20.0, 'no result')
+    assert result.result().status == SUCCEEDED, result.result().result.error_string
+
+
+CALL = [str(p) for p in (pathlib.Path(__file__).resolve().parents[2] / 'scripts' / 'call.sh',)]
+
+
+def test_call_sh_sends_a_goal_prints_feedback_and_exits_on_its_result(arm):
+    start = np.array(arm.latest().position)
+    waypoint = start + [0.02, 0.1, -0.1, 0.01]
+    result = subprocess.run(
+        [*CALL, 'trajectory', '--point', '1.0', *map(str, waypoint), '--goal-tolerance',
+         '1e-3', '--goal-time', '2'], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert result.stdout.count('feedback: desired') >= 10
+    assert 'status: SUCCEEDED' in result.stdout and 'error_code: 0 (SUCCESSFUL)' in (
+        result.stdout)
+    bad = subprocess.run([*CALL, 'trajectory', '--point', '1.0', '0.1', '0', '0', '0.3'],
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 1 and 'error_code: -1 (INVALID_GOAL)' in bad.stdout, bad.stdout
+
+
+def test_ctrl_c_in_call_sh_cancels_the_goal(arm):
+    start = np.array(arm.latest().position)
+    process = subprocess.Popen(
+        [*CALL, 'trajectory', '--point', '5.0', *map(str, start + [0.1, 0.5, 0.5, 0.05])],
+        stdout=subprocess.PIPE, text=True)
+    assert 'feedback' in process.stdout.readline()  # the goal is executing
+    process.send_signal(signal.SIGINT)
+    out = process.communicate(timeout=30)[0]
+    assert process.returncode == 1
+    assert 'Ctrl-C: cancelling the goal' in out and 'status: CANCELED' in out, out
