@@ -191,6 +191,22 @@ def test_a_path_tolerance_violation_aborts_and_the_arm_holds(arm):
     assert np.ptp(q[-100:], axis=0).max() < 1e-3
 
 
+def test_the_path_tolerance_parameter_applies_to_the_next_goal(arm, ros_client):
+    from ros_support import set_parameters
+
+    controller = '/scara/computed_torque_controller'
+    result, = set_parameters(ros_client, controller, {'constraints.joint2.trajectory': 1e-6})
+    assert result.successful, result.reason
+    try:
+        start = np.array(arm.latest().position)
+        result = arm.run(goal_of([point(0.2, start + [0.0, 0.4, 0.0, 0.0])]))  # no tolerances
+        assert result.result.error_code == Result.PATH_TOLERANCE_VIOLATED
+        assert result.result.error_string.startswith('joint2 position error')
+    finally:
+        set_parameters(ros_client, controller, {'constraints.joint2.trajectory': 0.0})
+    time.sleep(0.5)
+
+
 def test_a_goal_tolerance_missed_after_goal_time_aborts(arm):
     q = np.array(arm.latest().position) + [0.05, 0.2, -0.2, 0.02]
     goal = goal_of([point(0.5, q)], goal_tolerance=tolerances(1e-12),
