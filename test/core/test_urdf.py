@@ -4,6 +4,7 @@ import sys
 
 import numpy as np
 import pinocchio as pin
+import pytest
 from conftest import CONFIG, ROOT
 from scara_dynamics.core.pinocchio_dynamics import PinocchioDynamics
 from scara_kinematics.core.description import load_description
@@ -42,3 +43,71 @@ def test_pinocchio_from_urdf_equals_pinocchio_from_description():
         np.testing.assert_allclose(data.oMf[tool].homogeneous,
                                    ours.data.oMf[ours.model.getFrameId(robot.tool_frame)]
                                    .homogeneous, atol=1e-12)
+
+
+LINKS = ('base_link', 'link1', 'link2', 'link3', 'link4')
+
+
+def _tree():
+    import xml.etree.ElementTree as ElementTree
+
+    return ElementTree.parse(URDF).getroot()
+
+
+def test_every_link_draws_with_a_material_of_its_own():
+    root = _tree()
+    materials = []
+    for link in root.iter('link'):
+        if link.get('name') not in LINKS:
+            continue
+        visuals, collisions = link.findall('visual'), link.findall('collision')
+        assert visuals and len(collisions) == len(visuals), link.get('name')
+        materials.append({v.find('material').get('name') for v in visuals})
+    assert len(materials) == 5 and all(len(m) == 1 for m in materials)
+    assert len(set.union(*materials)) == 5  # distinct per link
+    model = pin.buildModelFromUrdf(str(URDF))
+    visual = pin.buildGeomFromUrdfString(model, URDF.read_text(), pin.GeometryType.VISUAL)
+    assert visual.ngeoms == sum(len(link.findall('visual')) for link in root.iter('link'))
+
+
+def test_each_visual_ends_where_the_next_joint_starts():
+    root = _tree()
+    joints = {j.find('parent').get('link'): j for j in root.iter('joint')}
+    for name, axis in (('link2', 0), ('link3', 0)):  # beams along x to the next joint
+        link = next(li for li in root.iter('link') if li.get('name') == name)
+        beam = link.findall('visual')[-1]
+        centre = [float(v) for v in beam.find('origin').get('xyz').split()]
+        size = [float(v) for v in beam.find('geometry/box').get('size').split()]
+        joint = [float(v) for v in joints[name].find('origin').get('xyz').split()]
+        assert centre[axis] + size[axis] / 2 == pytest.approx(joint[axis], abs=1e-12)
+        assert centre[2] == pytest.approx(joint[2], abs=1e-12)  # at the joint's height
+    quill = next(li for li in root.iter('link') if li.get('name') == 'link4').find('visual')
+    z = float(quill.find('origin').get('xyz').split()[2])
+    length = float(quill.find('geometry/cylinder').get('length'))
+    assert z + length / 2 == pytest.approx(0.0, abs=1e-12)  # the tip at tool0 (a4 = d4 = 0)
+
+
+def test_yourdfpy_reads_the_frames_of_the_dh_table():
+    import yourdfpy
+    from scara_kinematics.core.dh import dh_chain, dh_transform
+    from scara_kinematics.core.forward import forward
+    from scara_kinematics.core.model import kinematic_model
+
+    robot = load_description(str(CONFIG))
+    urdf = yourdfpy.URDF.load(str(URDF), load_meshes=False)
+    assert [j for j in urdf.actuated_joint_names] == list(robot.joint_names)
+    rng = np.random.default_rng(5)
+    for _ in range(50):
+        q = rng.uniform(robot.lower, robot.upper)
+        urdf.update_cfg(q)
+        chain = dh_chain(robot, q)  # DH frames 1..4 in frame 0
+        for k in range(4):
+            # link k+1 is the frame of joint k+1; DH frame k+1 is it times the fixed part
+            fixed = dh_transform(robot.dh_theta[k], robot.dh_d[k], robot.dh_a[k],
+                                 robot.dh_alpha[k])
+            link = urdf.get_transform(f'link{k + 1}', robot.base_frame)
+            np.testing.assert_allclose(link @ fixed, chain[k], atol=1e-12)
+        tool = urdf.get_transform(robot.tool_frame, robot.base_frame)
+        pose = forward(kinematic_model(robot), q)
+        np.testing.assert_allclose(tool[:3, 3], pose.position, atol=1e-12)
+        np.testing.assert_allclose(tool[:3, :3], pose.rotation, atol=1e-12)
