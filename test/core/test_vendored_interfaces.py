@@ -57,3 +57,12 @@ def test_the_built_type_hash_is_upstreams(name):
     for type_name, text in UPSTREAM.items():
         store.register(get_types_from_msg(text, type_name))
     assert built_hashes()[name] == store.hash_rihs01(name)
+
+
+def test_tf_message_has_the_type_hash_of_the_jazzy_type_store():
+    # rosbags carries tf2_msgs/msg/TFMessage in its Jazzy type store: its hash is upstream's
+    share = pathlib.Path(get_package_share_directory('tf2_msgs'))
+    built = json.loads((share / 'msg' / 'TFMessage.json').read_text())['type_hashes'][0]
+    assert built['type_name'] == 'tf2_msgs/msg/TFMessage'
+    assert built['hash_string'] == get_typestore(Stores.ROS2_JAZZY).hash_rihs01(
+        'tf2_msgs/msg/TFMessage')

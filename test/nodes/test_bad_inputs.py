@@ -19,6 +19,7 @@ EXECUTABLES = [('scara_kinematics', 'kinematics_server'),
                ('scara_dynamics', 'joint_state_simulator'),
                ('scara_dynamics', 'reference_generator'),
                ('scara_dynamics', 'computed_torque_controller'),
+               ('scara_dynamics', 'state_publisher'),
                ('scara_dynamics', 'scara_container'),
                ('scara_dynamics', 'bag_recorder')]
 #: A parameter of each node set to a string where it takes a number (or a number for a
@@ -29,6 +30,7 @@ WRONG_TYPE = {'kinematics_server': ('ik.reach_tolerance: "far"', 'ik.reach_toler
               'joint_state_simulator': ('rate_hz: "fast"', 'rate_hz'),
               'reference_generator': ('sine.frequency: "slow"', 'sine.frequency'),
               'computed_torque_controller': ('gains.kp: "stiff"', "gains.kp = 'stiff'"),
+              'state_publisher': ('publish_frequency: "often"', 'publish_frequency'),
               'scara_container': ('rate_hz: "fast"', 'rate_hz')}
 
 
@@ -96,7 +98,7 @@ def test_a_bad_robot_value_names_its_file_and_line(tmp_path):
     assert f'{path}:5: robot.dh.a = [0.0, 0.4]: expected 4 values, got 2' in line, line
 
 
-@pytest.mark.parametrize('package, name', [EXECUTABLES[0], EXECUTABLES[6], EXECUTABLES[7]])
+@pytest.mark.parametrize('package, name', [EXECUTABLES[0], EXECUTABLES[7], EXECUTABLES[8]])
 def test_a_bad_ros_argument_is_one_line(package, name):
     line = one_line(run(command(package, name, '-p', 'no-value')))
     assert 'bad ROS arguments' in line and "'-p no-value'" in line, line
@@ -120,7 +122,7 @@ def test_launch_layers_parameter_files_on_the_default(tmp_path):
     default = yaml.safe_load(CONFIG.read_text())['/**']['ros__parameters']['robot']
     merged = print_params('--params-file', mine)
     nodes = ('reference_generator', 'joint_state_simulator', 'computed_torque_controller',
-             'jacobian_publisher', 'kinematics_server', 'dynamics_server')
+             'jacobian_publisher', 'state_publisher', 'kinematics_server', 'dynamics_server')
     assert set(merged) == {f'/scara/{n}' for n in nodes}
     for node in merged.values():
         robot = node['ros__parameters']['robot']

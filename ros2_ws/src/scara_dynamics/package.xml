@@ -11,6 +11,7 @@
   <exec_depend>scara_kinematics</exec_depend>
   <exec_depend>trajectory_msgs</exec_depend>
   <exec_depend>control_msgs</exec_depend>
+  <exec_depend>tf2_msgs</exec_depend>
   <exec_depend>scara_interfaces</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>

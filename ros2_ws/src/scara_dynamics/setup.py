@@ -24,6 +24,7 @@ setup(
             'joint_state_simulator = scara_dynamics.nodes.joint_state_simulator:main',
             'reference_generator = scara_dynamics.nodes.reference_generator:main',
             'computed_torque_controller = scara_dynamics.nodes.computed_torque_controller:main',
+            'state_publisher = scara_dynamics.nodes.state_publisher:main',
             'scara_container = scara_dynamics.nodes.container:main',
             'bag_recorder = scara_dynamics.bag.recorder:main',
         ],

@@ -6,7 +6,8 @@ rosbag2; on a full install ``ros2 bag record -s mcap`` does the same).
 
 Subscribes raw (serialized bytes, never deserialized: rclpy's serialize_message
 adds stray bytes here, DESIGN §4) to every topic given, or by default to every
-topic under the node's namespace, as publishers are discovered (checked every
+topic under the node's namespace and ``/tf``, ``/tf_static`` (so that a bag with
+``robot_description`` opens as a scene), as publishers are discovered (checked every
 0.2 s), with the QoS the publishers offer (reliable when they all are) and a
 1000-message queue. The bag is finished on SIGINT or SIGTERM. After a SIGKILL,
 ``--recover`` rewrites it from the chunks that reached the disk.
@@ -27,6 +28,9 @@ from .mcap_writer import INFINITE, BagError, BagWriter, message_definition, reco
     share_msg_reader
 
 _NEVER = ('/rosout', '/parameter_events')
+#: Recorded by default beside the namespace's topics: with robot_description they make a
+#: bag that opens as a scene (Foxglove draws the arm moving).
+_TF = ('/tf', '/tf_static')
 _INFINITE_NS = 9223372036854775807
 
 
@@ -63,7 +67,8 @@ class BagRecorder(Node):
         self.read_msg = share_msg_reader(os.environ.get('AMENT_PREFIX_PATH', '').split(':'))
         self.recording: dict[str, object] = {}
         self.create_timer(0.2, self.discover)
-        what = ', '.join(self.wanted) if self.wanted else f'every topic under {self.prefix()}'
+        what = (', '.join(self.wanted) if self.wanted else
+                f'every topic under {self.prefix()}, /tf and /tf_static')
         self.get_logger().info(f'recording {what} to {self.bag.directory}')
 
     def prefix(self) -> str:
@@ -73,7 +78,7 @@ class BagRecorder(Node):
     def wants(self, topic: str) -> bool:
         if self.wanted:
             return topic in self.wanted
-        return topic.startswith(self.prefix()) and not topic.endswith(_NEVER)
+        return (topic in _TF or topic.startswith(self.prefix())) and not topic.endswith(_NEVER)
 
     def discover(self) -> None:
         for topic, types in self.get_topic_names_and_types():

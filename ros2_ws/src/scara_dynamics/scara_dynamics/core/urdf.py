@@ -17,7 +17,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scara_kinematics.core.description import REVOLUTE, RobotDescription
+from scara_kinematics.core.description import RobotDescription
+
+from .robot_tree import tree_joints
 
 
 def _num(value: float) -> str:
@@ -81,12 +83,10 @@ def urdf_text(description: RobotDescription, name: str = 'scara') -> str:
               for m, rgba in MATERIALS]
     lines += [f'  <link name="{d.base_frame}">', *_geometry(shapes[0], MATERIALS[0][0]),
               '  </link>']
-    parent = d.base_frame
-    origin_xyz, origin_rpy = (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
-    for k in range(4):
-        theta, dk, a, alpha = d.dh_theta[k], d.dh_d[k], d.dh_a[k], d.dh_alpha[k]
-        fixed_xyz = (a * math.cos(theta), a * math.sin(theta), dk)
-        fixed_rpy = (alpha, 0.0, theta)
+    joints = tree_joints(d)
+    for k, joint in enumerate(joints[:4]):
+        theta, alpha = d.dh_theta[k], d.dh_alpha[k]
+        fixed_xyz = joints[k + 1].xyz  # the next joint's origin: F_k on this link
         rotation = np.array([[math.cos(theta), -math.sin(theta) * math.cos(alpha),
                               math.sin(theta) * math.sin(alpha)],
                              [math.sin(theta), math.cos(theta) * math.cos(alpha),
@@ -94,27 +94,25 @@ def urdf_text(description: RobotDescription, name: str = 'scara') -> str:
                              [0.0, math.sin(alpha), math.cos(alpha)]])
         centre = rotation @ d.com[k] + np.array(fixed_xyz)
         inertia = d.inertia[k]
-        link = f'link{k + 1}'
-        kind = 'revolute' if d.joint_types[k] == REVOLUTE else 'prismatic'
         lines += [
-            f'  <joint name="{d.joint_names[k]}" type="{kind}">',
-            f'    <parent link="{parent}"/>', f'    <child link="{link}"/>',
-            f'    <origin xyz="{_vec(origin_xyz)}" rpy="{_vec(origin_rpy)}"/>',
+            f'  <joint name="{joint.name}" type="{joint.kind}">',
+            f'    <parent link="{joint.parent}"/>', f'    <child link="{joint.child}"/>',
+            f'    <origin xyz="{_vec(joint.xyz)}" rpy="{_vec(joint.rpy)}"/>',
             '    <axis xyz="0 0 1"/>',
             f'    <limit lower="{_num(d.lower[k])}" upper="{_num(d.upper[k])}" '
             f'effort="{_num(d.effort_limit[k])}" velocity="{_num(d.velocity_limit[k])}"/>',
             '  </joint>',
-            f'  <link name="{link}">', '    <inertial>',
-            f'      <origin xyz="{_vec(centre)}" rpy="{_vec(fixed_rpy)}"/>',
+            f'  <link name="{joint.child}">', '    <inertial>',
+            f'      <origin xyz="{_vec(centre)}" rpy="{_vec(joints[k + 1].rpy)}"/>',
             f'      <mass value="{_num(d.mass[k])}"/>',
             f'      <inertia ixx="{_num(inertia[0, 0])}" ixy="{_num(inertia[0, 1])}" '
             f'ixz="{_num(inertia[0, 2])}" iyy="{_num(inertia[1, 1])}" '
             f'iyz="{_num(inertia[1, 2])}" izz="{_num(inertia[2, 2])}"/>',
             '    </inertial>', *_geometry(shapes[k + 1], MATERIALS[k + 1][0]), '  </link>',
         ]
-        parent, origin_xyz, origin_rpy = link, fixed_xyz, fixed_rpy
-    lines += [f'  <joint name="{d.tool_frame}_joint" type="fixed">',
-              f'    <parent link="{parent}"/>', f'    <child link="{d.tool_frame}"/>',
-              f'    <origin xyz="{_vec(origin_xyz)}" rpy="{_vec(origin_rpy)}"/>',
-              '  </joint>', f'  <link name="{d.tool_frame}"/>', '</robot>', '']
+    tool = joints[4]
+    lines += [f'  <joint name="{tool.name}" type="fixed">',
+              f'    <parent link="{tool.parent}"/>', f'    <child link="{tool.child}"/>',
+              f'    <origin xyz="{_vec(tool.xyz)}" rpy="{_vec(tool.rpy)}"/>',
+              '  </joint>', f'  <link name="{tool.child}"/>', '</robot>', '']
     return '\n'.join(lines)

@@ -35,6 +35,8 @@ SUITE: tuple[SuiteNode, ...] = (
               'scara_dynamics.nodes.computed_torque_controller:ComputedTorqueController'),
     SuiteNode('jacobian', 'scara_kinematics', 'jacobian_publisher',
               'scara_kinematics.nodes.jacobian_publisher:JacobianPublisher'),
+    SuiteNode('state', 'scara_dynamics', 'state_publisher',
+              'scara_dynamics.nodes.state_publisher:StatePublisher'),
     SuiteNode('kinematics', 'scara_kinematics', 'kinematics_server',
               'scara_kinematics.nodes.kinematics_server:KinematicsServer'),
     SuiteNode('dynamics', 'scara_dynamics', 'dynamics_server',

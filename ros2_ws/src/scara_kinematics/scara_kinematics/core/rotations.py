@@ -39,6 +39,25 @@ def quaternion_to_rotation(x: float, y: float, z: float, w: float) -> np.ndarray
     ])
 
 
+def rpy_quaternion(roll: float, pitch: float, yaw: float) -> tuple[float, float, float, float]:
+    """Quaternion (x, y, z, w) of Rz(yaw) Ry(pitch) Rx(roll) (URDF's rpy)."""
+    cr, sr = math.cos(0.5 * roll), math.sin(0.5 * roll)
+    cp, sp = math.cos(0.5 * pitch), math.sin(0.5 * pitch)
+    cy, sy = math.cos(0.5 * yaw), math.sin(0.5 * yaw)
+    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy)
+
+
+def quaternion_multiply(a, b) -> tuple[float, float, float, float]:
+    """The Hamilton product a b of quaternions (x, y, z, w): rotation b, then a."""
+    ax, ay, az, aw = a
+    bx, by, bz, bw = b
+    return (aw * bx + ax * bw + ay * bz - az * by,
+            aw * by - ax * bz + ay * bw + az * bx,
+            aw * bz + ax * by - ay * bx + az * bw,
+            aw * bw - ax * bx - ay * by - az * bz)
+
+
 def wrap_angle(angle: float) -> float:
     """Angle wrapped into (-pi, pi]."""
     wrapped = math.remainder(angle, 2.0 * math.pi)

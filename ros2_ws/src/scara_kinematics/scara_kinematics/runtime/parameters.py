@@ -111,6 +111,13 @@ def declare_choice(node: Node, name: str, default: str, choices, description: st
         raise _error(node, str(error), name) from None
 
 
+def declare_string(node: Node, name: str, default: str, description: str) -> str:
+    """Declare a read-only string parameter."""
+    descriptor = ParameterDescriptor(type=ParameterType.PARAMETER_STRING, read_only=True,
+                                     description=description)
+    return _declare(node, name, default, descriptor)
+
+
 def declare_int(node: Node, name: str, default: int, description: str,
                 low: int, high: int) -> int:
     """Declare a read-only integer parameter in [low, high]."""

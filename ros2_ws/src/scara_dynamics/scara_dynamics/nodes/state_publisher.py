@@ -1,0 +1,114 @@
+"""state_publisher: the arm as a larger ROS stack sees it (robot_state_publisher's role).
+
+    ros2 run scara_dynamics state_publisher --ros-args \
+        --params-file config/scara.yaml -r __ns:=/scara
+
+Subscribes ``joint_states`` (mapped by name). At ``publish_frequency`` (20 Hz, as
+robot_state_publisher) it publishes ``/tf`` (tf2_msgs/TFMessage: one
+TransformStamped per moving joint, parent and child named as the URDF links,
+stamped with the newest joint state's stamp; nothing when no new state came).
+Once at start: ``/tf_static`` (the tool's fixed joint; transient-local) and
+``robot_description`` (std_msgs/String, the URDF generated from the robot;
+reliable, transient-local, depth 1, so a late subscriber still gets it), which is
+also its read-only parameter. ``frame_prefix`` is put before every frame name.
+Every parameter is read-only. The transforms are core.robot_tree's.
+"""
+from __future__ import annotations
+
+from geometry_msgs.msg import TransformStamped
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from scara_kinematics.core.checks import InputError
+from scara_kinematics.core.joint_state import JointStateReader
+from scara_kinematics.core.stamps import set_stamp, stamp_ns
+from scara_kinematics.runtime.parameters import declare_float, declare_robot, declare_string
+from scara_kinematics.runtime.qos import STREAM_QOS
+from scara_kinematics.runtime.startup import StartupError, run
+from scara_kinematics.runtime.throttled_log import ThrottledLog
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
+
+from ..core.robot_tree import joint_transform, tree_joints
+from ..core.urdf import urdf_text
+
+#: /tf as tf2_ros' TransformBroadcaster offers it; /tf_static and robot_description as
+#: its StaticTransformBroadcaster and robot_state_publisher do.
+TF_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
+                    reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)
+LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                         reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def _transform(joint, value: float, prefix: str) -> TransformStamped:
+    msg = TransformStamped()
+    msg.header.frame_id = prefix + joint.parent
+    msg.child_frame_id = prefix + joint.child
+    translation, quaternion = joint_transform(joint, value)
+    t, r = msg.transform.translation, msg.transform.rotation
+    t.x, t.y, t.z = (float(v) for v in translation)
+    r.x, r.y, r.z, r.w = quaternion
+    return msg
+
+
+class StatePublisher(Node):
+    """Thin adapter: joint states in, the robot tree's transforms out on /tf."""
+
+    def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
+        super().__init__('state_publisher', **options)
+        self.description = declare_robot(self)
+        rate = declare_float(self, 'publish_frequency', 20.0, '/tf rate (Hz)', 0.1, 1000.0)
+        self.prefix = declare_string(self, 'frame_prefix', '',
+                                     'put before every frame name (e.g. arm1/)')
+        urdf = urdf_text(self.description)
+        given = declare_string(self, 'robot_description', urdf,
+                               'the URDF, generated from the robot.* parameters')
+        if given != urdf:
+            raise StartupError('robot_description: it is generated from the robot.* '
+                               'parameters; do not set it', 'robot_description',
+                               self.get_fully_qualified_name())
+        joints = tree_joints(self.description)
+        self.moving = [j for j in joints if j.index is not None]
+        self.reader = JointStateReader(self.description.joint_names)
+        self.latest = None  # (stamp ns, q) of the newest joint state (messages are reused)
+        self.published_stamp = None
+        self.dropped = 0
+        self.log = ThrottledLog(self.get_logger())
+        self.tf_pub = self.create_publisher(TFMessage, '/tf', TF_QOS)
+        static = self.create_publisher(TFMessage, '/tf_static', LATCHED_QOS)
+        static.publish(TFMessage(transforms=[_transform(j, 0.0, self.prefix) for j in joints
+                                             if j.index is None]))
+        self.description_pub = self.create_publisher(String, 'robot_description', LATCHED_QOS)
+        self.description_pub.publish(String(data=urdf))
+        self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
+        self.create_timer(1.0 / rate, self.on_timer)
+        self.get_logger().info(f'/tf at {rate:g} Hz from joint_states; robot_description '
+                               f'({len(urdf)} characters) and /tf_static latched')
+
+    def on_state(self, msg: JointState) -> None:
+        try:
+            q, _ = self.reader.read(msg.name, msg.position)
+        except InputError as error:
+            self.dropped += 1
+            self.log.warning('drop', f'joint state dropped ({self.dropped} so far): {error}')
+            return
+        self.latest = (stamp_ns(msg.header.stamp), q)
+
+    def on_timer(self) -> None:
+        if self.latest is None or self.latest[0] == self.published_stamp:
+            return
+        stamp, q = self.latest
+        transforms = [_transform(j, float(q[j.index]), self.prefix) for j in self.moving]
+        for transform in transforms:
+            set_stamp(transform.header.stamp, stamp)
+        self.tf_pub.publish(TFMessage(transforms=transforms))
+        self.published_stamp = stamp
+
+
+def main(args=None) -> int:
+    return run(StatePublisher, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,151 @@
+"""state_publisher over DDS: /tf chained from base_link to tool0 is the FK of the joint state
+it is stamped with; robot_description and /tf_static reach a subscriber that comes late."""
+import time
+
+import numpy as np
+import pytest
+from conftest import CONFIG, ROOT
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from ros_support import set_parameters, stamp_of
+from scara_kinematics.core.description import load_description
+from scara_kinematics.core.forward import forward
+from scara_kinematics.core.model import kinematic_model
+from scara_kinematics.core.rotations import quaternion_to_rotation
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
+
+pytestmark = pytest.mark.ros
+ROBOT = load_description(str(CONFIG))
+MODEL = kinematic_model(ROBOT)
+LATCHED = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                     durability=DurabilityPolicy.TRANSIENT_LOCAL)
+
+
+def homogeneous(transform) -> np.ndarray:
+    t, r = transform.translation, transform.rotation
+    h = np.eye(4)
+    h[:3, :3] = quaternion_to_rotation(r.x, r.y, r.z, r.w)
+    h[:3, 3] = [t.x, t.y, t.z]
+    return h
+
+
+@pytest.fixture(scope='module')
+def running(start_node, capture):
+    started = time.monotonic()
+    start_node('scara_dynamics', 'scara_container',
+               arguments=['--nodes', 'reference,simulator,controller,state'])
+    rx = capture({'/tf': TFMessage, '/scara/joint_states': JointState}, 'tf')
+    rx.wait_for_publishers(30.0)
+    rx.wait_for('/tf', 5, 30.0)
+    return rx, started
+
+
+def test_tf_chained_to_the_tool_is_the_fk_of_its_joint_state(running):
+    rx, _ = running
+    start = rx.count('/tf')
+    rx.wait_for('/tf', start + 20, 10.0)
+    states = {stamp_of(m): m for _, m in rx.messages('/scara/joint_states')}
+    checked = 0
+    for _, msg in rx.messages('/tf', start):
+        assert [(t.header.frame_id, t.child_frame_id) for t in msg.transforms] == [
+            ('base_link', 'link1'), ('link1', 'link2'), ('link2', 'link3'), ('link3', 'link4')]
+        stamps = {stamp_of(t) for t in msg.transforms}
+        assert len(stamps) == 1  # all four stamped with one joint state's stamp
+        state = states.get(stamps.pop())
+        if state is None:  # that joint state is not in the capture (yet)
+            continue
+        chain = np.eye(4)
+        for transform in msg.transforms:
+            chain = chain @ homogeneous(transform.transform)
+        pose = forward(MODEL, np.array(state.position))
+        np.testing.assert_allclose(chain[:3, 3], pose.position, atol=1e-12)
+        np.testing.assert_allclose(chain[:3, :3], pose.rotation, atol=1e-12)
+        checked += 1
+    assert checked >= 10
+
+
+def test_tf_comes_at_the_publish_frequency(running):
+    rx, _ = running
+    msgs = [m for _, m in rx.messages('/tf', rx.count('/tf') - 21)]
+    span = (stamp_of(msgs[-1].transforms[0]) - stamp_of(msgs[0].transforms[0])) * 1e-9
+    assert span == pytest.approx(1.0, abs=0.2)  # 20 intervals at 20 Hz
+
+
+def test_a_late_subscriber_gets_robot_description_and_tf_static(running, ros_client):
+    import yourdfpy
+
+    rx, started = running
+    time.sleep(max(0.0, 5.0 - (time.monotonic() - started)))  # it comes 5 s late
+    node, executor = ros_client
+    got = {'robot_description': [], '/tf_static': []}
+    node.create_subscription(String, '/scara/robot_description',
+                             got['robot_description'].append, LATCHED)
+    node.create_subscription(TFMessage, '/tf_static', got['/tf_static'].append, LATCHED)
+    deadline = time.monotonic() + 20.0
+    while not (got['robot_description'] and got['/tf_static']):
+        assert time.monotonic() < deadline, {k: len(v) for k, v in got.items()}
+        executor.spin_once(timeout_sec=0.05)
+    text = got['robot_description'][0].data
+    assert text == (ROOT / 'config' / 'scara.urdf').read_text()  # generated from the same yaml
+    path = ROOT / 'log' / 'robot_description.urdf'
+    path.parent.mkdir(exist_ok=True)
+    path.write_text(text)
+    urdf = yourdfpy.URDF.load(str(path), load_meshes=False)
+    assert len(urdf.actuated_joint_names) == 4
+    static, = got['/tf_static'][0].transforms
+    assert (static.header.frame_id, static.child_frame_id) == ('link4', 'tool0')
+
+
+def test_robot_description_is_a_read_only_parameter(running, ros_client):
+    result, = set_parameters(ros_client, '/scara/state_publisher',
+                             {'robot_description': '<robot/>'})
+    assert not result.successful and 'read-only' in result.reason
+
+
+def test_frame_prefix_names_every_frame(start_node, capture):
+    start_node('scara_dynamics', 'state_publisher', '-p', 'frame_prefix:=arm1/',
+               namespace='/prefixed')
+    node = start_node('scara_dynamics', 'joint_state_simulator', namespace='/prefixed')
+    rx = capture({'/tf': TFMessage}, 'prefixed')
+    deadline = time.monotonic() + 30.0
+    while True:
+        assert time.monotonic() < deadline and node.alive(), 'no prefixed /tf'
+        frames = {t.header.frame_id for _, m in rx.messages('/tf') for t in m.transforms}
+        if 'arm1/base_link' in frames:
+            break
+        time.sleep(0.1)
+    assert {'arm1/base_link', 'arm1/link1', 'arm1/link2', 'arm1/link3'} <= frames
+
+
+def test_a_bag_of_the_suite_opens_as_a_scene(tmp_path):
+    import subprocess
+
+    import yaml
+    from rosbags.rosbag2 import Reader
+    from rosbags.typesys import Stores, get_typestore
+
+    bag = tmp_path / 'scene'
+    result = subprocess.run([str(ROOT / 'scripts' / 'launch.sh'), '--duration', '4',
+                             '--record', str(bag)], capture_output=True, text=True,
+                            timeout=120)
+    assert result.returncode == 0, result.stdout + result.stderr
+    store = get_typestore(Stores.ROS2_JAZZY)
+    metadata = yaml.safe_load((bag / 'metadata.yaml').read_text())
+    offered = {t['topic_metadata']['name']: t['topic_metadata']['offered_qos_profiles']
+               for t in metadata['rosbag2_bagfile_information']['topics_with_message_count']}
+    for latched in ('/tf_static', '/scara/robot_description'):  # kept transient-local
+        assert [q['durability'] for q in offered[latched]] == ['transient_local'], offered
+    with Reader(bag) as reader:
+        found = {}
+        scene = [c for c in reader.connections
+                 if c.topic in ('/tf', '/tf_static', '/scara/robot_description')]
+        for connection, _, raw in reader.messages(scene):
+            found.setdefault(connection.topic, []).append(
+                store.deserialize_cdr(raw, connection.msgtype))
+    assert found['/scara/robot_description'][0].data == (ROOT / 'config' /
+                                                         'scara.urdf').read_text()
+    assert found['/tf_static'][0].transforms[0].child_frame_id == 'tool0'
+    assert len(found['/tf']) >= 30  # 20 Hz over the recording
+    assert {t.child_frame_id for t in found['/tf'][-1].transforms} == {
+        'link1', 'link2', 'link3', 'link4'}
