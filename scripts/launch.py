@@ -20,7 +20,7 @@ import sys
 import time
 
 import yaml
-from scara_dynamics.nodes import SUITE, layered_parameter_files
+from scara_dynamics.nodes import SUITE, VIEWER, layered_parameter_files
 from scara_kinematics.core.parameter_files import ParameterFileError, check_readable
 from scara_kinematics.runtime.cli import ArgumentParser
 
@@ -60,6 +60,8 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--profile', choices=['sine', 'quintic', 'cartesian', 'hold'],
                         default='sine', help='reference profile (default: sine)')
     parser.add_argument('--record', metavar='DIR', help='record every topic to this bag')
+    parser.add_argument('--view', action='store_true',
+                        help='also the viewer: the arm live in the browser (prints the URL)')
     parser.add_argument('--duration', type=float, metavar='SECONDS',
                         help='stop after this long (default: until SIGINT/SIGTERM)')
     parser.add_argument('--log-dir', metavar='DIR', help='where the logs go (default: '
@@ -119,14 +121,19 @@ def print_params(args) -> int:
     return 0
 
 
+def suite(args) -> tuple:
+    """The nodes this launch starts, in the container's order."""
+    return SUITE + ((VIEWER,) if args.view else ())
+
+
 def commands(args) -> list[tuple[str, list[str]]]:
     ros = ros_arguments(args)
     if args.deployment == 'container':
         started = [('scara_container', [executable('scara_dynamics', 'scara_container'),
-                                        '--nodes', ','.join(n.key for n in SUITE), *ros])]
+                                        '--nodes', ','.join(n.key for n in suite(args)), *ros])]
     else:
         started = [(n.executable, [executable(n.package, n.executable), *ros])
-                   for n in SUITE]
+                   for n in suite(args)]
     return started
 
 
@@ -146,6 +153,22 @@ class Launcher:
                                    stdin=subprocess.DEVNULL, preexec_fn=_die_with_parent)
         print(f'[launch] started {name} (pid {process.pid}), log {log.name}', flush=True)
         return process
+
+    @staticmethod
+    def said(logs, openings: set) -> list[str]:
+        """The first line of the logs that starts with each of ``openings`` (removed from
+        the set once found): the URLs the nodes print."""
+        found = []
+        for opening in list(openings):
+            for log in logs:
+                text = log.read_text(errors='replace') if log.exists() else ''
+                line = next((x for x in text.splitlines() if x.startswith(opening)), None)
+                if line is not None:
+                    found.append(line[len('[viewer] '):] if line.startswith('[viewer] ')
+                                 else line)
+                    openings.discard(opening)
+                    break
+        return found
 
     def on_signal(self, signum, frame) -> None:
         if not self.stopping:
@@ -183,7 +206,11 @@ class Launcher:
             self.nodes[name] = self.start(name, command)
         end = time.monotonic() + args.duration if args.duration else None
         died = None
+        logs = [self.log_dir / f'{name}.log' for name in self.nodes]
+        urls = {'[viewer] the arm live: '} if args.view else set()
         while not self.stopping:
+            for line in self.said(logs, urls):
+                print(f'[launch] {line}', flush=True)
             for name, process in list(self.nodes.items()) + (
                     [('bag_recorder', self.recorder)] if self.recorder else []):
                 if process.poll() is not None:

@@ -4,6 +4,7 @@
 #      system ROS 2 Jazzy is used: see scripts/env.sh)
 #   2. the wheels' foreign CMake include paths rewritten to this venv's
 #   3. colcon build of ros2_ws/src into ros2_ws/install/
+#   4. Debian's chromium for the browser test, when missing and the user is root
 # Each step is skipped when its inputs have not changed (stamps in .venv/ and
 # ros2_ws/install/). Environment: PYTHON (default python3; 3.10-3.12), SCARA_ROS.
 set -euo pipefail
@@ -87,5 +88,19 @@ if [ "$(cat ros2_ws/install/.scara-build 2>/dev/null)" != "$want" ]; then
     exit 1
   }
   echo "$want" > ros2_ws/install/.scara-build
+fi
+# 4. a real browser for the viewer's test: Debian's chromium, when missing and we are root
+if ! command -v chromium >/dev/null 2>&1 && ! command -v chromium-browser >/dev/null 2>&1; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+    say "installing chromium (Debian's package) for the browser test"; did=1
+    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; } \
+      > ros2_ws/log/last_setup_chromium.txt 2>&1 || {
+      say "apt-get install chromium failed; the end of ros2_ws/log/last_setup_chromium.txt:"
+      tail -20 ros2_ws/log/last_setup_chromium.txt >&2
+      exit 1
+    }
+  else
+    say "no chromium, and not root: the browser test will say it cannot run"
+  fi
 fi
 if [ -n "$did" ]; then say "ready: . scripts/env.sh"; fi

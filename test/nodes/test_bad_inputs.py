@@ -20,6 +20,7 @@ EXECUTABLES = [('scara_kinematics', 'kinematics_server'),
                ('scara_dynamics', 'reference_generator'),
                ('scara_dynamics', 'computed_torque_controller'),
                ('scara_dynamics', 'state_publisher'),
+               ('scara_dynamics', 'viewer'),
                ('scara_dynamics', 'scara_container'),
                ('scara_dynamics', 'bag_recorder')]
 #: A parameter of each node set to a string where it takes a number (or a number for a
@@ -31,6 +32,7 @@ WRONG_TYPE = {'kinematics_server': ('ik.reach_tolerance: "far"', 'ik.reach_toler
               'reference_generator': ('sine.frequency: "slow"', 'sine.frequency'),
               'computed_torque_controller': ('gains.kp: "stiff"', "gains.kp = 'stiff'"),
               'state_publisher': ('publish_frequency: "often"', 'publish_frequency'),
+              'viewer': ('port: "web"', 'port'),
               'scara_container': ('rate_hz: "fast"', 'rate_hz')}
 
 
@@ -98,7 +100,7 @@ def test_a_bad_robot_value_names_its_file_and_line(tmp_path):
     assert f'{path}:5: robot.dh.a = [0.0, 0.4]: expected 4 values, got 2' in line, line
 
 
-@pytest.mark.parametrize('package, name', [EXECUTABLES[0], EXECUTABLES[7], EXECUTABLES[8]])
+@pytest.mark.parametrize('package, name', [EXECUTABLES[0], EXECUTABLES[8], EXECUTABLES[9]])
 def test_a_bad_ros_argument_is_one_line(package, name):
     line = one_line(run(command(package, name, '-p', 'no-value')))
     assert 'bad ROS arguments' in line and "'-p no-value'" in line, line

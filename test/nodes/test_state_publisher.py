@@ -145,7 +145,9 @@ def test_a_bag_of_the_suite_opens_as_a_scene(tmp_path):
                 store.deserialize_cdr(raw, connection.msgtype))
     assert found['/scara/robot_description'][0].data == (ROOT / 'config' /
                                                          'scara.urdf').read_text()
-    assert found['/tf_static'][0].transforms[0].child_frame_id == 'tool0'
-    assert len(found['/tf']) >= 30  # 20 Hz over the recording
-    assert {t.child_frame_id for t in found['/tf'][-1].transforms} == {
+    # (other tests of this module may publish prefixed frames on the same domain)
+    assert 'tool0' in {t.child_frame_id for m in found['/tf_static'] for t in m.transforms}
+    ours = [m for m in found['/tf'] if m.transforms[0].header.frame_id == 'base_link']
+    assert len(ours) >= 30  # 20 Hz over the recording
+    assert {t.child_frame_id for t in ours[-1].transforms} == {
         'link1', 'link2', 'link3', 'link4'}

@@ -20,6 +20,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>pinocchio</exec_depend>
   <exec_depend>python3-mcap</exec_depend>
+  <exec_depend>python3-meshcat</exec_depend>
   <!-- launch/scara.launch.py, on full installs -->
   <exec_depend>launch</exec_depend>
   <exec_depend>launch_ros</exec_depend>

@@ -25,6 +25,7 @@ setup(
             'reference_generator = scara_dynamics.nodes.reference_generator:main',
             'computed_torque_controller = scara_dynamics.nodes.computed_torque_controller:main',
             'state_publisher = scara_dynamics.nodes.state_publisher:main',
+            'viewer = scara_dynamics.nodes.viewer:main',
             'scara_container = scara_dynamics.nodes.container:main',
             'bag_recorder = scara_dynamics.bag.recorder:main',
         ],

@@ -42,6 +42,9 @@ SUITE: tuple[SuiteNode, ...] = (
     SuiteNode('dynamics', 'scara_dynamics', 'dynamics_server',
               'scara_dynamics.nodes.dynamics_server:DynamicsServer'),
 )
+#: Started on request (scripts/launch.sh --view, scripts/view.sh), hostable in the container.
+VIEWER = SuiteNode('viewer', 'scara_dynamics', 'viewer', 'scara_dynamics.nodes.viewer:Viewer')
+HOSTABLE: tuple[SuiteNode, ...] = SUITE + (VIEWER,)
 #: The nodes of the control loop, the container's default.
 LOOP = ('reference', 'simulator', 'controller')
 

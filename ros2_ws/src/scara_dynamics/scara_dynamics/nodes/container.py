@@ -9,7 +9,7 @@ participant (messages between them skip the network stack) and one
 StreamExecutor thread, so a 1 kHz loop wakes one process instead of three.
 Topics between hosted nodes are delivered in-process (runtime.intra_process;
 ``--no-intra-process`` turns it off) and over DDS to every outside subscriber.
-Node selection: ``--nodes`` with names from nodes.SUITE (default: the control loop).
+Node selection: ``--nodes`` with names from nodes.HOSTABLE (default: the control loop).
 """
 from __future__ import annotations
 
@@ -19,9 +19,9 @@ import sys
 from scara_kinematics.runtime.cli import ArgumentParser
 from scara_kinematics.runtime.startup import StartupError, plain_arguments, report, run
 
-from . import LOOP, SUITE
+from . import HOSTABLE, LOOP
 
-_BY_KEY = {node.key: node for node in SUITE}
+_BY_KEY = {node.key: node for node in HOSTABLE}
 
 
 def parse(argv: list[str]) -> argparse.Namespace:

@@ -1,0 +1,194 @@
+"""viewer: the arm live in the browser, with Pinocchio's Meshcat visualizer.
+
+    ros2 run scara_dynamics viewer --ros-args --params-file config/scara.yaml -r __ns:=/scara
+
+Draws the arm from ``joint_states`` (the URDF's visuals, core.urdf), the
+``reference`` pose as a translucent ghost, and a trail of the tool's path over the
+last ``trail_seconds``, at most ``rate_hz`` (30) times a second. The page is
+``http://<host>:<port>/static/`` (meshcat's own page, default
+http://127.0.0.1:7000/static/); the viewer prints the URL. meshcat 0.3.2's own
+server listens on every interface whatever it prints: this one serves meshcat's
+page from a server process of the viewer's, bound to ``host`` only (127.0.0.1 by
+default, a warning for anything else), and stopped with the viewer. Every
+parameter is read-only.
+"""
+from __future__ import annotations
+
+import ipaddress
+import subprocess
+import sys
+import time
+
+import numpy as np
+from rclpy.node import Node
+from scara_interfaces.msg import JointSetpoint
+from scara_kinematics.core.checks import InputError
+from scara_kinematics.core.forward import forward
+from scara_kinematics.core.joint_state import JointStateReader
+from scara_kinematics.core.model import kinematic_model
+from scara_kinematics.runtime.parameters import (declare_float, declare_int, declare_robot,
+                                                 declare_string)
+from scara_kinematics.runtime.qos import STREAM_QOS
+from scara_kinematics.runtime.startup import StartupError, run
+from scara_kinematics.runtime.throttled_log import ThrottledLog
+from sensor_msgs.msg import JointState
+
+from ..core.urdf import urdf_text
+
+GHOST_RGBA = [0.35, 0.6, 1.0, 0.35]
+#: The base frame has +y0 up (gravity along -y0): the scene turns it into Meshcat's z-up.
+Y_UP = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [0.0, 1.0, 0.0, 0.0],
+                 [0.0, 0.0, 0.0, 1.0]])
+#: Where the camera looks (world, m) and from how far (Meshcat's y-up camera frame, m).
+CAMERA_TARGET = (0.3, -0.25, -0.25)
+CAMERA_OFFSET = (0.9, 0.7, 1.1)
+
+
+def serve_meshcat(host: str, port: int) -> None:
+    """Run meshcat's ZMQ/web bridge with its web server bound to ``host`` only."""
+    from meshcat.servers.zmqserver import ZMQWebSocketBridge
+
+    class LoopbackBridge(ZMQWebSocketBridge):
+        def make_app(self):
+            app = super().make_app()
+            listen = app.listen
+            app.listen = lambda p, **kw: listen(p, address=self.host, **kw)
+            return app
+
+    bridge = LoopbackBridge(host=host, port=port)
+    print(f'zmq_url={bridge.zmq_url}', flush=True)
+    print(f'web_url={bridge.web_url}', flush=True)
+    try:
+        bridge.run()
+    except KeyboardInterrupt:
+        pass
+
+
+class Viewer(Node):
+    """Thin adapter: joint states and setpoints in, Meshcat scene updates out."""
+
+    def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
+        super().__init__('viewer', **options)
+        self.description = declare_robot(self)
+        host = declare_string(self, 'host', '127.0.0.1', 'address the page is served on')
+        port = declare_int(self, 'port', 7000, 'port of the page (meshcat\'s default)', 1,
+                           65535)
+        rate = declare_float(self, 'rate_hz', 30.0, 'scene updates per second, at most (Hz)',
+                             0.1, 30.0)
+        trail = declare_float(self, 'trail_seconds', 3.0, 'length of the tool trail (s)',
+                              0.0, 60.0)
+        self.log = ThrottledLog(self.get_logger())
+        try:
+            loopback = ipaddress.ip_address(host).is_loopback
+        except ValueError:
+            raise StartupError(f'host = {host!r}: expected an IP address', 'host',
+                               self.get_fully_qualified_name()) from None
+        if not loopback:
+            self.get_logger().warning(f'serving the viewer on {host}: other machines can see '
+                                      'the arm (default 127.0.0.1)')
+        self.server, zmq_url, self.url = self._start_server(host, port)
+        self.model = kinematic_model(self.description)
+        self._load_scene(zmq_url)
+        self.reader = JointStateReader(self.description.joint_names)
+        self.q = self.reference = None
+        self.trail = np.zeros((3, 0))
+        self.trail_points = max(2, int(trail * rate))
+        self.dropped = 0
+        self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
+        self.create_subscription(JointSetpoint, 'reference', self.on_reference, STREAM_QOS)
+        self.create_timer(1.0 / rate, self.on_timer)
+        print(f'[viewer] the arm live: {self.url}', flush=True)
+        self.get_logger().info(f'drawing joint_states at {rate:g} Hz on {self.url}')
+
+    def _start_server(self, host: str, port: int):
+        server = subprocess.Popen(
+            [sys.executable, '-u', '-m', 'scara_dynamics.nodes.viewer', '--serve-meshcat',
+             host, str(port)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        found = {}
+        deadline = time.monotonic() + 20.0
+        while len(found) < 2:
+            line = server.stdout.readline()
+            if not line or time.monotonic() > deadline:
+                server.kill()
+                error = server.stderr.read().strip().splitlines()
+                raise StartupError(f'the meshcat server on {host}:{port} did not start'
+                                   + (f': {error[-1]}' if error else ''))
+            key, _, value = line.strip().partition('=')
+            if key in ('zmq_url', 'web_url'):
+                found[key] = value
+        return server, found['zmq_url'], found['web_url']
+
+    def _load_scene(self, zmq_url: str) -> None:
+        import meshcat
+        import pinocchio as pin
+        from pinocchio.visualize import MeshcatVisualizer
+
+        urdf = urdf_text(self.description)
+        model = pin.buildModelFromXML(urdf)
+        visual = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.VISUAL)
+        collision = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.COLLISION)
+        window = meshcat.Visualizer(zmq_url=zmq_url)
+        self.arm = MeshcatVisualizer(model, collision, visual)
+        self.arm.initViewer(viewer=window)
+        self.arm.loadViewerModel(rootNodeName='scara')
+        self.ghost = MeshcatVisualizer(model, collision, visual)
+        self.ghost.initViewer(viewer=window)
+        self.ghost.loadViewerModel(rootNodeName='reference', color=GHOST_RGBA)
+        self.window = window
+        for root in ('scara', 'reference', 'trail'):
+            window[root].set_transform(Y_UP)
+        target = np.eye(4)
+        target[:3, 3] = CAMERA_TARGET
+        window['/Cameras/default'].set_transform(target)
+        window['/Cameras/default/rotated/<object>'].set_property('position', list(CAMERA_OFFSET))
+        window['/Background'].set_property('top_color', [0.95, 0.95, 0.97])
+        window['/Background'].set_property('bottom_color', [0.75, 0.77, 0.8])
+        q0 = self.description.initial_positions
+        self.arm.display(q0)
+        self.ghost.display(q0)
+
+    def on_state(self, msg: JointState) -> None:
+        try:
+            self.q, _ = self.reader.read(msg.name, msg.position)
+        except InputError as error:
+            self.dropped += 1
+            self.log.warning('drop', f'joint state dropped ({self.dropped} so far): {error}')
+
+    def on_reference(self, msg: JointSetpoint) -> None:
+        try:
+            self.reference = self.reader.read(msg.name, msg.position)[0]
+        except InputError as error:
+            self.log.warning('reference', f'reference dropped: {error}')
+
+    def on_timer(self) -> None:
+        import meshcat.geometry as g
+
+        if self.q is not None:
+            self.arm.display(self.q)
+            tool = forward(self.model, self.q).position.reshape(3, 1)
+            self.trail = np.hstack((self.trail, tool))[:, -self.trail_points:]
+            if self.trail.shape[1] >= 2:
+                self.window['trail'].set_object(g.Line(
+                    g.PointsGeometry(self.trail), g.LineBasicMaterial(color=0xd03030)))
+        if self.reference is not None:
+            self.ghost.display(self.reference)
+
+    def destroy_node(self) -> None:
+        self.server.terminate()
+        try:
+            self.server.wait(5.0)
+        except subprocess.TimeoutExpired:
+            self.server.kill()
+        super().destroy_node()
+
+
+def main(args=None) -> int:
+    argv = sys.argv if args is None else args
+    if argv[1:2] == ['--serve-meshcat']:
+        serve_meshcat(argv[2], int(argv[3]))
+        return 0
+    return run(Viewer, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
