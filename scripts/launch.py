@@ -20,7 +20,7 @@ import sys
 import time
 
 import yaml
-from scara_dynamics.nodes import SUITE, VIEWER, layered_parameter_files
+from scara_dynamics.nodes import BRIDGE, SUITE, VIEWER, layered_parameter_files
 from scara_kinematics.core.parameter_files import ParameterFileError, check_readable
 from scara_kinematics.runtime.cli import ArgumentParser
 
@@ -62,6 +62,8 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--record', metavar='DIR', help='record every topic to this bag')
     parser.add_argument('--view', action='store_true',
                         help='also the viewer: the arm live in the browser (prints the URL)')
+    parser.add_argument('--foxglove', action='store_true',
+                        help='also the Foxglove bridge (ws://127.0.0.1:8765; prints the URL)')
     parser.add_argument('--duration', type=float, metavar='SECONDS',
                         help='stop after this long (default: until SIGINT/SIGTERM)')
     parser.add_argument('--log-dir', metavar='DIR', help='where the logs go (default: '
@@ -123,7 +125,7 @@ def print_params(args) -> int:
 
 def suite(args) -> tuple:
     """The nodes this launch starts, in the container's order."""
-    return SUITE + ((VIEWER,) if args.view else ())
+    return SUITE + ((VIEWER,) if args.view else ()) + ((BRIDGE,) if args.foxglove else ())
 
 
 def commands(args) -> list[tuple[str, list[str]]]:
@@ -164,8 +166,7 @@ class Launcher:
                 text = log.read_text(errors='replace') if log.exists() else ''
                 line = next((x for x in text.splitlines() if x.startswith(opening)), None)
                 if line is not None:
-                    found.append(line[len('[viewer] '):] if line.startswith('[viewer] ')
-                                 else line)
+                    found.append(line.split('] ', 1)[1])
                     openings.discard(opening)
                     break
         return found
@@ -207,7 +208,8 @@ class Launcher:
         end = time.monotonic() + args.duration if args.duration else None
         died = None
         logs = [self.log_dir / f'{name}.log' for name in self.nodes]
-        urls = {'[viewer] the arm live: '} if args.view else set()
+        urls = ({'[viewer] the arm live: '} if args.view else set()) | (
+            {'[foxglove_bridge] Foxglove: '} if args.foxglove else set())
         while not self.stopping:
             for line in self.said(logs, urls):
                 print(f'[launch] {line}', flush=True)

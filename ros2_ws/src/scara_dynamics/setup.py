@@ -26,6 +26,7 @@ setup(
             'computed_torque_controller = scara_dynamics.nodes.computed_torque_controller:main',
             'state_publisher = scara_dynamics.nodes.state_publisher:main',
             'viewer = scara_dynamics.nodes.viewer:main',
+            'foxglove_bridge = scara_dynamics.nodes.foxglove_bridge:main',
             'scara_container = scara_dynamics.nodes.container:main',
             'bag_recorder = scara_dynamics.bag.recorder:main',
         ],

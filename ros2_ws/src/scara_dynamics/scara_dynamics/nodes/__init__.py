@@ -44,7 +44,10 @@ SUITE: tuple[SuiteNode, ...] = (
 )
 #: Started on request (scripts/launch.sh --view, scripts/view.sh), hostable in the container.
 VIEWER = SuiteNode('viewer', 'scara_dynamics', 'viewer', 'scara_dynamics.nodes.viewer:Viewer')
-HOSTABLE: tuple[SuiteNode, ...] = SUITE + (VIEWER,)
+#: Started on request (scripts/launch.sh --foxglove), hostable in the container.
+BRIDGE = SuiteNode('foxglove', 'scara_dynamics', 'foxglove_bridge',
+                   'scara_dynamics.nodes.foxglove_bridge:FoxgloveBridge')
+HOSTABLE: tuple[SuiteNode, ...] = SUITE + (VIEWER, BRIDGE)
 #: The nodes of the control loop, the container's default.
 LOOP = ('reference', 'simulator', 'controller')
 

@@ -1,0 +1,119 @@
+"""Raw subscriptions to the suite's topics as their publishers appear, for the recorder and
+the Foxglove bridge: serialized bytes (never deserialized: rclpy's serialize_message adds
+stray bytes here, DESIGN §4), with the QoS the publishers offer (reliable when they all
+are, transient-local when they all are) and a 1000-message queue; each topic's type, its
+ros2msg definition (bag.mcap_writer) and type hash come with it.
+
+By default a node takes every topic under its namespace and ``/tf``, ``/tf_static``
+(with robot_description they make a scene: Foxglove draws the arm moving).
+"""
+from __future__ import annotations
+
+import dataclasses
+import os
+from typing import Callable
+
+from rclpy.node import Node
+from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
+from scara_kinematics.core.stamps import NS_PER_S
+from scara_kinematics.runtime.throttled_log import ThrottledLog
+
+from .mcap_writer import INFINITE, BagError, message_definition, share_msg_reader
+
+_NEVER = ('/rosout', '/parameter_events')
+#: Recorded by default beside the namespace's topics: with robot_description they make a
+#: bag that opens as a scene (Foxglove draws the arm moving).
+_TF = ('/tf', '/tf_static')
+_INFINITE_NS = 9223372036854775807
+
+
+def _duration(duration) -> dict:
+    ns = duration.nanoseconds
+    if ns >= _INFINITE_NS or ns < 0:
+        return dict(INFINITE)
+    sec, nsec = divmod(ns, NS_PER_S)
+    return {'sec': sec, 'nsec': nsec}
+
+
+def qos_dict(qos: QoSProfile) -> dict:
+    """An offered QoS as rosbag2 writes it in offered_qos_profiles."""
+    return {'history': qos.history.name.lower(), 'depth': int(qos.depth),
+            'reliability': qos.reliability.name.lower(),
+            'durability': qos.durability.name.lower(),
+            'deadline': _duration(qos.deadline), 'lifespan': _duration(qos.lifespan),
+            'liveliness': qos.liveliness.name.lower(),
+            'liveliness_lease_duration': _duration(qos.liveliness_lease_duration),
+            'avoid_ros_namespace_conventions': bool(qos.avoid_ros_namespace_conventions)}
+
+
+@dataclasses.dataclass(frozen=True)
+class RawTopic:
+    """A topic as its publishers offer it."""
+
+    name: str
+    type_name: str
+    definition: str  # ros2msg, with its dependencies
+    offered: list  # offered_qos_profiles, as rosbag2 writes them
+    type_hash: str
+
+
+def default_topics(node: Node) -> Callable[[str], bool]:
+    """Every topic under ``node``'s namespace, and /tf and /tf_static."""
+    namespace = node.get_namespace()
+    prefix = namespace if namespace.endswith('/') else namespace + '/'
+    return lambda topic: ((topic in _TF or topic.startswith(prefix))
+                          and not topic.endswith(_NEVER))
+
+
+class RawTopics:
+    """Subscribes ``node`` raw to each topic ``wants`` accepts once it has publishers
+    (checked every 0.2 s); ``on_topic(topic)`` returns the callback of its messages,
+    ``(data: bytes, info: dict)`` with rmw's timestamps and sequence numbers."""
+
+    def __init__(self, node: Node, wants: Callable[[str], bool],
+                 on_topic: Callable[[RawTopic], Callable[[bytes, dict], None]],
+                 doing: str = 'recording') -> None:
+        self.node, self.wants, self.on_topic, self.doing = node, wants, on_topic, doing
+        self.log = ThrottledLog(node.get_logger())
+        self.read_msg = share_msg_reader(os.environ.get('AMENT_PREFIX_PATH', '').split(':'))
+        self.subscriptions: dict[str, object] = {}
+        node.create_timer(0.2, self.discover)
+
+    def discover(self) -> None:
+        node = self.node
+        for topic, types in node.get_topic_names_and_types():
+            if topic in self.subscriptions or not self.wants(topic):
+                continue
+            publishers = node.get_publishers_info_by_topic(topic)
+            if not publishers:
+                continue
+            type_name = types[0]
+            try:
+                definition = message_definition(type_name, self.read_msg)
+                message_type = _import_type(type_name)
+            except (BagError, ImportError, AttributeError, ValueError) as error:
+                self.log.warning(topic, f'{topic} not {self.doing.replace("ing", "ed")}: '
+                                 f'{error}')
+                continue
+            reliable = all(p.qos_profile.reliability == ReliabilityPolicy.RELIABLE
+                           for p in publishers)
+            durable = all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
+                          for p in publishers)
+            qos = QoSProfile(
+                history=HistoryPolicy.KEEP_LAST, depth=1000,
+                reliability=(ReliabilityPolicy.RELIABLE if reliable
+                             else ReliabilityPolicy.BEST_EFFORT),
+                durability=(DurabilityPolicy.TRANSIENT_LOCAL if durable
+                            else DurabilityPolicy.VOLATILE))
+            found = RawTopic(topic, type_name, definition,
+                             [qos_dict(p.qos_profile) for p in publishers],
+                             str(publishers[0].topic_type_hash))
+            self.subscriptions[topic] = node.create_subscription(
+                message_type, topic, self.on_topic(found), qos, raw=True)
+            node.get_logger().info(f'{self.doing} {topic} ({type_name})')
+
+
+def _import_type(type_name: str):
+    package, kind, name = type_name.split('/')
+    module = __import__(f'{package}.{kind}', fromlist=[name])
+    return getattr(module, name)

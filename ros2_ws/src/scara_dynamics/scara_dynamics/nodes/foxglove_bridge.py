@@ -1,0 +1,120 @@
+"""foxglove_bridge: the suite's topics on a Foxglove WebSocket server (foxglove-sdk).
+
+    ros2 run scara_dynamics foxglove_bridge --ros-args --params-file config/scara.yaml \
+        -r __ns:=/scara
+
+Forwards every topic of the suite (under the namespace), ``/tf`` and ``/tf_static``
+as raw CDR with ``ros2msg`` schemas: subscribed raw (bag.raw_topics) and never
+decoded, so the Foxglove app's 3D panel draws the arm from ``robot_description``
+and its plots show the topics. The URDF is also served through the server's asset
+handler (``package://scara_dynamics/urdf/scara.urdf``), so the 3D panel needs no
+file path. Latched topics (transient-local: robot_description, /tf_static) are
+sent again every second, so a client that connects late gets them too. The server
+listens on ``host``:``port`` (127.0.0.1:8765) and speaks
+subprotocol foxglove.sdk.v1 (clients built for foxglove.websocket.v1 connect when
+they offer both).
+
+Security: by default it advertises no client-publish, parameter or service
+capability, so a browser tab cannot command the arm. ``allow_client_publish``,
+``allow_parameters`` and ``allow_services`` enable them explicitly (they are
+advertised only; this bridge forwards nothing back into ROS). It warns when it binds
+anything but loopback. Every parameter is read-only.
+"""
+from __future__ import annotations
+
+import ipaddress
+
+import foxglove
+from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+from rclpy.node import Node
+from scara_kinematics.runtime.parameters import declare_int, declare_robot, declare_string
+from scara_kinematics.runtime.startup import StartupError, run
+
+from ..bag.raw_topics import RawTopic, RawTopics, default_topics
+from ..core.urdf import urdf_text
+
+URDF_URI = 'package://scara_dynamics/urdf/scara.urdf'
+
+
+class FoxgloveBridge(Node):
+    """Thin adapter: raw subscriptions in, Foxglove channels out (bytes as published)."""
+
+    def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
+        super().__init__('foxglove_bridge', **options)
+        description = declare_robot(self)
+        host = declare_string(self, 'host', '127.0.0.1', 'address the server listens on')
+        port = declare_int(self, 'port', 8765, 'WebSocket port', 1, 65535)
+        capabilities = []
+        for name, capability in (('allow_client_publish', foxglove.Capability.ClientPublish),
+                                 ('allow_parameters', foxglove.Capability.Parameters),
+                                 ('allow_services', foxglove.Capability.Services)):
+            if self.declare_parameter(name, False, ParameterDescriptor(
+                    type=ParameterType.PARAMETER_BOOL, read_only=True,
+                    description=f'advertise {capability.name} (off: a browser tab cannot '
+                    'command the arm)')).value:
+                capabilities.append(capability)
+        try:
+            loopback = ipaddress.ip_address(host).is_loopback
+        except ValueError:
+            raise StartupError(f'host = {host!r}: expected an IP address', 'host',
+                               self.get_fully_qualified_name()) from None
+        if not loopback:
+            self.get_logger().warning(f'the Foxglove bridge listens on {host}: other machines '
+                                      'can see the suite (default 127.0.0.1)')
+        if capabilities:
+            self.get_logger().warning('advertising ' + ', '.join(c.name for c in capabilities)
+                                      + ' (enabled by parameter)')
+        self.urdf = urdf_text(description).encode()
+        try:
+            self.server = foxglove.start_server(
+                name='scara', host=host, port=port, capabilities=capabilities,
+                supported_encodings=['cdr'] if capabilities else None,
+                asset_handler=self.asset)
+        except RuntimeError as error:
+            raise StartupError(f'the Foxglove server on {host}:{port} did not start: '
+                               f'{error}') from None
+        self.channels: dict[str, foxglove.Channel] = {}
+        self.latched: dict[str, tuple[bytes, int]] = {}  # topic: (its last message, time)
+        self.topics = RawTopics(self, default_topics(self), self.channel_of, 'bridging')
+        self.create_timer(1.0, self.repeat_latched)
+        self.url = f'ws://{host}:{port}'
+        print(f'[foxglove_bridge] Foxglove: open a connection to {self.url}', flush=True)
+        self.get_logger().info(f'Foxglove WebSocket server on {self.url}')
+
+    def asset(self, uri: str) -> bytes | None:
+        return self.urdf if uri == URDF_URI else None
+
+    def channel_of(self, topic: RawTopic):
+        channel = foxglove.Channel(
+            topic.name, message_encoding='cdr',
+            schema=foxglove.Schema(name=topic.type_name, encoding='ros2msg',
+                                   data=topic.definition.encode()))
+        self.channels[topic.name] = channel
+        log, name = channel.log, topic.name
+        if all(q['durability'] == 'transient_local' for q in topic.offered):
+            latched = self.latched
+
+            def forward_latched(data: bytes, info: dict) -> None:
+                latched[name] = (data, info['received_timestamp'])
+                log(data, log_time=info['received_timestamp'])
+            return forward_latched
+
+        def forward(data: bytes, info: dict) -> None:
+            log(data, log_time=info['received_timestamp'])
+        return forward
+
+    def repeat_latched(self) -> None:
+        for name, (data, stamp) in list(self.latched.items()):
+            self.channels[name].log(data, log_time=stamp)
+
+    def destroy_node(self) -> None:
+        self.server.stop()
+        super().destroy_node()
+
+
+def main(args=None) -> int:
+    return run(FoxgloveBridge, args)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

@@ -1,0 +1,109 @@
+"""The Foxglove bridge with a client that speaks the Foxglove WebSocket protocol: every topic
+arrives as CDR that decodes, the 1 kHz topics lose nothing over 10 s, the URDF is served
+as an asset, and a client's attempt to publish is refused."""
+import importlib
+import json
+import struct
+import time
+
+import pytest
+from rclpy.serialization import deserialize_message
+
+PORT = 8799
+pytestmark = pytest.mark.ros
+
+
+def get_message(type_name: str):
+    package, kind, name = type_name.split('/')
+    return getattr(importlib.import_module(f'{package}.{kind}'), name)
+
+
+TOPICS = ['/scara/joint_states', '/scara/reference', '/scara/effort_command',
+          '/scara/controller_state', '/scara/robot_description', '/tf', '/tf_static']
+
+
+@pytest.fixture(scope='module')
+def client(start_node):
+    from websockets.sync.client import connect
+
+    start_node('scara_dynamics', 'scara_container', '-p', f'port:={PORT}',
+               arguments=['--nodes', 'reference,simulator,controller,state,foxglove'])
+    deadline = time.monotonic() + 60.0
+    while True:  # the server starts with the container
+        try:
+            socket = connect(f'ws://127.0.0.1:{PORT}', open_timeout=5,
+                             subprotocols=['foxglove.sdk.v1', 'foxglove.websocket.v1'],
+                             max_size=None)
+            break
+        except OSError:
+            assert time.monotonic() < deadline, 'no Foxglove server'
+            time.sleep(0.5)
+    yield socket
+    socket.close()
+
+
+def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(client):
+    info, channels = None, {}
+    deadline = time.monotonic() + 30.0
+    while info is None or not set(TOPICS) <= {c['topic'] for c in channels.values()}:
+        assert time.monotonic() < deadline, sorted(c['topic'] for c in channels.values())
+        message = json.loads(client.recv(timeout=30))
+        if message['op'] == 'serverInfo':
+            info = message
+        elif message['op'] == 'advertise':
+            channels.update({c['id']: c for c in message['channels']})
+    # security: nothing a tab could use to command the arm is advertised
+    assert not {'clientPublish', 'parameters', 'parametersSubscribe', 'services'} & set(
+        info.get('capabilities', []))
+    wanted = [c for c in channels.values() if c['topic'] in TOPICS]
+    assert all(c['encoding'] == 'cdr' and c['schemaEncoding'] == 'ros2msg' for c in wanted)
+    client.send(json.dumps({'op': 'subscribe', 'subscriptions': [
+        {'id': k, 'channelId': c['id']} for k, c in enumerate(wanted)]}))
+    received = {c['topic']: [] for c in wanted}
+    start = time.monotonic()
+    while time.monotonic() - start < 10.0:
+        frame = client.recv(timeout=10)
+        if isinstance(frame, bytes) and frame[0] == 0x01:  # message data
+            subscription, = struct.unpack_from('<I', frame, 1)
+            received[wanted[subscription]['topic']].append(frame[13:])
+    types = {c['topic']: get_message(c['schemaName']) for c in wanted}
+    decoded = {topic: [deserialize_message(data, types[topic]) for data in frames]
+               for topic, frames in received.items()}
+    assert all(decoded[t] for t in TOPICS), {t: len(v) for t, v in decoded.items()}
+    assert 'joint4' in decoded['/scara/robot_description'][0].data
+    for topic in ('/scara/joint_states', '/scara/controller_state', '/scara/reference'):
+        stamps = [m.header.stamp.sec * 10 ** 9 + m.header.stamp.nanosec for m in decoded[topic]]
+        steps = {b - a for a, b in zip(stamps, stamps[1:])}
+        assert steps == {1_000_000}, (topic, sorted(steps)[:5], len(stamps))  # no gap
+        assert len(stamps) > 8000, (topic, len(stamps))
+    assert len(decoded['/scara/effort_command']) >= len(decoded['/scara/joint_states']) - 5
+
+
+def test_the_urdf_is_served_as_an_asset(client):
+    client.send(json.dumps({'op': 'fetchAsset', 'uri': 'package://scara_dynamics/urdf/'
+                            'scara.urdf', 'requestId': 7}))
+    deadline = time.monotonic() + 10.0
+    while True:
+        assert time.monotonic() < deadline, 'no fetchAsset response'
+        frame = client.recv(timeout=10)
+        if isinstance(frame, bytes) and frame[0] == 0x04:  # fetch asset response
+            request, status = struct.unpack_from('<IB', frame, 1)
+            assert request == 7 and status == 0
+            length, = struct.unpack_from('<I', frame, 6)
+            assert b'<robot name="scara">' in frame[10 + length:]
+            break
+
+
+def test_a_client_cannot_publish(client):
+    client.send(json.dumps({'op': 'advertise', 'channels': [
+        {'id': 1, 'topic': '/scara/effort_command', 'encoding': 'cdr',
+         'schemaName': 'std_msgs/msg/Float64MultiArray'}]}))
+    deadline = time.monotonic() + 10.0
+    while True:
+        assert time.monotonic() < deadline, 'the advertise was not answered'
+        frame = client.recv(timeout=10)
+        if isinstance(frame, str):
+            message = json.loads(frame)
+            if message['op'] == 'status':
+                assert message['level'] == 2, message  # an error: refused
+                break
