@@ -94,11 +94,11 @@ def _stamp(msg) -> int:
 def measure(deployment: str, seconds: float, observer: Observer) -> dict:
     if deployment == 'container':
         processes = {'scara_container': _start('scara_container', '--nodes',
-                                               'reference,simulator,controller')}
+                                               'reference,simulator,controller,state')}
     else:
         processes = {name: _start(name) for name in
                      ('reference_generator', 'joint_state_simulator',
-                      'computed_torque_controller')}
+                      'computed_torque_controller', 'state_publisher')}
     try:
         observer.capture.wait_for_publishers(30.0)
         observer.capture.wait_for('/scara/controller_state', 1, 30.0)

@@ -140,6 +140,10 @@ def show(group: str, result: dict) -> None:
         from action import show as show_action
 
         show_action(result)
+    if group == 'see':
+        from see import show as show_see
+
+        show_see(result)
     for row in result.get('per_call', []):
         print(f"{row['call']:<22} ours {row['ours_us']:7.2f} us   Pinocchio "
               f"{row['pinocchio_us']:6.2f} us   ratio {row['ratio']:5.2f} (target "
@@ -206,9 +210,15 @@ def bench_action() -> dict:
     return run_action()
 
 
+def bench_see() -> dict:
+    from see import bench_see as run_see
+
+    return run_see()
+
+
 GROUPS = {'kinematics': bench_kinematics, 'dynamics': bench_dynamics,
           'services': bench_services, 'loop': bench_loop, 'record': bench_record,
-          'action': bench_action}
+          'action': bench_action, 'see': bench_see}
 
 
 def main(argv: list[str]) -> int:

@@ -107,3 +107,23 @@ def test_a_client_cannot_publish(client):
             if message['op'] == 'status':
                 assert message['level'] == 2, message  # an error: refused
                 break
+
+
+def test_the_shipped_layout_names_what_the_suite_publishes():
+    from conftest import ROOT
+
+    layout = json.loads((ROOT / 'config' / 'foxglove_layout.json').read_text())
+    panels = layout['configById']
+    urdf, = panels['3D!scara']['layers'].values()
+    assert (urdf['layerId'], urdf['topic']) == ('foxglove.Urdf', '/scara/robot_description')
+    fields = {'/scara/controller_state': get_message('scara_interfaces/msg/ControllerState'),
+              '/scara/effort_command': get_message('std_msgs/msg/Float64MultiArray')}
+    for name in ('Plot!tracking', 'Plot!efforts'):
+        for path in panels[name]['paths']:
+            topic, field = path['value'].split('.', 1)
+            assert hasattr(fields[topic](), field.split('[')[0]), path['value']
+
+    def leaves(node):
+        return [node] if isinstance(node, str) else leaves(node['first']) + leaves(
+            node['second'])
+    assert sorted(leaves(layout['layout'])) == sorted(panels)

@@ -22,12 +22,10 @@ anything but loopback. Every parameter is read-only.
 """
 from __future__ import annotations
 
-import ipaddress
-
 import foxglove
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.node import Node
-from scara_kinematics.runtime.parameters import declare_int, declare_robot, declare_string
+from scara_kinematics.runtime.parameters import declare_host, declare_int, declare_robot
 from scara_kinematics.runtime.startup import StartupError, run
 
 from ..bag.raw_topics import RawTopic, RawTopics, default_topics
@@ -42,7 +40,8 @@ class FoxgloveBridge(Node):
     def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
         super().__init__('foxglove_bridge', **options)
         description = declare_robot(self)
-        host = declare_string(self, 'host', '127.0.0.1', 'address the server listens on')
+        host = declare_host(self, 'address the server listens on',
+                            'other machines can see the suite')
         port = declare_int(self, 'port', 8765, 'WebSocket port', 1, 65535)
         capabilities = []
         for name, capability in (('allow_client_publish', foxglove.Capability.ClientPublish),
@@ -53,14 +52,6 @@ class FoxgloveBridge(Node):
                     description=f'advertise {capability.name} (off: a browser tab cannot '
                     'command the arm)')).value:
                 capabilities.append(capability)
-        try:
-            loopback = ipaddress.ip_address(host).is_loopback
-        except ValueError:
-            raise StartupError(f'host = {host!r}: expected an IP address', 'host',
-                               self.get_fully_qualified_name()) from None
-        if not loopback:
-            self.get_logger().warning(f'the Foxglove bridge listens on {host}: other machines '
-                                      'can see the suite (default 127.0.0.1)')
         if capabilities:
             self.get_logger().warning('advertising ' + ', '.join(c.name for c in capabilities)
                                       + ' (enabled by parameter)')

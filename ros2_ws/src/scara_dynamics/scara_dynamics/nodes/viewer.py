@@ -14,7 +14,6 @@ parameter is read-only.
 """
 from __future__ import annotations
 
-import ipaddress
 import subprocess
 import sys
 import time
@@ -26,8 +25,8 @@ from scara_kinematics.core.checks import InputError
 from scara_kinematics.core.forward import forward
 from scara_kinematics.core.joint_state import JointStateReader
 from scara_kinematics.core.model import kinematic_model
-from scara_kinematics.runtime.parameters import (declare_float, declare_int, declare_robot,
-                                                 declare_string)
+from scara_kinematics.runtime.parameters import (declare_float, declare_host, declare_int,
+                                                 declare_robot)
 from scara_kinematics.runtime.qos import STREAM_QOS
 from scara_kinematics.runtime.startup import StartupError, run
 from scara_kinematics.runtime.throttled_log import ThrottledLog
@@ -70,7 +69,8 @@ class Viewer(Node):
     def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
         super().__init__('viewer', **options)
         self.description = declare_robot(self)
-        host = declare_string(self, 'host', '127.0.0.1', 'address the page is served on')
+        host = declare_host(self, 'address the page is served on',
+                            'other machines can see the arm')
         port = declare_int(self, 'port', 7000, 'port of the page (meshcat\'s default)', 1,
                            65535)
         rate = declare_float(self, 'rate_hz', 30.0, 'scene updates per second, at most (Hz)',
@@ -78,14 +78,6 @@ class Viewer(Node):
         trail = declare_float(self, 'trail_seconds', 3.0, 'length of the tool trail (s)',
                               0.0, 60.0)
         self.log = ThrottledLog(self.get_logger())
-        try:
-            loopback = ipaddress.ip_address(host).is_loopback
-        except ValueError:
-            raise StartupError(f'host = {host!r}: expected an IP address', 'host',
-                               self.get_fully_qualified_name()) from None
-        if not loopback:
-            self.get_logger().warning(f'serving the viewer on {host}: other machines can see '
-                                      'the arm (default 127.0.0.1)')
         self.server, zmq_url, self.url = self._start_server(host, port)
         self.model = kinematic_model(self.description)
         self._load_scene(zmq_url)

@@ -10,6 +10,7 @@ from the next one, as ``try_get_params`` does in ros2_controllers.
 """
 from __future__ import annotations
 
+import ipaddress
 import re
 from typing import Any, Callable, Generic, Iterable, Mapping, TypeVar
 
@@ -116,6 +117,19 @@ def declare_string(node: Node, name: str, default: str, description: str) -> str
     descriptor = ParameterDescriptor(type=ParameterType.PARAMETER_STRING, read_only=True,
                                      description=description)
     return _declare(node, name, default, descriptor)
+
+
+def declare_host(node: Node, description: str, exposed: str) -> str:
+    """Declare the read-only ``host`` a server listens on (default 127.0.0.1, loopback);
+    an address that is not loopback is allowed, with a warning that ``exposed``."""
+    host = declare_string(node, 'host', '127.0.0.1', description)
+    try:
+        loopback = ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        raise _error(node, f'host = {host!r}: expected an IP address', 'host') from None
+    if not loopback:
+        node.get_logger().warning(f'listening on {host}: {exposed} (default 127.0.0.1)')
+    return host
 
 
 def declare_int(node: Node, name: str, default: int, description: str,
