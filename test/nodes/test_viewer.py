@@ -72,11 +72,12 @@ def test_the_page_draws_the_arm_moving(start_node):
         time.sleep(0.2)
 
 
-def test_launch_with_view_prints_the_url(tmp_path):
-    result = subprocess.run([str(ROOT / 'scripts' / 'launch.sh'), '--view', '--duration', '8',
-                             '--log-dir', str(tmp_path)], capture_output=True, text=True,
-                            timeout=120)
+def test_launch_with_view_and_foxglove_prints_both_urls(tmp_path):
+    result = subprocess.run([str(ROOT / 'scripts' / 'launch.sh'), '--view', '--foxglove',
+                             '--duration', '8', '--log-dir', str(tmp_path)],
+                            capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stdout + result.stderr
     assert '[launch] the arm live: http://127.0.0.1:7000/static/' in result.stdout, (
         result.stdout)
-    assert not listening(7000)  # its page server stopped with it
+    assert '[launch] Foxglove: open a connection to ws://127.0.0.1:8765' in result.stdout
+    assert not listening(7000) and not listening(8765)  # their servers stopped with them
