@@ -163,9 +163,12 @@ def test_launch_with_a_malformed_file_starts_nothing_and_says_why_in_one_line(fi
     ('record.sh', [], 'expected DIR [TOPIC ...] or --recover DIR'),
     ('soak.sh', ['0'], 'expected a positive number of seconds'),
     ('bench.sh', ['teleport'], "invalid choice: 'teleport'"),
+    ('generate_urdf.py', ['--params-file', ROOT / 'test' / 'conftest.py', '--check'],
+     'conftest.py: line'),
 ])
 def test_every_script_answers_a_bad_argument_in_one_line(script, args, words):
-    line = one_line(run([ROOT / 'scripts' / script, *args]))
+    head = [sys.executable] if script.endswith('.py') else []
+    line = one_line(run([*head, ROOT / 'scripts' / script, *args]))
     assert words in line, line
 
 

@@ -335,6 +335,14 @@ def flatten(tree: Mapping[str, Any], prefix: str = '') -> dict[str, Any]:
     return flat
 
 
+def yaml_error_line(path: str, error: Exception) -> str:
+    """A YAML error of file ``path`` in one line: the line it names and what is wrong."""
+    mark = getattr(error, 'problem_mark', None) or getattr(error, 'context_mark', None)
+    line = f'line {mark.line + 1}: ' if mark is not None else ''
+    problem = getattr(error, 'problem', None) or ' '.join(str(error).split())
+    return f'{path}: {line}not valid YAML ({problem})'
+
+
 def parameters_from_yaml(path: str, node_name: str | None = None) -> dict[str, Any]:
     """The flat parameters a node would get from a ROS 2 parameter file.
 
@@ -348,8 +356,8 @@ def parameters_from_yaml(path: str, node_name: str | None = None) -> dict[str, A
             document = yaml.safe_load(stream)
     except OSError as error:
         raise ConfigError(f'{path}: cannot read ({error.strerror})') from None
-    except yaml.YAMLError as error:
-        raise ConfigError(f'{path}: not valid YAML ({error})') from None
+    except (yaml.YAMLError, UnicodeDecodeError) as error:
+        raise ConfigError(yaml_error_line(path, error)) from None
     if not isinstance(document, Mapping):
         raise ConfigError(f'{path}: expected a ROS 2 parameter file (a mapping)')
     flat: dict[str, Any] = {}

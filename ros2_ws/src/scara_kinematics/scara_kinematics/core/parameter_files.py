@@ -14,7 +14,7 @@ from typing import Any, Iterable, Sequence
 
 import yaml
 
-from .description import ConfigError
+from .description import ConfigError, yaml_error_line
 
 _PARAMS = 'ros__parameters'
 
@@ -73,12 +73,8 @@ def _load(path: str) -> yaml.Node | None:
     try:
         with open(path, encoding='utf-8') as stream:
             return yaml.compose(stream)
-    except yaml.MarkedYAMLError as error:
-        mark = error.problem_mark or error.context_mark
-        line = f'line {mark.line + 1}: ' if mark is not None else ''
-        raise ParameterFileError(f'{path}: {line}not valid YAML ({error.problem})') from None
     except (yaml.YAMLError, UnicodeDecodeError) as error:
-        raise ParameterFileError(f'{path}: not valid YAML ({error})') from None
+        raise ParameterFileError(yaml_error_line(path, error)) from None
 
 
 def _flatten(node: yaml.Node, prefix: str, out: dict) -> None:
