@@ -111,8 +111,9 @@ def test_the_launch_file_names_what_exists():
     source = path.read_text()
     # one node table: the launch file, scripts/launch.py and the container all read SUITE
     from scara_dynamics.nodes import SUITE
-    assert 'from scara_dynamics.nodes import SUITE' in source
-    assert 'from scara_dynamics.nodes import SUITE' in (ROOT / 'scripts/launch.py').read_text()
+    imports_suite = re.compile(r'^from scara_dynamics\.nodes import [^\n]*\bSUITE\b', re.M)
+    assert imports_suite.search(source)
+    assert imports_suite.search((ROOT / 'scripts/launch.py').read_text())
     for node in SUITE:
         assert (INSTALL / node.package / 'lib' / node.package / node.executable).exists()
         # the executable's entry point is the module that holds the node class
