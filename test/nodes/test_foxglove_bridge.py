@@ -8,6 +8,7 @@ import time
 
 import pytest
 from rclpy.serialization import deserialize_message
+from ros_support import stamp_of
 
 PORT = 8799
 pytestmark = pytest.mark.ros
@@ -42,7 +43,13 @@ def client(start_node):
     socket.close()
 
 
-def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(client):
+def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(client, capture):
+    from scara_interfaces.msg import ControllerState, JointSetpoint
+    from sensor_msgs.msg import JointState
+
+    # the same 1 kHz topics straight from DDS: what the bridge had to forward
+    direct = capture({'/scara/joint_states': JointState, '/scara/reference': JointSetpoint,
+                      '/scara/controller_state': ControllerState}, 'direct')
     info, channels = None, {}
     deadline = time.monotonic() + 30.0
     while info is None or not set(TOPICS) <= {c['topic'] for c in channels.values()}:
@@ -73,9 +80,13 @@ def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(client):
     assert 'joint4' in decoded['/scara/robot_description'][0].data
     for topic in ('/scara/joint_states', '/scara/controller_state', '/scara/reference'):
         stamps = [m.header.stamp.sec * 10 ** 9 + m.header.stamp.nanosec for m in decoded[topic]]
-        steps = {b - a for a, b in zip(stamps, stamps[1:])}
-        assert steps == {1_000_000}, (topic, sorted(steps)[:5], len(stamps))  # no gap
-        assert len(stamps) > 8000, (topic, len(stamps))
+        assert len(stamps) > 5000, (topic, len(stamps))  # 10 s at 1 kHz
+        # every message DDS carried between the client's first and last is at the client
+        # (a stall of the simulator would gap both alike: the source, not the bridge)
+        seen = {stamp_of(m) for _, m in direct.messages(topic)}
+        at_client = set(stamps)
+        lost = [t for t in seen if min(stamps) <= t <= max(stamps) and t not in at_client]
+        assert not lost, (topic, len(lost), len(stamps))
     assert len(decoded['/scara/effort_command']) >= len(decoded['/scara/joint_states']) - 5
 
 

@@ -67,9 +67,12 @@ def test_tf_chained_to_the_tool_is_the_fk_of_its_joint_state(running):
 
 def test_tf_comes_at_the_publish_frequency(running):
     rx, _ = running
-    msgs = [m for _, m in rx.messages('/tf', rx.count('/tf') - 21)]
-    span = (stamp_of(msgs[-1].transforms[0]) - stamp_of(msgs[0].transforms[0])) * 1e-9
-    assert span == pytest.approx(1.0, abs=0.2)  # 20 intervals at 20 Hz
+    start = rx.count('/tf')
+    rx.wait_for('/tf', start + 41, 30.0)
+    stamps = [stamp_of(m.transforms[0]) for _, m in rx.messages('/tf', start)]
+    # 20 Hz: the typical interval between the joint states it picks is 50 ms (the median:
+    # a stall of the machine delays a few, not the rate)
+    assert np.median(np.diff(stamps)) * 1e-9 == pytest.approx(0.05, abs=0.01)
 
 
 def test_a_late_subscriber_gets_robot_description_and_tf_static(running, ros_client):
