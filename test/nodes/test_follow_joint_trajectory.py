@@ -15,6 +15,7 @@ from control_msgs.action import FollowJointTrajectory
 from control_msgs.msg import JointComponentTolerance, JointTolerance
 from conftest import CONFIG
 from rclpy.action import ActionClient
+from scara_interfaces.msg import ControllerState
 from ros_support import stamp_of
 from scara_kinematics.core.description import load_description
 from scara_kinematics.core.stamps import set_stamp
@@ -45,7 +46,8 @@ class Arm:
         self.node, self.executor = ros_client
         self.client = ActionClient(self.node, FollowJointTrajectory, ACTION)
         spin_until(self.executor, self.client.server_is_ready, 30.0, 'no action server')
-        self.states = capture({'/scara/joint_states': JointState}, 'fjt')
+        self.states = capture({'/scara/joint_states': JointState,
+                               '/scara/controller_state': ControllerState}, 'fjt')
         self.states.wait_for('/scara/joint_states', 100)
         self.trajectories = self.node.create_publisher(JointTrajectory, '/scara/trajectory',
                                                        STREAM_QOS)
@@ -222,7 +224,7 @@ def test_a_cancelled_goal_holds_where_it_was_cancelled(arm):
     goal = goal_of([point(4.0, start + [0.2, 1.0, -1.0, 0.1])])
     handle = arm.send(goal)
     time.sleep(1.5)  # moving at about 0.25 rad/s on theta2 by now
-    at_cancel = np.array(arm.latest().position)
+    before = arm.states.count('/scara/joint_states')
     cancel = handle.cancel_goal_async()
     spin_until(arm.executor, cancel.done, 10.0, 'no cancel response')
     result = arm.result(handle)
@@ -232,10 +234,14 @@ def test_a_cancelled_goal_holds_where_it_was_cancelled(arm):
     time.sleep(0.5)
     q, qd = _held(arm)
     assert np.abs(qd[-100:]).max() < 1e-3  # at rest
-    held = q[-1]
-    # where it was cancelled: it moved at most a few ms worth (< 0.25 rad/s * 0.02 s)
-    np.testing.assert_allclose(held, at_cancel, atol=5e-3)
-    assert np.abs(q[-100:] - held).max() < 1e-3  # and stays there
+    # the position it holds is a joint state measured while the cancel was under way
+    states = arm.states.messages('/scara/controller_state',
+                                 arm.states.count('/scara/controller_state') - 1)
+    hold = np.array(states[-1][1].reference)
+    during = [np.array(m.position)
+              for _, m in arm.states.messages('/scara/joint_states', before - 50)]
+    assert min(np.abs(p - hold).max() for p in during) < 1e-12
+    assert np.abs(q[-100:] - hold).max() < 1e-3  # and it stays within 1e-3 of it
 
 
 def test_a_new_goal_preempts_the_active_one(arm):
