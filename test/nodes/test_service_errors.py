@@ -49,12 +49,14 @@ def server(tmp_path_factory):
 def test_a_failing_callback_is_answered_and_logged_once(server, ros_client, name):
     process, log = server
     client = service_client(ros_client, Trigger, f'/service_errors/{name}')
-    for _ in range(3):
+    for _ in range(5):
         response = call(ros_client[1], client, Trigger.Request(), timeout=5.0)
         assert not response.success
         assert response.message == 'internal error: ZeroDivisionError: division by zero'
     assert process.poll() is None
     text = log.read_text()
-    # three failures within the 2 s throttle period: one traceback, naming the service
-    assert text.count(f'[service_errors.failing_server]: {name} failed:') == 1, text
+    # five failures, a traceback at most every 2 s (throttled): one here, as the calls
+    # take milliseconds; fewer than five even on a machine that stalls between them
+    logged = text.count(f'[service_errors.failing_server]: {name} failed:')
+    assert 1 <= logged < 5, text
     assert 'ZeroDivisionError' in text

@@ -51,10 +51,14 @@ def test_the_page_draws_the_arm_moving(start_node):
     browser = Browser()
     try:
         browser.open(url)
-        time.sleep(6.0)  # the page loads three.js and the scene
         out = ROOT / 'log'
         out.mkdir(exist_ok=True)
-        first = browser.screenshot(out / 'viewer-1.png')
+        deadline = time.monotonic() + 60.0
+        while True:  # the page loads three.js, then the scene comes over the WebSocket
+            first = browser.screenshot(out / 'viewer-1.png')
+            if orange(first).sum() > 30 or time.monotonic() > deadline:
+                break
+            time.sleep(0.5)
         time.sleep(0.5)
         second = browser.screenshot(out / 'viewer-2.png')
     finally:
