@@ -46,7 +46,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser = ArgumentParser(
         prog='scripts/launch.sh', description='Run the SCARA suite: simulator, reference '
         'generator, computed-torque controller, Jacobian publisher, kinematics and dynamics '
-        'servers.')
+        'servers, state publisher.')
     parser.add_argument('--params-file', action='append', default=[], metavar='FILE',
                         help='a ROS 2 parameter file applied on top of config/scara.yaml; '
                         'may be given several times, later files winning')
