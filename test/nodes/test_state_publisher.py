@@ -138,7 +138,8 @@ def test_a_bag_of_the_suite_opens_as_a_scene(tmp_path):
     offered = {t['topic_metadata']['name']: t['topic_metadata']['offered_qos_profiles']
                for t in metadata['rosbag2_bagfile_information']['topics_with_message_count']}
     for latched in ('/tf_static', '/scara/robot_description'):  # kept transient-local
-        assert [q['durability'] for q in offered[latched]] == ['transient_local'], offered
+        # (another test's state_publisher may offer /tf_static too: every offer is latched)
+        assert {q['durability'] for q in offered[latched]} == {'transient_local'}, offered
     with Reader(bag) as reader:
         found = {}
         scene = [c for c in reader.connections
