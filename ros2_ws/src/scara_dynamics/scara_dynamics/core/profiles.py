@@ -27,6 +27,7 @@ from scara_kinematics.core.model import kinematic_model
 
 PROFILES = ('sine', 'quintic', 'cartesian', 'hold')
 _ZERO = np.zeros(4)
+_TASK_ROWS = list(TASK_ROWS)  # built once: the cartesian profile samples at 1 kHz
 
 
 class ProfileError(ValueError):
@@ -165,12 +166,12 @@ class CartesianProfile:
                                f'{t:.3f} s is out of reach by {excess:.3g} m')
         q = min(solutions, key=lambda s: joint_distance(self.model, s, self.previous))
         self.previous = q
-        jr = jacobian(self.model, q)[list(TASK_ROWS)]
+        jr = jacobian(self.model, q)[_TASK_ROWS]
         task_velocity = np.array([xd[0], xd[1], xd[2], -xd[3]])
         task_acceleration = np.array([xdd[0], xdd[1], xdd[2], -xdd[3]])
         try:
             qd = np.linalg.solve(jr, task_velocity)
-            jr_dot = jacobian_dot(self.model, q, qd)[list(TASK_ROWS)]
+            jr_dot = jacobian_dot(self.model, q, qd)[_TASK_ROWS]
             qdd = np.linalg.solve(jr, task_acceleration - jr_dot @ qd)
         except np.linalg.LinAlgError:
             raise ProfileError(f'cartesian: singular arm (sin theta2 = 0) at t = {t:.3f} s, '

@@ -18,7 +18,11 @@ import subprocess
 import sys
 import time
 
+import meshcat
+import meshcat.geometry as g
 import numpy as np
+import pinocchio as pin
+from pinocchio.visualize import MeshcatVisualizer
 from rclpy.node import Node
 from scara_interfaces.msg import JointSetpoint
 from scara_kinematics.core.checks import InputError
@@ -111,10 +115,6 @@ class Viewer(Node):
         return server, found['zmq_url'], found['web_url']
 
     def _load_scene(self, zmq_url: str) -> None:
-        import meshcat
-        import pinocchio as pin
-        from pinocchio.visualize import MeshcatVisualizer
-
         urdf = urdf_text(self.description)
         model = pin.buildModelFromXML(urdf)
         visual = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.VISUAL)
@@ -153,8 +153,6 @@ class Viewer(Node):
             self.log.warning('reference', f'reference dropped: {error}')
 
     def on_timer(self) -> None:
-        import meshcat.geometry as g
-
         if self.q is not None:
             self.arm.display(self.q)
             tool = forward(self.model, self.q).position.reshape(3, 1)

@@ -45,6 +45,13 @@ def report(argv: Sequence[str], text: str) -> int:
     return 2
 
 
+def _located(error: StartupError, files: Sequence[str]) -> str:
+    """The error's line, led by ``FILE:LINE`` of the parameter file that set its value."""
+    where = (where_set(files, error.node, error.parameter)
+             if error.parameter and error.node else None)
+    return f'{where}: {error}' if where else str(error)
+
+
 def plain_arguments(argv: Sequence[str]) -> list[str]:
     """``argv`` without its ROS arguments (rclpy's remove_ros_args, which parses them all,
     parameter files included); StartupError in one line when they are bad."""
@@ -107,9 +114,7 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
             spinner.add_node(node)
         spinner.spin()
     except StartupError as error:
-        where = (where_set(files, error.node, error.parameter)
-                 if error.parameter and error.node else None)
-        return report(argv, f'{where}: {error}' if where else str(error))
+        return report(argv, _located(error, files))
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
@@ -139,9 +144,7 @@ def parameters_of(node_factories: Sequence[Callable[[], Node]], args: Sequence[s
             try:
                 node = factory(context=context)
             except StartupError as error:
-                where = (where_set(files, error.node, error.parameter)
-                         if error.parameter and error.node else None)
-                raise StartupError(f'{where}: {error}' if where else str(error)) from None
+                raise StartupError(_located(error, files)) from None
             names = node.list_parameters([], 0).names
             found[node.get_fully_qualified_name()] = {
                 p.name: _plain(p.value) for p in node.get_parameters(sorted(names))}
