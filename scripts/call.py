@@ -145,7 +145,7 @@ def follow(args) -> int:
         print(f'feedback: desired {_fmt(f.desired.positions)}  error {_fmt(f.error.positions)}',
               flush=True)
 
-    handle = None
+    sent = None
     try:
         deadline = time.monotonic() + args.timeout
         while not client.server_is_ready():
@@ -165,12 +165,17 @@ def follow(args) -> int:
         print(f'call.sh: {error}', file=sys.stderr)
         return 3
     except KeyboardInterrupt:
-        if handle is None:
+        if sent is None:  # no goal sent yet: nothing to cancel
             return 130
         print('Ctrl-C: cancelling the goal', flush=True)
-        cancelled = handle.cancel_goal_async()
-        result = handle.get_result_async()
         try:
+            spin_until(sent, args.timeout)  # its feedback can come before its acceptance
+            handle = sent.result()
+            if not handle.accepted:
+                print('goal rejected')
+                return 1
+            cancelled = handle.cancel_goal_async()
+            result = handle.get_result_async()
             spin_until(cancelled, args.timeout)
             spin_until(result, args.timeout)
         except ServiceTimeout as error:

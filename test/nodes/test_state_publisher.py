@@ -129,7 +129,7 @@ def test_a_bag_of_the_suite_opens_as_a_scene(tmp_path):
     from rosbags.typesys import Stores, get_typestore
 
     bag = tmp_path / 'scene'
-    result = subprocess.run([str(ROOT / 'scripts' / 'launch.sh'), '--duration', '4',
+    result = subprocess.run([str(ROOT / 'scripts' / 'launch.sh'), '--duration', '6',
                              '--record', str(bag)], capture_output=True, text=True,
                             timeout=120)
     assert result.returncode == 0, result.stdout + result.stderr
@@ -152,6 +152,6 @@ def test_a_bag_of_the_suite_opens_as_a_scene(tmp_path):
     # (other tests of this module may publish prefixed frames on the same domain)
     assert 'tool0' in {t.child_frame_id for m in found['/tf_static'] for t in m.transforms}
     ours = [m for m in found['/tf'] if m.transforms[0].header.frame_id == 'base_link']
-    assert len(ours) >= 30  # 20 Hz over the recording
+    assert len(ours) >= 10  # /tf over the recording (its rate is test_tf_comes_at_...)
     assert {t.child_frame_id for t in ours[-1].transforms} == {
         'link1', 'link2', 'link3', 'link4'}
