@@ -42,6 +42,11 @@
         # All zero: the link frame is the DH frame.
         frame_rpy: [0.0, 0.0, 0.0,  0.0, 0.0, 0.0,  0.0, 0.0, 0.0,  0.0, 0.0, 0.0]
         frame_offset: [0.0, 0.0, 0.0,  0.0, 0.0, 0.0,  0.0, 0.0, 0.0,  0.0, 0.0, 0.0]
+      # Joint friction, tau_f = viscous qd + coulomb sign(qd): the simulator applies it,
+      # the controller compensates it; scripts/identify.sh writes what it identified.
+      friction:
+        viscous: [0.0, 0.0, 0.0, 0.0]        # N*s/m | N*m*s/rad
+        coulomb: [0.0, 0.0, 0.0, 0.0]        # N | N*m
       limits:
         lower: [0.0, -2.9, -2.9, 0.0]        # m | rad
         upper: [0.5, 2.9, 2.9, 0.2]          # m | rad
@@ -59,13 +64,18 @@
 #     integrator: rk4               # rk4 | semi_implicit
 #     substeps: 1
 #     command_timeout: 0.1          # s: an older effort_command counts as zero
-#     friction:
+#     friction:                     # default: robot.friction
 #       viscous: [0.0, 0.0, 0.0, 0.0]   # N*s/m | N*m*s/rad
 #       coulomb: [0.0, 0.0, 0.0, 0.0]   # N | N*m
+#     noise:                        # standard deviations on what is published, 0: none
+#       position: [0.0, 0.0, 0.0, 0.0]  # m | rad
+#       velocity: [0.0, 0.0, 0.0, 0.0]  # m/s | rad/s
+#       effort: [0.0, 0.0, 0.0, 0.0]    # N | N*m
+#       seed: 0
 #
 # /**/reference_generator:
 #   ros__parameters:
-#     profile: sine                 # sine | quintic | cartesian | hold
+#     profile: sine                 # sine | quintic | cartesian | excitation | hold
 #     rate_hz: 1000.0
 #     sine:
 #       amplitude: [0.05, 0.5, 0.5, 0.02]   # m | rad
@@ -79,6 +89,11 @@
 #     cartesian:
 #       waypoints: [0.45, -0.35, 0.40, -0.1,  0.35, -0.30, 0.60, 0.4]
 #       durations: [2.0, 2.0]
+#     excitation:                   # identification: a finite Fourier series per joint
+#       harmonics: 5
+#       base_frequency: 0.1         # Hz: one period every 10 s
+#       acceleration: [1.5, 8.0, 10.0, 1.5]  # m/s^2 | rad/s^2 limits it stays within
+#       scale: 0.9                  # share of the range and limits it may use
 #
 # /**/computed_torque_controller:
 #   ros__parameters:

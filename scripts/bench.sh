@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Benchmarks of the SCARA suite: figures as ratios to baselines timed in the same run.
-#   scripts/bench.sh [kinematics] [dynamics] [services] [loop] [record] [action] [see]   (default: all)
-# All groups take about 3.5 minutes on 2 cores; the loop runs 60 s per deployment
-# (SCARA_BENCH_LOOP_SECONDS=10 shortens it). scripts/soak.sh is the load and soak run.
+#   scripts/bench.sh [kinematics] [dynamics] [services] [loop] [record] [action] [see] [identify]
+#   (default: all). All groups take about 6 minutes on 2 cores (identify records two 60 s
+# bags); the loop runs 60 s per deployment (SCARA_BENCH_LOOP_SECONDS=10 shortens it).
+# scripts/soak.sh is the load and soak run.
 # Prints a table and writes bench/results.json.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -20,6 +20,7 @@ import sys
 import time
 
 import yaml
+from scara_dynamics.core.profiles import PROFILES
 from scara_dynamics.nodes import BRIDGE, SUITE, VIEWER, layered_parameter_files
 from scara_kinematics.core.parameter_files import ParameterFileError, check_readable
 from scara_kinematics.runtime.cli import ArgumentParser
@@ -57,7 +58,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--namespace', default='/scara', help='namespace (default: /scara)')
     parser.add_argument('--mode', choices=['dynamic', 'kinematic'], default='dynamic',
                         help='simulator mode (default: dynamic)')
-    parser.add_argument('--profile', choices=['sine', 'quintic', 'cartesian', 'hold'],
+    parser.add_argument('--profile', choices=list(PROFILES),
                         default='sine', help='reference profile (default: sine)')
     parser.add_argument('--record', metavar='DIR', help='record every topic to this bag')
     parser.add_argument('--view', action='store_true',

@@ -144,6 +144,10 @@ def show(group: str, result: dict) -> None:
         from see import show as show_see
 
         show_see(result)
+    if group == 'identify':
+        from identify import show as show_identify
+
+        show_identify(result)
     for row in result.get('per_call', []):
         print(f"{row['call']:<22} ours {row['ours_us']:7.2f} us   Pinocchio "
               f"{row['pinocchio_us']:6.2f} us   ratio {row['ratio']:5.2f} (target "
@@ -216,9 +220,15 @@ def bench_see() -> dict:
     return run_see()
 
 
+def bench_identify() -> dict:
+    from identify import bench_identify as run_identify
+
+    return run_identify()
+
+
 GROUPS = {'kinematics': bench_kinematics, 'dynamics': bench_dynamics,
           'services': bench_services, 'loop': bench_loop, 'record': bench_record,
-          'action': bench_action, 'see': bench_see}
+          'action': bench_action, 'see': bench_see, 'identify': bench_identify}
 
 
 def main(argv: list[str]) -> int:

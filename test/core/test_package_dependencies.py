@@ -9,8 +9,9 @@ from conftest import ROOT
 
 SRC = ROOT / 'ros2_ws' / 'src'
 #: Python modules and the rosdep keys that provide them.
-KEYS = {'numpy': 'python3-numpy', 'yaml': 'python3-yaml', 'pinocchio': 'pinocchio',
-        'mcap': 'python3-mcap', 'meshcat': 'python3-meshcat', 'foxglove': 'python3-foxglove-sdk'}
+KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'python3-yaml',
+        'pinocchio': 'pinocchio', 'mcap': 'python3-mcap', 'meshcat': 'python3-meshcat',
+        'foxglove': 'python3-foxglove-sdk'}
 
 
 def imported_top_levels(package: str) -> set[str]:

@@ -1,7 +1,8 @@
 """The computed-torque law and its safe output.
 
-    tau = M(q) (qdd_d + Kd e' + Kp e) + C(q, qd) qd + g(q),   e = q_d - q
-On a perfect model the closed loop is e'' + Kd e' + Kp e = 0 for every joint;
+    tau = M(q) (qdd_d + Kd e' + Kp e) + C(q, qd) qd + g(q) + tau_f(qd),   e = q_d - q
+with the friction of the description, tau_f = viscous qd + coulomb sign(qd) (zero by
+default). On a perfect model the closed loop is e'' + Kd e' + Kp e = 0 for every joint;
 Kp = w^2, Kd = 2 w (critically damped, w = 20 rad/s) are the defaults. The
 effort is saturated to the limits (flags say where). The safe output, used by
 the watchdog, is zero effort or gravity compensation g(q).
@@ -36,8 +37,16 @@ class ControlOutput:
 class ComputedTorqueLaw:
     """tau from (q, qd) and a setpoint with a dynamics backend (closed_form | pinocchio)."""
 
-    def __init__(self, dynamics, kp, kd, effort_limit) -> None:
+    def __init__(self, dynamics, kp, kd, effort_limit, friction=None) -> None:
+        """``friction``: (viscous, coulomb), 4 each, or None (default: the description's)."""
         self.dynamics = dynamics
+        if friction is None:
+            description = getattr(dynamics, 'description', None)
+            friction = ((description.viscous, description.coulomb) if description is not None
+                        else (np.zeros(4), np.zeros(4)))
+        self.viscous = np.array(friction[0], dtype=float)
+        self.coulomb = np.array(friction[1], dtype=float)
+        self.has_friction = bool(self.viscous.any() or self.coulomb.any())
         self.kp = np.array(kp, dtype=float)
         self.kd = np.array(kd, dtype=float)
         self.effort_limit = np.array(effort_limit, dtype=float)
@@ -47,6 +56,8 @@ class ComputedTorqueLaw:
         error_rate = qd_ref - qd
         mass = self.dynamics.mass_matrix(q)
         bias = self.dynamics.coriolis(q, qd) + self.dynamics.gravity(q)
+        if self.has_friction:
+            bias = bias + self.viscous * qd + self.coulomb * np.sign(qd)
         feedforward = mass @ qdd_ref + bias
         feedback = mass @ (self.kd * error_rate + self.kp * error)
         return self._saturate(error, error_rate, feedforward, feedback)

@@ -8,9 +8,12 @@
   solved by the analytic IK; the elbow branch is kept continuous (the solution
   nearest the previous sample), qd = Jr^-1 xd and qdd = Jr^-1 (xdd - Jr' qd) with Jr
   the (vx, vy, vz, wy) rows of the Jacobian and wy = -gamma';
+- ``excitation``: the finite Fourier series of core.excitation (for identification),
+  reached from q0 by a quintic, then repeated; periodic, at rest at each period's ends;
 - ``hold``: q0 at rest.
 ``check_profile`` samples a profile on the publishing grid and refuses one that
-leaves the joint or velocity limits (ProfileError, with when and which joint).
+leaves the joint or velocity limits, or the acceleration limits of a profile that
+has them (ProfileError, with when and which joint).
 No rclpy import here.
 """
 from __future__ import annotations
@@ -25,7 +28,9 @@ from scara_kinematics.core.jacobian import TASK_ROWS, jacobian, jacobian_dot
 from scara_kinematics.core.limits import LIMIT_TOLERANCE
 from scara_kinematics.core.model import kinematic_model
 
-PROFILES = ('sine', 'quintic', 'cartesian', 'hold')
+from .excitation import DEFAULT_ACCELERATION, ExcitationError, excitation_series
+
+PROFILES = ('sine', 'quintic', 'cartesian', 'excitation', 'hold')
 _ZERO = np.zeros(4)
 _TASK_ROWS = list(TASK_ROWS)  # built once: the cartesian profile samples at 1 kHz
 
@@ -179,6 +184,35 @@ class CartesianProfile:
         return q, qd, qdd
 
 
+class ExcitationProfile:
+    """From q0 to the start of the excitation series by a quintic (within ``scale`` of
+    the velocity and acceleration limits, at least 1 s), then the series, repeated."""
+
+    def __init__(self, description: RobotDescription, q0, harmonics: int, base_frequency: float,
+                 acceleration, scale: float) -> None:
+        try:
+            self.series = excitation_series(description, harmonics, base_frequency,
+                                            acceleration, scale)
+        except ExcitationError as error:
+            raise ProfileError(str(error)) from None
+        self.acceleration_limit = np.asarray(acceleration, dtype=float)
+        start = self.series.sample(0.0)[0]
+        distance = np.abs(start - q0)  # a quintic peaks at 1.875 d / T and 5.7735 d / T^2
+        self.approach = max(1.0, float(np.max(1.875 * distance
+                                              / (scale * description.velocity_limit))),
+                            math.sqrt(float(np.max(5.7735 * distance
+                                                   / (scale * self.acceleration_limit)))))
+        self.segments = _Segments(np.vstack([q0, start]), np.array([self.approach]),
+                                  'excitation')
+        self.period = 2.0 * math.pi / self.series.omega
+        self.duration = self.approach + self.period  # one period shows every value
+
+    def sample(self, t: float):
+        if t < self.approach:
+            return self.segments.sample(t)
+        return self.series.sample(t - self.approach)
+
+
 def _joint_array(values, what: str) -> np.ndarray:
     array = np.asarray(values, dtype=float)
     if array.shape != (4,) or not np.isfinite(array).all():
@@ -191,6 +225,7 @@ def check_profile(profile, description: RobotDescription, step: float) -> None:
     position or velocity outside the limits (or the first failed IK)."""
     names = description.joint_names
     limits = description.limits
+    acceleration = getattr(profile, 'acceleration_limit', None)
     count = int(math.ceil(profile.duration / step)) + 1
     for i in range(count):
         t = min(i * step, profile.duration)
@@ -208,6 +243,10 @@ def check_profile(profile, description: RobotDescription, step: float) -> None:
                 raise ProfileError(
                     f'profile exceeds the velocity limit of {names[k]} at t = {t:.3f} s: '
                     f'|{qd[k]:.6g}| > {description.velocity_limit[k]:g}')
+            if acceleration is not None and abs(qdd[k]) > acceleration[k] + LIMIT_TOLERANCE:
+                raise ProfileError(
+                    f'profile exceeds the acceleration limit of {names[k]} at t = {t:.3f} s: '
+                    f'|{qdd[k]:.6g}| > {acceleration[k]:g}')
     if hasattr(profile, 'restart'):
         profile.restart()
 
@@ -226,7 +265,9 @@ def checked_profile(name: str, description: RobotDescription, step: float, q0=No
 
 def make_profile(name: str, description: RobotDescription, q0=None, *,
                  amplitude=(0.05, 0.5, 0.5, 0.02), frequency: float = 0.5,
-                 waypoints=(), durations=()):
+                 waypoints=(), durations=(), harmonics: int = 5,
+                 base_frequency: float = 0.1, acceleration=DEFAULT_ACCELERATION,
+                 scale: float = 0.9):
     """Build the profile ``name`` starting at ``q0`` (default: the initial positions)."""
     q0 = description.initial_positions if q0 is None else _joint_array(q0, 'start position')
     if name == 'sine':
@@ -235,6 +276,9 @@ def make_profile(name: str, description: RobotDescription, q0=None, *,
         return QuinticProfile(q0, waypoints, durations)
     if name == 'cartesian':
         return CartesianProfile(description, q0, waypoints, durations)
+    if name == 'excitation':
+        return ExcitationProfile(description, q0, harmonics, base_frequency, acceleration,
+                                 scale)
     if name == 'hold':
         return HoldProfile(q0)
     raise ProfileError(f'profile {name!r}: expected one of {" | ".join(PROFILES)}')

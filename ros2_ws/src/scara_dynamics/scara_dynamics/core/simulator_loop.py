@@ -40,6 +40,33 @@ class Tick:
     diverged: bool = False  # a step went non-finite: the state before it was kept
 
 
+class MeasurementNoise:
+    """Gaussian noise on what is published, never on the simulated state: standard
+    deviations per joint of position (m | rad), velocity (m/s | rad/s) and effort
+    (N | N*m), from a seeded generator (the same seed, the same noise)."""
+
+    def __init__(self, position, velocity, effort, seed: int = 0) -> None:
+        self.std = [np.array(x, dtype=float) for x in (position, velocity, effort)]
+        for name, std in zip(('position', 'velocity', 'effort'), self.std):
+            if std.shape != (4,) or not np.isfinite(std).all() or (std < 0).any():
+                raise ValueError(f'noise.{name} = {std.tolist()}: expected 4 standard '
+                                 'deviations >= 0 in joint order')
+        self.active = [bool(std.any()) for std in self.std]
+        self.rng = np.random.default_rng(seed)
+
+    @property
+    def enabled(self) -> bool:
+        return any(self.active)
+
+    def measure(self, tick: Tick) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(q, qd, effort) of a tick as a sensor would report them."""
+        values = [tick.q, tick.qd, tick.effort]
+        for i, std in enumerate(self.std):
+            if self.active[i]:
+                values[i] = values[i] + self.rng.normal(0.0, std)
+        return values[0], values[1], values[2]
+
+
 class SimulatorLoop:
     """One simulated arm on a tick grid of ``period_ns``, in mode ``dynamic`` or
     ``kinematic``."""

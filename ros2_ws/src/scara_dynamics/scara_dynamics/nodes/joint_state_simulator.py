@@ -19,6 +19,10 @@ absolute deadlines run by its executor.
   own velocity and acceleration) and reports in ``effort`` the inverse-dynamics
   effort that motion needs (the seed's Part 6). Without a setpoint within
   ``command_timeout`` it rests where it is.
+Friction defaults to robot.friction.*; ``noise.position``, ``noise.velocity`` and
+``noise.effort`` (standard deviations per joint, default 0, ``noise.seed``) add
+Gaussian noise to what is published, never to the simulated state, so that
+identification can be tried as on hardware.
 Starts at robot.initial_positions. Malformed messages are dropped with a
 throttled warning; nothing a peer sends can crash it. What a tick does is
 core.simulator_loop's; this node converts messages. Every parameter is read-only.
@@ -42,7 +46,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
 from ..core.simulator import INTEGRATORS, JointSimulator, SimulatorSettings
-from ..core.simulator_loop import CATCH_UP_LIMIT, MODES, SimulatorLoop
+from ..core.simulator_loop import CATCH_UP_LIMIT, MODES, MeasurementNoise, SimulatorLoop
 
 
 class JointStateSimulator(Node):
@@ -64,11 +68,21 @@ class JointStateSimulator(Node):
                 substeps=declare_int(self, 'substeps', 1, 'integration steps per period',
                                      1, 1000),
                 viscous=tuple(declare_floats(
-                    self, 'friction.viscous', [0.0] * 4,
-                    'viscous friction per joint (N*s/m | N*m*s/rad)', minimum=0.0)),
+                    self, 'friction.viscous', self.description.viscous,
+                    'viscous friction per joint (N*s/m | N*m*s/rad; default '
+                    'robot.friction.viscous)', minimum=0.0)),
                 coulomb=tuple(declare_floats(
-                    self, 'friction.coulomb', [0.0] * 4,
-                    'Coulomb friction per joint (N | N*m)', minimum=0.0)))
+                    self, 'friction.coulomb', self.description.coulomb,
+                    'Coulomb friction per joint (N | N*m; default robot.friction.coulomb)',
+                    minimum=0.0)))
+            self.noise = MeasurementNoise(*(declare_floats(
+                self, f'noise.{name}', [0.0] * 4,
+                f'standard deviation of the noise on the published {name} ({unit}), 0: none',
+                minimum=0.0) for name, unit in (('position', 'm | rad'),
+                                                ('velocity', 'm/s | rad/s'),
+                                                ('effort', 'N | N*m'))),
+                seed=declare_int(self, 'noise.seed', 0, 'seed of the noise generator', 0,
+                                 2 ** 31 - 1))
         except ValueError as error:
             raise StartupError(str(error)) from None
         self.simulator = JointSimulator(self.description, settings)
@@ -122,9 +136,11 @@ class JointStateSimulator(Node):
             self.log.error('step', 'simulation step went non-finite: state kept')
         out = self.out
         set_stamp(out.header.stamp, stamp)
-        out.position = tick.q.tolist()
-        out.velocity = tick.qd.tolist()
-        out.effort = tick.effort.tolist()
+        q, qd, effort = self.noise.measure(tick) if self.noise.enabled else (
+            tick.q, tick.qd, tick.effort)
+        out.position = q.tolist()
+        out.velocity = qd.tolist()
+        out.effort = effort.tolist()
         self.publisher.publish(out)
 
 

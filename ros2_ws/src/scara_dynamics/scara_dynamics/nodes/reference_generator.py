@@ -10,7 +10,9 @@ of 1 / rate_hz) at ``rate_hz``, each published ``publish_ahead`` before its stam
 setpoint is there before the joint state of that stamp).
 Profiles (scara_dynamics.core.profiles): ``sine`` (default, the seed's test),
 ``quintic`` (joint waypoints), ``cartesian`` (tool waypoints x, y, z, gamma by IK),
-``hold``. A profile that
+``excitation`` (the finite Fourier series for identification: ``excitation.harmonics``,
+``excitation.base_frequency``, ``excitation.acceleration`` limits, ``excitation.scale``
+of the limits it may use; periodic), ``hold``. A profile that
 leaves the joint or velocity limits is refused at start, with when and which
 joint. After a finite profile ends it holds its last point.
 With the sine, ``sine.amplitude`` and ``sine.frequency`` are live: a new value is
@@ -29,12 +31,13 @@ from scara_interfaces.msg import JointSetpoint
 from scara_kinematics.core.checks import float_array
 from scara_kinematics.core.stamps import set_stamp
 from scara_kinematics.runtime.parameters import (LiveSettings, declare_choice, declare_float,
-                                                 declare_floats, declare_robot)
+                                                 declare_floats, declare_int, declare_robot)
 from scara_kinematics.runtime.qos import PUBLISH_QOS
 from scara_kinematics.runtime.startup import run
 from scara_kinematics.runtime.stream_executor import add_schedule
 from scara_kinematics.runtime.throttled_log import ThrottledLog
 
+from ..core.excitation import DEFAULT_ACCELERATION, MAX_HARMONICS, series_condition
 from ..core.profiles import PROFILES, ProfileError, checked_profile
 
 ZERO = np.zeros(4)
@@ -70,6 +73,20 @@ class ReferenceGenerator(Node):
             options['durations'] = declare_floats(
                 self, f'{name}.durations', [2.0] * (len(waypoints) // 4),
                 'seconds per segment, one per waypoint (s)', size=0, minimum=0.0)
+        if name == 'excitation':
+            options['harmonics'] = declare_int(
+                self, 'excitation.harmonics', 5, 'harmonics of the Fourier series', 2,
+                MAX_HARMONICS)
+            options['base_frequency'] = declare_float(
+                self, 'excitation.base_frequency', 0.1,
+                'base frequency (Hz): the series repeats every 1 / f', 1e-3, 10.0)
+            options['acceleration'] = declare_floats(
+                self, 'excitation.acceleration', DEFAULT_ACCELERATION,
+                'acceleration limits the series stays within (m/s^2 | rad/s^2)',
+                minimum=1e-6)
+            options['scale'] = declare_float(
+                self, 'excitation.scale', 0.9, 'share of the position range, velocity and '
+                'acceleration limits the series may use', 0.01, 1.0)
         self.period_ns = int(round(1e9 / rate))
         self.dt = self.period_ns * 1e-9
 
@@ -92,8 +109,13 @@ class ReferenceGenerator(Node):
         self.schedule = add_schedule(self, self.period_ns, self.on_tick, int(lead * 1e9))
         duration = self.profile.current.duration
         length = ('periodic' if sine else
+                  f'{self.profile.current.approach:g} s to the start, then periodic, '
+                  f'{self.profile.current.period:g} s' if name == 'excitation' else
                   f'{duration:g} s, then holds' if math.isfinite(duration) and duration > 0
                   else 'constant')
+        if name == 'excitation':
+            length += (', regressor condition number '
+                       f'{series_condition(self.description, self.profile.current.series):.3g}')
         self.get_logger().info(f'{name} reference at {rate:g} Hz ({length})')
 
     def on_tick(self, k: int) -> None:

@@ -67,6 +67,12 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
                   required=False),
     ParameterSpec('robot.links.frame_offset', 'double[]', 12,
                   'origin of each link frame in DH frame k (m)', required=False),
+    ParameterSpec('robot.friction.viscous', 'double[]', 4,
+                  'viscous friction per joint, tau_f = viscous qd (N*s/m | N*m*s/rad)',
+                  required=False),
+    ParameterSpec('robot.friction.coulomb', 'double[]', 4,
+                  'Coulomb friction per joint, tau_f = coulomb sign(qd) (N | N*m)',
+                  required=False),
     ParameterSpec('robot.limits.lower', 'double[]', 4, 'lower joint limits (m | rad)'),
     ParameterSpec('robot.limits.upper', 'double[]', 4, 'upper joint limits (m | rad)'),
     ParameterSpec('robot.limits.velocity', 'double[]', 4,
@@ -123,6 +129,8 @@ class RobotDescription:
     mass: np.ndarray
     com: np.ndarray  # (4, 3), frame k
     inertia: np.ndarray  # (4, 3, 3), about the com, frame-k axes
+    viscous: np.ndarray  # (4,), N*s/m | N*m*s/rad
+    coulomb: np.ndarray  # (4,), N | N*m
     lower: np.ndarray
     upper: np.ndarray
     velocity_limit: np.ndarray
@@ -172,6 +180,8 @@ class RobotDescription:
             'robot.links.mass': self.mass.tolist(),
             'robot.links.com': self.com.reshape(-1).tolist(),
             'robot.links.inertia': [float(v) for v in inertia],
+            'robot.friction.viscous': self.viscous.tolist(),
+            'robot.friction.coulomb': self.coulomb.tolist(),
             'robot.limits.lower': self.lower.tolist(),
             'robot.limits.upper': self.upper.tolist(),
             'robot.limits.velocity': self.velocity_limit.tolist(),
@@ -287,6 +297,14 @@ def from_parameters(params: Mapping[str, Any]) -> RobotDescription:
         inertia[k] = rotation @ tensor @ rotation.T
         com[k] = rotation @ com_link[k] + offset[k]
 
+    friction = {}
+    for name in ('viscous', 'coulomb'):
+        values = np.asarray(_get(params, f'robot.friction.{name}'), dtype=float)
+        for k, v in enumerate(values):
+            if v < 0.0:
+                raise ConfigError(f'robot.friction.{name}[{k}] = {v}: friction must be >= 0')
+        friction[name] = _frozen(values, (4,))
+
     lower = _get(params, 'robot.limits.lower')
     upper = _get(params, 'robot.limits.upper')
     for k in range(NUM_JOINTS):
@@ -316,7 +334,7 @@ def from_parameters(params: Mapping[str, Any]) -> RobotDescription:
         tool_frame=_get(params, 'robot.tool_frame'),
         gravity=_frozen(_get(params, 'robot.gravity'), (3,)),
         mass=_frozen(mass, (4,)), com=_frozen(com, (4, 3)),
-        inertia=_frozen(inertia, (4, 3, 3)),
+        inertia=_frozen(inertia, (4, 3, 3)), **friction,
         lower=_frozen(lower, (4,)), upper=_frozen(upper, (4,)),
         velocity_limit=_frozen(velocity, (4,)), effort_limit=_frozen(effort, (4,)),
         initial_positions=_frozen(initial, (4,)),

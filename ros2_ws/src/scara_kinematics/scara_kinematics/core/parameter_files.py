@@ -145,3 +145,18 @@ def rcl_error_line(text: str) -> str:
     if reason.startswith('Error opening YAML file'):
         return f"{match['file']}: cannot read"
     return f"{match['file']}: {reason.rstrip('.')}"
+
+
+def robot_parameter_file(description, header: Sequence[str] = ()) -> str:
+    """The text of a parameter file in the format of config/scara.yaml: a ``/**`` block
+    with the description's ``robot.*`` parameters (``header`` lines become comments)."""
+    nested: dict[str, Any] = {}
+    for name, value in description.to_parameters().items():
+        node = nested
+        *parents, leaf = name.split('.')
+        for part in parents:
+            node = node.setdefault(part, {})
+        node[leaf] = value
+    body = yaml.safe_dump({'/**': {_PARAMS: nested}}, default_flow_style=None,
+                          sort_keys=False, width=100)
+    return ''.join(f'# {line}\n' if line else '#\n' for line in header) + body

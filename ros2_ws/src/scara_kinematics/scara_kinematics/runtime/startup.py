@@ -117,6 +117,11 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
         return report(argv, _located(error, files))
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except Exception:
+        if rclpy.ok():
+            raise
+        # a SIGINT/SIGTERM while the nodes were being built: rcl refuses what comes next
+        # ("context is invalid"); that is a clean stop, not a crash
     finally:
         for node in nodes:
             node.destroy_node()
@@ -155,5 +160,7 @@ def parameters_of(node_factories: Sequence[Callable[[], Node]], args: Sequence[s
 
 
 def _plain(value):
-    """A parameter value as YAML writes it (arrays as lists)."""
-    return value if isinstance(value, (bool, int, float, str)) else list(value)
+    """A parameter value as YAML writes it (arrays as lists; an unset optional one: null)."""
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    return list(value)

@@ -1,0 +1,90 @@
+"""The loop closed on what was learned, over DDS: the simulator runs a hidden "true" arm
+(heavier, its centres of mass moved, with friction) and the controller the default
+config; the excitation is recorded by the bag recorder, scripts/identify.sh
+identifies it, and the controller restarted on the identified file tracks the sine
+within twice what a controller given the truth achieves (and better than on the
+default config)."""
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+from conftest import ROOT
+from ros_support import NodeProcess
+from scara_kinematics.core.description import flatten, from_parameters
+from test_closed_loop import TRANSIENT, Loop
+
+pytestmark = pytest.mark.ros
+TRUE_ARM = {'links': {'mass': [6.0, 3.6, 1.7, 0.6],
+                      'com': [0.0, 0.0, 0.0, -0.17, 0.01, 0.0, -0.1, -0.005, 0.0,
+                              0.0, 0.0, -0.08]},
+            'friction': {'viscous': [2.0, 0.3, 0.2, 1.0], 'coulomb': [1.0, 0.2, 0.1, 0.5]}}
+BASE_FREQUENCY = 0.2  # Hz: a 5 s period, two of them recorded
+
+
+def block(path, node, parameters):
+    path.write_text(yaml.safe_dump({f'/**/{node}': {'ros__parameters': parameters}}))
+    return path
+
+
+def tracking(loop, params):
+    loop.restart_controller(params=params)
+    loop.wait_for_tracking()
+    loop.wait(TRANSIENT)
+    return loop.steady_rms()[0]
+
+
+@pytest.fixture(scope='module')
+def loop(capture, tmp_path_factory):
+    loop = Loop('container', capture, tmp_path_factory.mktemp('identify-logs'))
+    yield loop
+    loop.close()
+
+
+def test_identified_model_tracks_within_twice_the_perfect_model(loop, tmp_path):
+    truth_for_simulator = block(tmp_path / 'truth.yaml', 'joint_state_simulator',
+                                {'robot': TRUE_ARM})
+    truth_for_controller = block(tmp_path / 'truth-ctl.yaml', 'computed_torque_controller',
+                                 {'robot': TRUE_ARM})
+    default_rms = tracking(loop, [truth_for_simulator])
+
+    # record the excitation (the controller still on the default config)
+    loop.stop(loop.reference)
+    excitation = block(tmp_path / 'excitation.yaml', 'reference_generator',
+                       {'profile': 'excitation',
+                        'excitation': {'base_frequency': BASE_FREQUENCY}})
+    bag = tmp_path / 'excitation-bag'
+    recorder = NodeProcess('scara_dynamics', 'bag_recorder', log_dir=tmp_path,
+                           arguments=[str(bag), 'joint_states'])
+    time.sleep(1.0)
+    loop.reference = loop.start('reference_generator', params=[excitation])
+    loop.wait(1.0 + 2.0 / BASE_FREQUENCY + 1.0)  # the approach, two periods
+    assert recorder.stop() == 0, recorder.output()
+
+    identified = tmp_path / 'identified.yaml'
+    run = subprocess.run([sys.executable, str(ROOT / 'scripts' / 'identify.py'), str(bag),
+                          '--out', str(identified), '--node', 'computed_torque_controller'],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stdout + run.stderr
+    print(run.stdout)
+    assert 'condition number' in run.stdout and identified.with_suffix('.png').stat().st_size
+    # the controller's block holds a whole robot with the learned masses and friction
+    document = yaml.safe_load(identified.read_text())
+    robot = flatten(document['/**/computed_torque_controller']['ros__parameters'])
+    learned = from_parameters(robot)  # a valid description: physical links
+    assert learned.mass[3] == pytest.approx(0.6, rel=0.02)  # m4: the quill's weight alone
+    assert learned.mass.sum() == pytest.approx(11.9, rel=0.02)  # the rail's load
+    np.testing.assert_allclose(learned.viscous[:3], [2.0, 0.3, 0.2], rtol=0.05)
+
+    loop.stop(loop.reference)
+    loop.reference = loop.start('reference_generator')  # the default sine again
+    identified_rms = tracking(loop, [truth_for_simulator, identified])
+    perfect_rms = tracking(loop, [truth_for_simulator, truth_for_controller])
+    print(f'tracking RMS: default {default_rms}, identified {identified_rms}, '
+          f'perfect {perfect_rms}')
+    assert np.all(identified_rms <= 2.0 * perfect_rms + 2e-6), \
+        f'identified {identified_rms}, perfect {perfect_rms}'
+    # the default model was worse: the quill's weight is 20 % off, the friction unknown
+    assert default_rms[3] > 3.0 * identified_rms[3]
