@@ -14,9 +14,9 @@ Targets: noise-free <= 1e-4; noisy <= 2 % and every |z| <= 3; identification of 
 """
 from __future__ import annotations
 
+import importlib.util
 import pathlib
 import subprocess
-import sys
 import tempfile
 import time
 
@@ -50,14 +50,16 @@ def _record(directory: pathlib.Path, noisy: bool) -> pathlib.Path:
 
 
 def _evaluate(bag: pathlib.Path, prior, truth) -> dict:
-    sys.path.insert(0, str(ROOT / 'scripts'))
-    from identify import samples_of
+    spec = importlib.util.spec_from_file_location('identify_script',
+                                                  ROOT / 'scripts' / 'identify.py')
+    script = importlib.util.module_from_spec(spec)  # scripts/identify.py, not this module
+    spec.loader.exec_module(script)
     from scara_dynamics.core.identification import identify
     from scara_dynamics.core.physical_parameters import complete
     from scara_dynamics.core.regressor import Regressor, standard_parameters
 
     started = time.perf_counter()
-    samples = samples_of(bag, '/scara/joint_states', prior)
+    samples = script.samples_of(bag, '/scara/joint_states', prior)
     result = identify(prior, samples)
     completion = complete(prior, result.base, result.beta, result.std)
     seconds = time.perf_counter() - started

@@ -148,6 +148,10 @@ def show(group: str, result: dict) -> None:
         from identify import show as show_identify
 
         show_identify(result)
+    if group == 'stack':
+        from stack import show as show_stack
+
+        show_stack(result)
     for row in result.get('per_call', []):
         print(f"{row['call']:<22} ours {row['ours_us']:7.2f} us   Pinocchio "
               f"{row['pinocchio_us']:6.2f} us   ratio {row['ratio']:5.2f} (target "
@@ -226,9 +230,16 @@ def bench_identify() -> dict:
     return run_identify()
 
 
+def bench_stack() -> dict:
+    from stack import bench_stack as run_stack
+
+    return run_stack(float(os.environ.get('SCARA_BENCH_STACK_SECONDS', '60')))
+
+
 GROUPS = {'kinematics': bench_kinematics, 'dynamics': bench_dynamics,
           'services': bench_services, 'loop': bench_loop, 'record': bench_record,
-          'action': bench_action, 'see': bench_see, 'identify': bench_identify}
+          'action': bench_action, 'see': bench_see, 'identify': bench_identify,
+          'stack': bench_stack}
 
 
 def main(argv: list[str]) -> int:

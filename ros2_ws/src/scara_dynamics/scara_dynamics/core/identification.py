@@ -20,12 +20,14 @@ half a window of a state where some joint
 - is faster than its velocity limit, or at its effort limit (a violent transient,
   a reference that jumped: the window cannot follow it);
 then one sample in
-``decimate`` is kept, so that the residuals left are close to independent.
+``decimate`` is kept.
 
 Estimate (``identify``): ordinary least squares first, then every joint's rows are
 weighted by the inverse of that joint's residual standard deviation and solved
 again (Gautier's weighting); the covariance of beta is sigma^2 (W^T W)^-1 of the
-weighted system, its diagonal the variances. The condition number is that of the
+weighted system, times the long-run factor of its residuals' correlation between
+neighbouring samples (Bartlett weights over the lags a filter window spans, as in
+Newey and West): the diagonal gives the standard deviations. The condition number is that of the
 weighted base regressor with its columns scaled to unit norm (units do not count).
 No rclpy import here.
 """
@@ -41,9 +43,10 @@ from scara_kinematics.core.description import RobotDescription
 from .base_parameters import BaseParameters, base_parameters
 from .regressor import Regressor
 
-#: The filter's defaults: 51 samples (51 ms at 1 kHz), cubic; one sample in 25 kept
-#: (half a window: what the filter leaves correlated is then small; tested by the
-#: 3-sigma check of test/core/test_identification.py).
+#: The filter's defaults: 51 samples (51 ms at 1 kHz), cubic; one sample in 25 kept.
+#: Kept samples less than a window apart share measurements, so their residuals are
+#: correlated: the covariance is widened by that correlation (``_correlation_factor``;
+#: without it the standard deviations came out 1.5 times too small in bench.sh identify).
 WINDOW, ORDER, DECIMATE = 51, 3, 25
 #: How near a joint limit (m | rad) a state counts as at the stop.
 LIMIT_BAND = 1e-3
@@ -69,6 +72,8 @@ class Samples:
     qd: np.ndarray
     qdd: np.ndarray
     tau: np.ndarray
+    window: int = WINDOW  # the filter's, in recorded samples
+    decimate: int = DECIMATE  # recorded samples per kept one
 
     def __len__(self) -> int:
         return len(self.t)
@@ -162,7 +167,27 @@ def prepare(stamps_ns, position, velocity, effort, robot: RobotDescription | Non
         raise IdentificationError(
             f'{len(stamps)} joint states: no run of {window + 1} consecutive states one '
             f'period ({dt * 1e3:g} ms) apart: too short a record')
-    return Samples(**{name: np.concatenate(values) for name, values in out.items()})
+    return Samples(**{name: np.concatenate(values) for name, values in out.items()},
+                   window=window, decimate=decimate)
+
+
+def _correlation_factor(residual: np.ndarray, t: np.ndarray, lags: int) -> float:
+    """1 + 2 sum_k (1 - k / (L + 1)) rho_k over lags k <= L (``lags``: those a filter
+    window spans) (rho_k: the residuals' autocorrelation, joints averaged; pairs across
+    a gap in time are left out); at least 1."""
+    spacing = float(np.median(np.diff(t))) if len(t) > 1 else 0.0
+    if spacing <= 0:
+        return 1.0
+    centred = residual - residual.mean(axis=0)
+    power = (centred ** 2).sum(axis=0)
+    if not (power > 0).all():
+        return 1.0
+    total = 0.0
+    for k in range(1, lags + 1):
+        near = (t[k:] - t[:-k]) <= 1.5 * k * spacing  # consecutive, not across a gap
+        rho = ((centred[k:] * centred[:-k])[near].sum(axis=0) / power).mean()
+        total += (1.0 - k / (lags + 1)) * rho
+    return max(1.0, 1.0 + 2.0 * total)
 
 
 def min_speeds(description: RobotDescription) -> np.ndarray:
@@ -219,7 +244,9 @@ def identify(prior: RobotDescription, samples: Samples,
     beta = np.linalg.lstsq(weighted, target, rcond=None)[0]
     residual_w = target - weighted @ beta
     variance = float(residual_w @ residual_w) / max(weighted.shape[0] - base.rank, 1)
-    covariance = variance * np.linalg.inv(weighted.T @ weighted)
+    factor = _correlation_factor(residual_w.reshape(-1, 4), samples.t,
+                                 int(math.ceil(samples.window / samples.decimate)) + 1)
+    covariance = factor * variance * np.linalg.inv(weighted.T @ weighted)
     condition, _ = _scaled_condition(weighted)
     residual = tau - y @ beta
     return Identification(base, beta, np.sqrt(np.diag(covariance)), condition,
