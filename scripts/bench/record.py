@@ -1,5 +1,7 @@
 """Recorder throughput and loss: JointState published at 1 kHz and 5 kHz by another
-process for ``seconds``, recorded by bag_recorder, counted back with rosbags."""
+process for ``seconds``, recorded by bag_recorder, counted back with rosbags. The
+recorder's CPU is compared in the same run with its executor waking once a message
+(SCARA_EXECUTOR=stream, the baseline) and batched (its default: one wake per 10 ms)."""
 from __future__ import annotations
 
 import json
@@ -19,14 +21,17 @@ def _cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / 100.0
 
 
-def measure(rate: float, seconds: float) -> dict:
+def measure(rate: float, seconds: float, executor: str = 'batched') -> dict:
+    import os
+
     from rosbags.rosbag2 import Reader
 
     with tempfile.TemporaryDirectory() as tmp:
         bag = pathlib.Path(tmp) / 'bag'
         recorder = subprocess.Popen([str(RECORDER), str(bag), '--ros-args', '-r',
                                      '__ns:=/benchrec'], stdout=subprocess.DEVNULL,
-                                    stderr=subprocess.DEVNULL)
+                                    stderr=subprocess.DEVNULL,
+                                    env={**os.environ, 'SCARA_EXECUTOR': executor})
         try:
             publisher = subprocess.Popen([sys.executable, str(HERE / 'stream_publisher.py'),
                                           '/benchrec/joint_states', str(rate), str(seconds)],
@@ -41,7 +46,7 @@ def measure(rate: float, seconds: float) -> dict:
         with Reader(bag) as reader:
             stamps = [int.from_bytes(raw[4:8], 'little') for _, _, raw in reader.messages()]
     recorded = len(stamps)
-    return {'rate_hz': rate, 'published': sent['published'], 'recorded': recorded,
+    return {'rate_hz': rate, 'executor': executor, 'published': sent['published'], 'recorded': recorded,
             'lost': sent['published'] - len(set(stamps)),
             'throughput_per_s': recorded / sent['seconds'],
             'recorder_cpu_s_per_s': cpu / sent['seconds'] if cpu else None,
@@ -49,13 +54,14 @@ def measure(rate: float, seconds: float) -> dict:
 
 
 def bench_record(seconds: float = 10.0) -> dict:
-    return {'runs': [measure(rate, seconds) for rate in (1000.0, 5000.0)],
+    return {'runs': [measure(rate, seconds, executor) for rate in (1000.0, 5000.0)
+                     for executor in ('stream', 'batched')],
             'target': 'every message in the bag'}
 
 
 def show(result: dict) -> None:
     for run in result['runs']:
-        print(f"  {run['rate_hz']:.0f} Hz: published {run['published']}, in the bag "
+        print(f"  {run['rate_hz']:.0f} Hz, {run['executor']:<7}: published {run['published']}, in the bag "
               f"{run['recorded']}, lost {run['lost']} (target 0); recorder "
               f"{run['throughput_per_s']:.0f} msg/s at {run['recorder_cpu_s_per_s'] * 100:.0f} "
               f"% CPU (whole process, incl. start-up); exit {run['recorder_exit']}")

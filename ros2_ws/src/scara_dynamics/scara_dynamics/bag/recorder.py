@@ -78,7 +78,8 @@ def main(args=None) -> int:
         return 0
     if not plain or plain[0].startswith('-') or any(t.startswith('-') for t in plain[1:]):
         return report(argv, USAGE)
-    return run(lambda: BagRecorder(plain[0], plain[1:]), argv)
+    # batched: one wake per 10 ms takes every message that came (not a wake a message)
+    return run(lambda: BagRecorder(plain[0], plain[1:]), argv, executor='batched')
 
 
 if __name__ == '__main__':

@@ -21,7 +21,9 @@ from rclpy.utilities import remove_ros_args
 from ..core.parameter_files import (ParameterFileError, check_readable,
                                     params_file_arguments, rcl_error_line, where_set)
 
-EXECUTORS = ('single', 'stream', 'events')
+EXECUTORS = ('single', 'stream', 'batched', 'events')
+#: The batched executor's least interval between wakes (s): 10 messages a topic at 1 kHz.
+BATCH = 0.01
 
 
 class StartupError(RuntimeError):
@@ -67,16 +69,17 @@ def plain_arguments(argv: Sequence[str]) -> list[str]:
 
 
 def make_executor(kind: str):
-    """``single`` (rclpy's SingleThreadedExecutor), ``stream`` (StreamExecutor: stream nodes)
+    """``single`` (rclpy's SingleThreadedExecutor), ``stream`` (StreamExecutor: stream nodes),
+    ``batched`` (a StreamExecutor that wakes at most every BATCH s: the recorder)
     or ``events`` (rclpy.experimental.EventsExecutor; only for measurements, DESIGN §4).
     $SCARA_EXECUTOR overrides ``kind`` (for benchmarks)."""
     kind = os.environ.get('SCARA_EXECUTOR') or kind
     if kind == 'events':
         from rclpy.experimental import EventsExecutor
         return EventsExecutor()
-    if kind == 'stream':
+    if kind in ('stream', 'batched'):
         from .stream_executor import StreamExecutor
-        return StreamExecutor()
+        return StreamExecutor(batch=BATCH if kind == 'batched' else 0.0)
     if kind != 'single':
         raise StartupError(f'SCARA_EXECUTOR = {kind!r}: expected {" | ".join(EXECUTORS)}')
     return SingleThreadedExecutor()

@@ -76,8 +76,13 @@ def reduce_timer_slack(nanoseconds: int = 1000) -> None:
 class StreamExecutor:
     """Spins its nodes' subscriptions, timers, services and schedules until shutdown."""
 
-    def __init__(self, poll: float = 0.1) -> None:
+    def __init__(self, poll: float = 0.1, batch: float = 0.0) -> None:
+        """``batch`` (s): at least this long between two waits, so that one wake takes
+        every message that came meanwhile (a recorder at 5 kHz of messages wakes 1 / batch
+        times a second, not once a message; the subscriptions' depth must hold a batch).
+        Only for nodes without deadlines of their own: schedules still wake it on time."""
         self.poll_ns = int(poll * 1e9)
+        self.batch_ns = int(batch * 1e9)
         self.nodes: list[Node] = []
         self._tasks: list[tuple[Task, ThrottledLog | None]] = []
 
@@ -169,7 +174,7 @@ class StreamExecutor:
             full = _rclpy.WaitSet(len(subscriptions) + extra[0], extra[1],
                                   len(timers) + extra[2], extra[3], len(services) + extra[4],
                                   extra[5], context.handle)
-            next_full = 0
+            next_full = last_wake = 0
             while context.ok():
                 now = time.monotonic_ns()
                 if now >= next_full:
@@ -193,6 +198,13 @@ class StreamExecutor:
                 if schedules:
                     deadline = min(s.next_deadline() for s in schedules)
                     timeout = min(timeout, deadline - now)
+                if self.batch_ns:  # let a batch of messages gather first
+                    pause = last_wake + self.batch_ns - time.monotonic_ns()
+                    if schedules:
+                        pause = min(pause, deadline - time.monotonic_ns())
+                    if pause > 0:
+                        time.sleep(pause * 1e-9)
+                    last_wake = time.monotonic_ns()
                 wait_set.wait(max(0, timeout))
                 if not context.ok():
                     return
