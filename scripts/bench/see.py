@@ -4,12 +4,11 @@ then also the viewer, then also the Foxglove bridge with one client subscribed t
 channel; each step's difference is what that node adds."""
 from __future__ import annotations
 
-import json
 import signal
-import threading
 import time
 
 from loop import _cpu_seconds, _start
+from stack import FoxgloveClient
 
 STEPS = [('loop', 'reference,simulator,controller'),
          ('+ state_publisher', 'reference,simulator,controller,state'),
@@ -18,56 +17,22 @@ STEPS = [('loop', 'reference,simulator,controller'),
           'foxglove')]
 
 
-def _foxglove_client(stop: threading.Event, counts: dict) -> None:
-    from websockets.sync.client import connect
-
-    deadline = time.monotonic() + 30.0
-    while True:
-        try:
-            socket = connect('ws://127.0.0.1:8765', max_size=None,
-                             subprotocols=['foxglove.sdk.v1', 'foxglove.websocket.v1'])
-            break
-        except OSError:
-            if time.monotonic() > deadline:
-                return
-            time.sleep(0.5)
-    subscribed = set()
-    with socket:
-        while not stop.is_set():
-            try:
-                frame = socket.recv(timeout=0.5)
-            except TimeoutError:
-                continue
-            if isinstance(frame, str):
-                message = json.loads(frame)
-                if message['op'] == 'advertise':
-                    new = [c['id'] for c in message['channels'] if c['id'] not in subscribed]
-                    subscribed.update(new)
-                    socket.send(json.dumps({'op': 'subscribe', 'subscriptions': [
-                        {'id': c, 'channelId': c} for c in new]}))
-            else:
-                counts['frames'] = counts.get('frames', 0) + 1
-
-
 def bench_see(window: float = 15.0) -> dict:
     rows = []
     for name, nodes in STEPS:
         container = _start('scara_container', '--nodes', nodes)
-        stop, counts = threading.Event(), {}
-        client = None
+        client = FoxgloveClient()
         if 'foxglove' in nodes:
-            client = threading.Thread(target=_foxglove_client, args=(stop, counts),
-                                      daemon=True)
             client.start()
         try:
             time.sleep(6.0)  # start-up, discovery, the client subscribed
             before = _cpu_seconds(container.pid)
-            frames = counts.get('frames', 0)
+            frames = client.frames()
             time.sleep(window)
             cpu = (_cpu_seconds(container.pid) - before) / window
-            rate = (counts.get('frames', 0) - frames) / window
+            rate = (client.frames() - frames) / window
         finally:
-            stop.set()
+            client.stop.set()
             container.send_signal(signal.SIGTERM)
             container.wait(15)
         rows.append({'step': name, 'cpu': cpu, 'client_messages_per_s': rate})

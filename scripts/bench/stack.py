@@ -49,6 +49,10 @@ class FoxgloveClient(threading.Thread):
         self.channels: dict[int, str] = {}
         self.error = None
 
+    def frames(self) -> int:
+        """Message frames received so far, every channel."""
+        return sum(len(rows) for rows in list(self.received.values()))
+
     def run(self) -> None:
         from websockets.sync.client import connect
 
