@@ -4,6 +4,8 @@ Every figure is a ratio to a baseline timed in the same run on the same machine.
 """
 from __future__ import annotations
 
+import functools
+import importlib
 import json
 import os
 import pathlib
@@ -124,34 +126,8 @@ def bench_kinematics() -> dict:
 
 def show(group: str, result: dict) -> None:
     print(f'\n== {group} ==')
-    if group == 'loop':
-        from loop import show as show_loop
-
-        show_loop(result)
-    if group == 'services':
-        from services import show as show_services
-
-        show_services(result)
-    if group == 'record':
-        from record import show as show_record
-
-        show_record(result)
-    if group == 'action':
-        from action import show as show_action
-
-        show_action(result)
-    if group == 'see':
-        from see import show as show_see
-
-        show_see(result)
-    if group == 'identify':
-        from identify import show as show_identify
-
-        show_identify(result)
-    if group == 'stack':
-        from stack import show as show_stack
-
-        show_stack(result)
+    if group in MODULES:  # a group in its own module shows its own table
+        importlib.import_module(group).show(result)
     for row in result.get('per_call', []):
         print(f"{row['call']:<22} ours {row['ours_us']:7.2f} us   Pinocchio "
               f"{row['pinocchio_us']:6.2f} us   ratio {row['ratio']:5.2f} (target "
@@ -194,52 +170,21 @@ def bench_dynamics() -> dict:
     return {'per_call': rows}
 
 
-def bench_loop() -> dict:
-    from loop import bench_loop as run_loop
-
-    return run_loop(float(os.environ.get('SCARA_BENCH_LOOP_SECONDS', '60')))
-
-
-def bench_services() -> dict:
-    from services import bench_services as run_services
-
-    return run_services()
+#: Groups in a module of their own (scripts/bench/<group>.py: bench_<group>() and show()),
+#: with the environment variable of the seconds they run, if any.
+MODULES = {'services': None, 'loop': 'SCARA_BENCH_LOOP_SECONDS', 'record': None,
+           'action': None, 'see': None, 'identify': None,
+           'stack': 'SCARA_BENCH_STACK_SECONDS'}
 
 
-def bench_record() -> dict:
-    from record import bench_record as run_record
-
-    return run_record()
-
-
-def bench_action() -> dict:
-    from action import bench_action as run_action
-
-    return run_action()
-
-
-def bench_see() -> dict:
-    from see import bench_see as run_see
-
-    return run_see()
-
-
-def bench_identify() -> dict:
-    from identify import bench_identify as run_identify
-
-    return run_identify()
-
-
-def bench_stack() -> dict:
-    from stack import bench_stack as run_stack
-
-    return run_stack(float(os.environ.get('SCARA_BENCH_STACK_SECONDS', '60')))
+def bench_module(group: str) -> dict:
+    run = getattr(importlib.import_module(group), f'bench_{group}')
+    seconds = MODULES[group]
+    return run(float(os.environ[seconds])) if seconds and seconds in os.environ else run()
 
 
 GROUPS = {'kinematics': bench_kinematics, 'dynamics': bench_dynamics,
-          'services': bench_services, 'loop': bench_loop, 'record': bench_record,
-          'action': bench_action, 'see': bench_see, 'identify': bench_identify,
-          'stack': bench_stack}
+          **{group: functools.partial(bench_module, group) for group in MODULES}}
 
 
 def main(argv: list[str]) -> int:

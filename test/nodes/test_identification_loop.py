@@ -68,7 +68,6 @@ def test_identified_model_tracks_within_twice_the_perfect_model(loop, tmp_path):
                           '--out', str(identified), '--node', 'computed_torque_controller'],
                          capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stdout + run.stderr
-    print(run.stdout)
     assert 'condition number' in run.stdout and identified.with_suffix('.png').stat().st_size
     # the controller's block holds a whole robot with the learned masses and friction
     document = yaml.safe_load(identified.read_text())

@@ -217,13 +217,12 @@ def identify(prior: RobotDescription, samples: Samples,
     y = base.regressor(regressor(samples.q, samples.qd, samples.qdd))  # (N, 4, r)
     tau = samples.tau
     stacked = y.reshape(-1, base.rank)
-    _, norms = _scaled_condition(stacked)
+    condition, norms = _scaled_condition(stacked)
     weak = np.flatnonzero(norms < _EXCITED * norms.max())
     if weak.size:
         raise IdentificationError(
             'the motion does not excite ' + ', '.join(base.names[j] for j in weak)
             + ' (rank-deficient regressor): record an exciting motion (profile excitation)')
-    condition, _ = _scaled_condition(stacked)
     if not condition < 1e8:
         scaled = stacked / norms
         vector = np.linalg.svd(scaled)[2][-1]

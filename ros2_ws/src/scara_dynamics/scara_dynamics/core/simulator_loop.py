@@ -52,11 +52,8 @@ class MeasurementNoise:
                 raise ValueError(f'noise.{name} = {std.tolist()}: expected 4 standard '
                                  'deviations >= 0 in joint order')
         self.active = [bool(std.any()) for std in self.std]
+        self.enabled = any(self.active)  # read every tick: decided once
         self.rng = np.random.default_rng(seed)
-
-    @property
-    def enabled(self) -> bool:
-        return any(self.active)
 
     def measure(self, tick: Tick) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(q, qd, effort) of a tick as a sensor would report them."""
