@@ -9,12 +9,16 @@ subscriptions, timers and services of its nodes, takes *every* message that is
 ready (in the order the subscriptions were created, so a node can ask for its
 setpoints before its states) and calls the callbacks directly.
 
-Fixed-rate work runs here too, without a thread: a node lists schedules in
-``node.rate_schedules`` (objects with ``start()``, ``next_deadline()`` in
-monotonic ns and ``run_due(now)``: runtime.fixed_rate.FixedRate, attached with
-``add_schedule``);
-the wait ends at the earliest deadline and the due ticks run first. Several
-nodes can share one executor (one process, one thread: the container).
+Fixed-rate work runs here too: a node lists schedules in ``node.rate_schedules``
+(objects with ``start()``, ``next_deadline()`` in monotonic ns and
+``run_due(now)``: runtime.fixed_rate.FixedRate, attached with ``add_schedule``).
+The spinning thread runs them, sleeping until the earliest deadline; a second
+thread waits on the middleware's entities, and one lock keeps every callback
+and tick one at a time, so nodes see a single thread. (One rmw_wait costs
+~30 us of CPU here, attaching and detaching every entity: a 1 kHz schedule
+that waited through it paid that every tick; a sleep does not, and the wait
+thread wakes only when something comes.) Several nodes can share one
+executor (one process: the container).
 
 Entities created while spinning (a recorder subscribing to topics as they are
 discovered) join within PARAMETER_POLL_NS. Services are answered: the node's
@@ -37,6 +41,7 @@ from __future__ import annotations
 
 import contextlib
 import ctypes
+import threading
 import time
 import traceback
 from typing import Callable
@@ -85,6 +90,7 @@ class StreamExecutor:
         self.batch_ns = int(batch * 1e9)
         self.nodes: list[Node] = []
         self._tasks: list[tuple[Task, ThrottledLog | None]] = []
+        self._lock = threading.Lock()
 
     def add_node(self, node: Node) -> None:
         if node in self.nodes:
@@ -135,17 +141,47 @@ class StreamExecutor:
         reduce_timer_slack()
         context = self.nodes[0].context
         schedules = [s for n in self.nodes for s in getattr(n, 'rate_schedules', ())]
+        if not schedules:
+            self._serve(context)
+            return
+        # The schedules run on this thread, between plain sleeps; the middleware's entities
+        # are waited on by a second thread. One lock keeps the callbacks one at a time.
+        server = threading.Thread(target=self._serve, args=(context,), name='stream-wait',
+                                  daemon=True)
         for schedule in schedules:
             schedule.start()
+        server.start()
+        try:
+            self._run_schedules(context, schedules)
+        except Exception:
+            if context.ok():
+                raise
+        finally:
+            server.join(2 * self.poll_ns * 1e-9 + 1.0)
+
+    def _run_schedules(self, context, schedules) -> None:
+        lock = self._lock
+        while context.ok():
+            pause = min(s.next_deadline() for s in schedules) - time.monotonic_ns()
+            if pause > 0:
+                time.sleep(pause * 1e-9)
+            with lock:
+                if not context.ok():
+                    return
+                now = time.monotonic_ns()
+                for schedule in schedules:
+                    schedule.run_due(now)
+
+    def _serve(self, context) -> None:
         try:
             while context.ok():  # again whenever a node adds or removes an entity
-                self._spin_entities(context, schedules)
+                self._spin_entities(context)
         except Exception:
             if context.ok():
                 raise
             # shut down by SIGINT/SIGTERM in the middle of a wait or a take: done
 
-    def _spin_entities(self, context, schedules) -> None:
+    def _spin_entities(self, context) -> None:
         counts = self._entity_counts()
         subscriptions = [(s, ThrottledLog(n.get_logger())) for n in self.nodes
                          for s in n.subscriptions]
@@ -195,44 +231,40 @@ class StreamExecutor:
                 timeout = min(self.poll_ns, next_full - now)
                 if self._tasks:
                     timeout = min(timeout, TASK_POLL_NS)
-                if schedules:
-                    deadline = min(s.next_deadline() for s in schedules)
-                    timeout = min(timeout, deadline - now)
                 if self.batch_ns:  # let a batch of messages gather first
                     pause = last_wake + self.batch_ns - time.monotonic_ns()
-                    if schedules:
-                        pause = min(pause, deadline - time.monotonic_ns())
                     if pause > 0:
                         time.sleep(pause * 1e-9)
                     last_wake = time.monotonic_ns()
                 wait_set.wait(max(0, timeout))
-                if not context.ok():
-                    return
-                if schedules:
-                    now = time.monotonic_ns()
-                    for schedule in schedules:
-                        schedule.run_due(now)
-                ready = wait_set.get_ready_entities('subscription')
-                for sub, log in subscriptions:
-                    if sub.handle.pointer in ready:
-                        self._drain(sub, log)
-                ready = wait_set.get_ready_entities('timer')
-                for timer, log in timers:
-                    if timer.handle.pointer in ready and timer.handle.is_timer_ready():
-                        timer.handle.call_timer()
-                        self._call(log, timer.callback)
-                ready = wait_set.get_ready_entities('service')
-                for service, log in waiting:
-                    if service.handle.pointer in ready:
-                        self._answer(service, log)
-                for waitable, log in waitables:
-                    if waitable.is_ready(wait_set):
-                        task = Task(waitable.execute, (waitable.take_data(),), executor=self)
-                        self._step(task, log)
-                        if not task.done():
-                            self._tasks.append((task, log))
-                if self._tasks:
-                    self._run_tasks()
+                with self._lock:
+                    if not context.ok():
+                        return
+                    self._handle(wait_set, subscriptions, timers, waiting, waitables)
+
+    def _handle(self, wait_set, subscriptions, timers, waiting, waitables) -> None:
+        """Everything the wait found ready, then the pending tasks."""
+        ready = wait_set.get_ready_entities('subscription')
+        for sub, log in subscriptions:
+            if sub.handle.pointer in ready:
+                self._drain(sub, log)
+        ready = wait_set.get_ready_entities('timer')
+        for timer, log in timers:
+            if timer.handle.pointer in ready and timer.handle.is_timer_ready():
+                timer.handle.call_timer()
+                self._call(log, timer.callback)
+        ready = wait_set.get_ready_entities('service')
+        for service, log in waiting:
+            if service.handle.pointer in ready:
+                self._answer(service, log)
+        for waitable, log in waitables:
+            if waitable.is_ready(wait_set):
+                task = Task(waitable.execute, (waitable.take_data(),), executor=self)
+                self._step(task, log)
+                if not task.done():
+                    self._tasks.append((task, log))
+        if self._tasks:
+            self._run_tasks()
 
     def _drain(self, sub, log: ThrottledLog) -> None:
         handle, msg_type, raw, callback = sub.handle, sub.msg_type, sub.raw, sub.callback
