@@ -1,7 +1,8 @@
 """The suite's launcher for the pip runtime (no `launch` package there); see launch.sh.
 
 Starts the nodes (by default in one scara_container: the 1 kHz loop needs it on
-two cores, DESIGN §4) and, with --record, the bag recorder; prints what it
+two cores, DESIGN §4) and, with --record, the bag recorder (hosted in the
+container; its own process in the processes deployment); prints what it
 started and where the logs are; on SIGINT/SIGTERM or at the end of --duration
 stops the nodes, then the recorder (which finishes its bag), and exits 0; if a
 process dies it says which, stops the rest and exits 1. Children run in their
@@ -131,9 +132,11 @@ def suite(args) -> tuple:
 
 def commands(args) -> list[tuple[str, list[str]]]:
     ros = ros_arguments(args)
-    if args.deployment == 'container':
+    if args.deployment == 'container':  # the recorder is hosted too
+        record = ['--record', str(pathlib.Path(args.record).resolve())] if args.record else []
         started = [('scara_container', [executable('scara_dynamics', 'scara_container'),
-                                        '--nodes', ','.join(n.key for n in suite(args)), *ros])]
+                                        '--nodes', ','.join(n.key for n in suite(args)),
+                                        *record, *ros])]
     else:
         started = [(n.executable, [executable(n.package, n.executable), *ros])
                    for n in suite(args)]
@@ -200,7 +203,7 @@ class Launcher:
         args = self.args
         print(f'[launch] {args.deployment} deployment in {args.namespace}, simulator '
               f'{args.mode}, reference {args.profile}; logs in {self.log_dir}', flush=True)
-        if args.record:
+        if args.record and args.deployment == 'processes':
             self.recorder = self.start('bag_recorder', [
                 executable('scara_dynamics', 'bag_recorder'), str(pathlib.Path(
                     args.record).resolve()), '--ros-args', '-r', f'__ns:={args.namespace}'])
@@ -235,9 +238,8 @@ class Launcher:
         clean = self.stop(self.nodes)
         if self.recorder is not None:
             clean = self.stop({'bag_recorder': self.recorder}) and clean
-            if died is None or died[0] != 'bag_recorder':
-                print(f'[launch] bag written to {pathlib.Path(args.record).resolve()}',
-                      flush=True)
+        if args.record and (died is None or died[0] not in ('bag_recorder', 'scara_container')):
+            print(f'[launch] bag written to {pathlib.Path(args.record).resolve()}', flush=True)
         if startup_error is not None:
             print(startup_error, file=sys.stderr, flush=True)
             return 2

@@ -1,7 +1,9 @@
-"""Recorder throughput and loss: JointState published at 1 kHz and 5 kHz by another
-process for ``seconds``, recorded by bag_recorder, counted back with rosbags. The
-recorder's CPU is compared in the same run with its executor waking once a message
-(SCARA_EXECUTOR=stream, the baseline) and batched (its default: one wake per 10 ms)."""
+"""Recorder throughput, loss and CPU: JointState published by another process on one topic
+at 1 kHz and 5 kHz, and on five topics at 1 kHz each, for ``seconds``, recorded by
+bag_recorder, counted back with rosbags. The recorder's CPU is taken over the publishing
+window (start-up and discovery excluded) and compared in the same run with its executor
+waking once a message (SCARA_EXECUTOR=stream, the baseline) and batched (its default:
+one wake per 10 ms)."""
 from __future__ import annotations
 
 import json
@@ -14,6 +16,8 @@ import tempfile
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 HERE = pathlib.Path(__file__).resolve().parent
 RECORDER = ROOT / 'ros2_ws/install/scara_dynamics/lib/scara_dynamics/bag_recorder'
+#: (topics, rate of each in Hz)
+CASES = ((1, 1000.0), (1, 5000.0), (5, 1000.0))
 
 
 def _cpu_seconds(pid: int) -> float:
@@ -21,47 +25,53 @@ def _cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / 100.0
 
 
-def measure(rate: float, seconds: float, executor: str = 'batched') -> dict:
+def measure(topics: int, rate: float, seconds: float, executor: str = 'batched') -> dict:
+    import collections
     import os
 
     from rosbags.rosbag2 import Reader
 
+    names = [f'/benchrec/joint_states_{k}' for k in range(topics)]
     with tempfile.TemporaryDirectory() as tmp:
         bag = pathlib.Path(tmp) / 'bag'
-        recorder = subprocess.Popen([str(RECORDER), str(bag), '--ros-args', '-r',
+        recorder = subprocess.Popen([str(RECORDER), str(bag), *names, '--ros-args', '-r',
                                      '__ns:=/benchrec'], stdout=subprocess.DEVNULL,
                                     stderr=subprocess.DEVNULL,
                                     env={**os.environ, 'SCARA_EXECUTOR': executor})
         try:
             publisher = subprocess.Popen([sys.executable, str(HERE / 'stream_publisher.py'),
-                                          '/benchrec/joint_states', str(rate), str(seconds)],
+                                          ','.join(names), str(rate), str(seconds)],
                                          stdout=subprocess.PIPE, text=True)
-            cpu = None
-            out, _ = publisher.communicate(timeout=seconds + 120)
+            assert publisher.stdout.readline().strip() == 'publishing'
             cpu = _cpu_seconds(recorder.pid)
+            out, _ = publisher.communicate(timeout=seconds + 120)
+            cpu = _cpu_seconds(recorder.pid) - cpu
             sent = json.loads(out)
         finally:
             recorder.send_signal(signal.SIGINT)
             code = recorder.wait(30)
         with Reader(bag) as reader:
-            stamps = [int.from_bytes(raw[4:8], 'little') for _, _, raw in reader.messages()]
-    recorded = len(stamps)
-    return {'rate_hz': rate, 'executor': executor, 'published': sent['published'], 'recorded': recorded,
-            'lost': sent['published'] - len(set(stamps)),
+            stamps = collections.defaultdict(set)
+            for connection, _, raw in reader.messages():
+                stamps[connection.topic].add(int.from_bytes(raw[4:8], 'little'))
+    recorded = sum(len(s) for s in stamps.values())
+    return {'topics': topics, 'rate_hz': rate, 'executor': executor,
+            'published': sent['published'], 'recorded': recorded,
+            'lost': sent['published'] - recorded,
             'throughput_per_s': recorded / sent['seconds'],
-            'recorder_cpu_s_per_s': cpu / sent['seconds'] if cpu else None,
-            'recorder_exit': code}
+            'recorder_cpu_s_per_s': cpu / sent['seconds'], 'recorder_exit': code}
 
 
 def bench_record(seconds: float = 10.0) -> dict:
-    return {'runs': [measure(rate, seconds, executor) for rate in (1000.0, 5000.0)
+    return {'runs': [measure(topics, rate, seconds, executor) for topics, rate in CASES
                      for executor in ('stream', 'batched')],
             'target': 'every message in the bag'}
 
 
 def show(result: dict) -> None:
     for run in result['runs']:
-        print(f"  {run['rate_hz']:.0f} Hz, {run['executor']:<7}: published {run['published']}, in the bag "
-              f"{run['recorded']}, lost {run['lost']} (target 0); recorder "
-              f"{run['throughput_per_s']:.0f} msg/s at {run['recorder_cpu_s_per_s'] * 100:.0f} "
-              f"% CPU (whole process, incl. start-up); exit {run['recorder_exit']}")
+        print(f"  {run['topics']} x {run['rate_hz']:.0f} Hz, {run['executor']:<7}: published "
+              f"{run['published']}, in the bag {run['recorded']}, lost {run['lost']} (target 0); "
+              f"recorder {run['throughput_per_s']:.0f} msg/s at "
+              f"{run['recorder_cpu_s_per_s'] * 100:.0f} % CPU while publishing; exit "
+              f"{run['recorder_exit']}")

@@ -54,6 +54,7 @@ class FoxgloveClient(threading.Thread):
         return sum(len(rows) for rows in list(self.received.values()))
 
     def run(self) -> None:
+        from websockets.exceptions import ConnectionClosed
         from websockets.sync.client import connect
 
         deadline = time.monotonic() + 60.0
@@ -74,6 +75,8 @@ class FoxgloveClient(threading.Thread):
                     frame = socket.recv(timeout=0.5)
                 except TimeoutError:
                     continue
+                except ConnectionClosed:  # the bridge stopped first: the run is over
+                    return
                 if isinstance(frame, str):
                     message = json.loads(frame)
                     if message.get('op') == 'advertise':

@@ -51,11 +51,16 @@ def gone(pid: int) -> bool:
         return stat.read().rsplit(')', 1)[1].split()[0] == 'Z'
 
 
-@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
-def test_the_suite_answers_records_and_stops_on_a_signal(ros_client, tmp_path, sig):
+@pytest.mark.parametrize('sig, deployment', [(signal.SIGINT, 'container'),
+                                             (signal.SIGTERM, 'container'),
+                                             (signal.SIGTERM, 'processes')])
+def test_the_suite_answers_records_and_stops_on_a_signal(
+        ros_client, tmp_path, sig, deployment):
     bag = tmp_path / 'bag'
-    launch = Launch(tmp_path, '--record', str(bag))
-    pids = launch.pids(2)
+    launch = Launch(tmp_path, '--record', str(bag), '--deployment', deployment)
+    # the container hosts the recorder; processes: the recorder and the seven nodes
+    pids = launch.pids(1 if deployment == 'container' else 8)
+    assert ('bag_recorder' in pids) == (deployment == 'processes'), pids
     client = service_client(ros_client, ComputeFK, '/scara/compute_fk', timeout=60.0)
     node, executor = ros_client
     future = client.call_async(ComputeFK.Request(positions=[0.08, 0.3, 0.2, 0.05]))

@@ -10,6 +10,10 @@ StreamExecutor thread, so a 1 kHz loop wakes one process instead of three.
 Topics between hosted nodes are delivered in-process (runtime.intra_process;
 ``--no-intra-process`` turns it off) and over DDS to every outside subscriber.
 Node selection: ``--nodes`` with names from nodes.HOSTABLE (default: the control loop).
+``--record DIR`` hosts the bag recorder too (bag.recorder: every topic of the
+namespace): its raw subscriptions are taken after every tick of the hosted
+schedules, so a 1 kHz recording costs no DDS hop to another process and no
+wake-up of its own; ``bag_recorder`` stays the standalone recorder.
 """
 from __future__ import annotations
 
@@ -34,6 +38,8 @@ def parse(argv: list[str]) -> argparse.Namespace:
                         help=f'nodes to host, in any order (default: {",".join(LOOP)})')
     parser.add_argument('--no-intra-process', action='store_true',
                         help='deliver the hosted nodes\' topics to one another over DDS too')
+    parser.add_argument('--record', metavar='DIR',
+                        help='also record every topic of the namespace to this bag')
     args = parser.parse_args(argv[1:])
     names = [n for group in args.nodes for n in group.split(',') if n] or list(LOOP)
     unknown = [n for n in names if n not in _BY_KEY]
@@ -49,8 +55,11 @@ def main(args=None) -> int:
         options = parse(plain_arguments(argv))
     except StartupError as error:
         return report(argv, str(error))
-    return run([_BY_KEY[name].node_class() for name in options.nodes], argv,
-               intra_process=not options.no_intra_process)
+    factories = [_BY_KEY[name].node_class() for name in options.nodes]
+    if options.record:
+        from ..bag.recorder import BagRecorder
+        factories.append(lambda: BagRecorder(options.record, []))
+    return run(factories, argv, intra_process=not options.no_intra_process)
 
 
 if __name__ == '__main__':

@@ -17,8 +17,11 @@ thread waits on the middleware's entities, and one lock keeps every callback
 and tick one at a time, so nodes see a single thread. (One rmw_wait costs
 ~30 us of CPU here, attaching and detaching every entity: a 1 kHz schedule
 that waited through it paid that every tick; a sleep does not, and the wait
-thread wakes only when something comes.) Several nodes can share one
-executor (one process: the container).
+thread wakes only when something comes.) Raw subscriptions (a recorder's, a
+bridge's: thousands of messages a second that only need to be stored or
+forwarded) are then not waited on at all: every message they hold is taken
+after each tick, so they cost no wake-up of their own. Several nodes can
+share one executor (one process: the container).
 
 Entities created while spinning (a recorder subscribing to topics as they are
 discovered) join within PARAMETER_POLL_NS. Services are answered: the node's
@@ -91,6 +94,8 @@ class StreamExecutor:
         self.nodes: list[Node] = []
         self._tasks: list[tuple[Task, ThrottledLog | None]] = []
         self._lock = threading.Lock()
+        self._polling = False  # raw subscriptions taken after each tick, not waited on
+        self._polled: list = []
 
     def add_node(self, node: Node) -> None:
         if node in self.nodes:
@@ -146,6 +151,7 @@ class StreamExecutor:
             return
         # The schedules run on this thread, between plain sleeps; the middleware's entities
         # are waited on by a second thread. One lock keeps the callbacks one at a time.
+        self._polling = True
         server = threading.Thread(target=self._serve, args=(context,), name='stream-wait',
                                   daemon=True)
         for schedule in schedules:
@@ -171,6 +177,8 @@ class StreamExecutor:
                 now = time.monotonic_ns()
                 for schedule in schedules:
                     schedule.run_due(now)
+                for sub, log in self._polled:
+                    self._drain(sub, log)
 
     def _serve(self, context) -> None:
         try:
@@ -185,6 +193,9 @@ class StreamExecutor:
         counts = self._entity_counts()
         subscriptions = [(s, ThrottledLog(n.get_logger())) for n in self.nodes
                          for s in n.subscriptions]
+        if self._polling:  # raw subscriptions are taken after every tick instead
+            self._polled = [(s, log) for s, log in subscriptions if s.raw]
+            subscriptions = [(s, log) for s, log in subscriptions if not s.raw]
         timers = [(t, ThrottledLog(n.get_logger())) for n in self.nodes for t in n.timers]
         services = [(s, ThrottledLog(n.get_logger())) for n in self.nodes for s in n.services]
         # rmw_wait attaches every entity on every call: the parameter services (six per
