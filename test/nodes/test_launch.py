@@ -42,6 +42,26 @@ class Launch:
         return self.process.wait(timeout)
 
 
+@pytest.fixture
+def start_launch(tmp_path):
+    """Start scripts/launch.sh; a launcher a failed test left running is stopped (SIGTERM:
+    it stops its nodes), so no suite outlives its test."""
+    started = []
+
+    def start(*args) -> Launch:
+        started.append(Launch(tmp_path, *args))
+        return started[-1]
+    yield start
+    for launch in started:
+        if launch.process.poll() is None:
+            launch.process.send_signal(signal.SIGTERM)
+            try:
+                launch.process.wait(30)
+            except subprocess.TimeoutExpired:
+                launch.process.kill()
+                launch.process.wait()
+
+
 def gone(pid: int) -> bool:
     try:
         os.kill(pid, 0)
@@ -55,9 +75,9 @@ def gone(pid: int) -> bool:
                                              (signal.SIGTERM, 'container'),
                                              (signal.SIGTERM, 'processes')])
 def test_the_suite_answers_records_and_stops_on_a_signal(
-        ros_client, tmp_path, sig, deployment):
+        ros_client, tmp_path, start_launch, sig, deployment):
     bag = tmp_path / 'bag'
-    launch = Launch(tmp_path, '--record', str(bag), '--deployment', deployment)
+    launch = start_launch('--record', str(bag), '--deployment', deployment)
     # the container hosts the recorder; processes: the recorder and the seven nodes
     pids = launch.pids(1 if deployment == 'container' else 8)
     assert ('bag_recorder' in pids) == (deployment == 'processes'), pids
@@ -82,8 +102,8 @@ def test_the_suite_answers_records_and_stops_on_a_signal(
         assert topics.get(topic, 0) > 500, topics
 
 
-def test_a_dying_node_is_named_and_the_rest_stopped(tmp_path):
-    launch = Launch(tmp_path, '--deployment', 'processes')
+def test_a_dying_node_is_named_and_the_rest_stopped(start_launch):
+    launch = start_launch('--deployment', 'processes')
     pids = launch.pids(6)
     time.sleep(3.0)
     os.kill(pids['reference_generator'], signal.SIGKILL)
@@ -93,8 +113,8 @@ def test_a_dying_node_is_named_and_the_rest_stopped(tmp_path):
     assert all(gone(pid) for pid in pids.values())
 
 
-def test_duration_ends_the_run_cleanly(tmp_path):
-    launch = Launch(tmp_path, '--duration', '3', '--mode', 'kinematic', '--profile', 'quintic')
+def test_duration_ends_the_run_cleanly(tmp_path, start_launch):
+    launch = start_launch('--duration', '3', '--mode', 'kinematic', '--profile', 'quintic')
     assert launch.wait() == 0, launch.output()
     log = (tmp_path / 'logs' / 'scara_container.log').read_text()
     assert 'kinematic simulator' in log and 'quintic reference' in log

@@ -123,9 +123,7 @@ class JointStateSimulator(Node):
             return
         self.loop.add_setpoint(stamp_ns(msg.header.stamp), q, qd, qdd)
 
-    def on_tick(self, k: int) -> None:
-        if not self.context.ok():
-            return
+    def on_tick(self, k: int) -> None:  # the executor stops ticking at shutdown
         stamp = self.schedule.stamp_ns(k)
         tick = self.loop.tick(k, stamp, time.monotonic_ns())
         if tick.skipped:

@@ -118,9 +118,7 @@ class ReferenceGenerator(Node):
                        f'{series_condition(self.description, self.profile.current.series):.3g}')
         self.get_logger().info(f'{name} reference at {rate:g} Hz ({length})')
 
-    def on_tick(self, k: int) -> None:
-        if not self.context.ok():
-            return
+    def on_tick(self, k: int) -> None:  # the executor stops ticking at shutdown
         try:
             q, qd, qdd = self.profile.current.sample(k * self.dt)
             self.last = q

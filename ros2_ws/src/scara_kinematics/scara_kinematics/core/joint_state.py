@@ -6,6 +6,8 @@ The messages are only read (duck-typed): no rclpy import here.
 """
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .checks import InputError, NonFiniteInput
@@ -40,7 +42,9 @@ class JointStateReader:
         if unknown:
             raise InputError(f'unknown joints {unknown} in name (expected '
                              f'{list(self.joint_names)})')
-        self._order = np.array([index[n] for n in self.joint_names])
+        order = [index[n] for n in self.joint_names]
+        # None: the names are in the robot's order already (no permutation to apply)
+        self._order = None if order == list(range(len(names))) else np.array(order)
         self._names = names
         return self._order
 
@@ -56,11 +60,13 @@ class JointStateReader:
 
 def mapped_field(values, order, count: int, what: str) -> np.ndarray:
     """One array field of a message with ``count`` names, put in joint order by ``order``
-    (from JointStateReader.order); InputError on a wrong length, NonFiniteInput on NaN/inf."""
+    (from JointStateReader.order: None when no permutation is needed); InputError on a
+    wrong length, NonFiniteInput on NaN/inf. A new array: the message may be reused."""
     if len(values) != count:
         raise InputError(f'{what} has {len(values)} values for {count} names')
-    array = np.asarray(values, dtype=float)[order]
-    if not np.isfinite(array).all():
+    array = np.array(values, dtype=float) if order is None else \
+        np.asarray(values, dtype=float)[order]
+    if not all(map(math.isfinite, values)):  # a 1 kHz stream: cheaper than numpy's
         raise NonFiniteInput(f'{what} {array.tolist()} is not finite')
     return array
 

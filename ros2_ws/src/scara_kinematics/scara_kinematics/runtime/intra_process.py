@@ -8,7 +8,9 @@ among them: the subscriber's callback is called with the published message
 object, synchronously, and its DDS subscription is destroyed so nothing is
 delivered twice. The DDS write still happens whenever a subscriber outside
 the process is matched (recorders, observers, other stacks), so the topic
-looks the same from outside.
+looks the same from outside. The other volatile publishers of the hosted nodes
+write only when a subscriber is matched too: with nobody listening, rclpy would
+still convert and serialize every message (~30 us of a 1 kHz tick here).
 
 Callbacks get the publisher's message object: they must not keep or modify it
 (the suite's nodes copy what they keep into arrays). A callback that raises is
@@ -19,6 +21,7 @@ from __future__ import annotations
 import traceback
 
 from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy
 
 from .throttled_log import ThrottledLog
 
@@ -50,6 +53,8 @@ def connect(nodes: list[Node]) -> list[str]:
             if local:
                 publisher.publish = _publish_to(publisher, local)
                 wired.append(publisher.topic_name)
+            elif publisher.qos_profile.durability == DurabilityPolicy.VOLATILE:
+                publisher.publish = _publish_to(publisher, [])  # latched ones always write
     return wired
 
 

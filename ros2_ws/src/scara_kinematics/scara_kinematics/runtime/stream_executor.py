@@ -167,7 +167,7 @@ class StreamExecutor:
 
     def _run_schedules(self, context, schedules) -> None:
         lock = self._lock
-        while context.ok():
+        while True:
             pause = min(s.next_deadline() for s in schedules) - time.monotonic_ns()
             if pause > 0:
                 time.sleep(pause * 1e-9)
