@@ -5,7 +5,8 @@ scara_container with in-process delivery) with an observer process-side
 capture (raw subscriptions on a StreamExecutor thread, decoded afterwards):
 - lost messages: joint_states stamps missing from the 1 ms grid, joint states
   without the controller_state of their stamp, effort_command count short of
-  the joint states;
+  the joint states (answers are awaited 0.3 s past the window, so the answer to
+  its last joint state, still in flight, is not counted lost);
 - latency: controller_state receive time minus the receive time of the joint
   state it answers (both seen by the observer: the controller's reaction,
   DDS hop included), and controller_state receive time minus its stamp (end to
@@ -112,17 +113,18 @@ def measure(deployment: str, seconds: float, observer: Observer) -> dict:
         cpu = {name: (_cpu_seconds(p.pid) - cpu[name]) / elapsed for name, p in processes.items()}
         observer_cpu = (time.process_time() - mine) / elapsed
         end = observer.marks()
+        time.sleep(0.3)  # the answers to the window's last joint states are still coming
+        settled = observer.marks()
         alive = {name: p.poll() is None for name, p in processes.items()}
     finally:
         for process in processes.values():
             process.send_signal(signal.SIGTERM)
         codes = {name: p.wait(15) for name, p in processes.items()}
     capture = observer.capture
-    raw = {topic: capture.raw[topic][marks[topic]:end[topic]] for topic in marks}
     states = capture.messages('/scara/joint_states', marks['/scara/joint_states'])
     states = states[:end['/scara/joint_states'] - marks['/scara/joint_states']]
     answers = capture.messages('/scara/controller_state', marks['/scara/controller_state'])
-    answers = answers[:end['/scara/controller_state'] - marks['/scara/controller_state']]
+    answers = answers[:settled['/scara/controller_state'] - marks['/scara/controller_state']]
     t_state = {_stamp(m): t for t, m in states}
     stamps = np.array(sorted(t_state))
     grid = (stamps - stamps[0]) // TICK_NS
@@ -137,7 +139,12 @@ def measure(deployment: str, seconds: float, observer: Observer) -> dict:
     received = np.array([t for t, _ in states], dtype=np.int64)
     jitter = np.abs(np.diff(received) - TICK_NS) * 1e-6
     errors = np.array([tracking[s][1].error for s in inside])
-    efforts = len(raw['/scara/effort_command'])
+    # efforts answering the window's joint states: from the first one's arrival to the
+    # arrival of the last answer (an effort is published just before its controller_state)
+    answered_at = [t for t, m in answers if first <= _stamp(m) <= last]
+    efforts = sum(1 for t, _ in capture.raw['/scara/effort_command'][
+        marks['/scara/effort_command']:settled['/scara/effort_command']]
+        if t_state[first] <= t <= max(answered_at, default=0) + 500_000)
     return {
         'deployment': deployment, 'seconds': elapsed, 'exit_codes': codes, 'alive': alive,
         'joint_states': len(states), 'joint_states_lost': lost_states,
