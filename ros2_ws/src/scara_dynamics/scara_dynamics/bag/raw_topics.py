@@ -6,6 +6,9 @@ ros2msg definition (bag.mcap_writer) and type hash come with it.
 
 By default a node takes every topic under its namespace and ``/tf``, ``/tf_static``
 (with robot_description they make a scene: Foxglove draws the arm moving).
+Hosted in the scara_container beside the publishers of a topic, a node gets its
+bytes in-process instead (runtime.intra_process.attach_raw): serialized once, no
+DDS write or take.
 """
 from __future__ import annotations
 
@@ -16,6 +19,7 @@ from typing import Callable
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from scara_kinematics.core.stamps import NS_PER_S
+from scara_kinematics.runtime.intra_process import attach_raw
 from scara_kinematics.runtime.throttled_log import ThrottledLog
 
 from .mcap_writer import INFINITE, BagError, message_definition, share_msg_reader
@@ -108,8 +112,13 @@ class RawTopics:
             found = RawTopic(topic, type_name, definition,
                              [qos_dict(p.qos_profile) for p in publishers],
                              str(publishers[0].topic_type_hash))
+            callback = self.on_topic(found)
+            if attach_raw(node, topic, message_type, publishers, callback):
+                self.subscriptions[topic] = None  # its publishers are hosted beside us
+                node.get_logger().info(f'{self.doing} {topic} ({type_name}) in-process')
+                continue
             self.subscriptions[topic] = node.create_subscription(
-                message_type, topic, self.on_topic(found), qos, raw=True)
+                message_type, topic, callback, qos, raw=True)
             node.get_logger().info(f'{self.doing} {topic} ({type_name})')
 
 

@@ -12,35 +12,114 @@ looks the same from outside. The other volatile publishers of the hosted nodes
 write only when a subscriber is matched too: with nobody listening, rclpy would
 still convert and serialize every message (~30 us of a 1 kHz tick here).
 
+Hosted consumers of bytes (the recorder's and the bridge's raw subscriptions,
+bag.raw_topics) are fed the same way, ``attach_raw``: a topic whose every
+publisher is hosted is serialized once per message, in Python (runtime.cdr:
+rmw's exact bytes), and the bytes go to each raw consumer and, when an outside
+subscriber is matched, to DDS as a serialized publish; no DDS write or take
+is spent on the hosted consumers. Latched (transient-local) topics keep their
+DDS subscriptions: their history is what a late subscriber needs.
+
 Callbacks get the publisher's message object: they must not keep or modify it
 (the suite's nodes copy what they keep into arrays). A callback that raises is
 logged by the subscriber's node and the publisher goes on.
 """
 from __future__ import annotations
 
+import time
 import traceback
 
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy
 
+from .cdr import encoder
 from .throttled_log import ThrottledLog
+
+#: topic: the fan-outs of its hosted volatile publishers (one process, one container)
+_HOSTED: dict[str, list['Fanout']] = {}
+#: raw deliveries held until the executor's tick is over (see deliver_after_ticks)
+_deferred: list | None = None
+
+
+def deliver_after_ticks():
+    """Hold raw deliveries until the returned ``flush()`` is called (the executor calls it
+    after each round of ticks): a bridge then hands its server a tick's messages at once,
+    which its threads send in one wake (half their CPU, bench.sh see)."""
+    global _deferred
+    _deferred = pending = []
+
+    def flush() -> None:
+        while pending:
+            data, info, consumers = pending.pop(0)
+            for deliver in consumers:
+                deliver(data, info)
+    return flush
 
 
 def _local_callback(node: Node, callback):
     log = ThrottledLog(node.get_logger())
 
-    def deliver(msg) -> None:
+    def deliver(*args) -> None:
         try:
-            callback(msg)
+            callback(*args)
         except Exception:
             if node.context.ok():
                 log.error('intra', f'intra-process callback failed:\n{traceback.format_exc()}')
     return deliver
 
 
+class Fanout:
+    """A hosted publisher's ``publish``: to its in-process subscribers (message objects),
+    its in-process raw consumers (bytes, serialized once) and DDS when an outside
+    subscriber is matched."""
+
+    def __init__(self, node: Node, publisher, local: list) -> None:
+        self.node = (node.get_name(), node.get_namespace())
+        self.msg_type = publisher.msg_type
+        self.local = local
+        self.raw: list = []
+        self.encode = None
+        self.sequence = 0
+        self._dds_publish = publisher.publish
+        self._matched = publisher.get_subscription_count
+        publisher.publish = self.publish
+
+    def add_raw(self, node: Node, callback) -> bool:
+        """Feed ``callback(data, info)`` (info as rclpy gives a raw subscription: rmw's
+        timestamps and sequence numbers); False if the type cannot be encoded here."""
+        if self.encode is None:
+            try:
+                self.encode = encoder(self.msg_type)
+            except ValueError:
+                return False
+        self.raw.append(_local_callback(node, callback))
+        return True
+
+    def publish(self, msg) -> None:
+        if self.raw:
+            data = self.encode(msg)
+            if self._matched():  # someone outside the process listens
+                self._dds_publish(data)
+            now = time.time_ns()
+            self.sequence += 1
+            info = {'source_timestamp': now, 'received_timestamp': now,
+                    'publication_sequence_number': self.sequence,
+                    'reception_sequence_number': self.sequence}
+            if _deferred is not None:
+                _deferred.append((data, info, self.raw))
+            else:
+                for deliver in self.raw:
+                    deliver(data, info)
+        elif self._matched():
+            self._dds_publish(msg)
+        for deliver in self.local:
+            deliver(msg)
+
+
 def connect(nodes: list[Node]) -> list[str]:
     """Wire same-topic publishers and subscriptions of ``nodes``; returns the topics wired."""
     wired = []
+    _HOSTED.clear()
     for node in nodes:
         for publisher in list(node.publishers):
             local = []
@@ -51,20 +130,23 @@ def connect(nodes: list[Node]) -> list[str]:
                         local.append(_local_callback(other, sub.callback))
                         other.destroy_subscription(sub)
             if local:
-                publisher.publish = _publish_to(publisher, local)
                 wired.append(publisher.topic_name)
-            elif publisher.qos_profile.durability == DurabilityPolicy.VOLATILE:
-                publisher.publish = _publish_to(publisher, [])  # latched ones always write
+            if local or publisher.qos_profile.durability == DurabilityPolicy.VOLATILE:
+                # latched publishers keep writing to DDS: their history serves late joiners
+                _HOSTED.setdefault(publisher.topic_name, []).append(
+                    Fanout(node, publisher, local))
     return wired
 
 
-def _publish_to(publisher, local):
-    dds_publish = publisher.publish
-    matched = publisher.get_subscription_count
-
-    def publish(msg) -> None:
-        if matched():  # someone outside the process listens
-            dds_publish(msg)
-        for deliver in local:
-            deliver(msg)
-    return publish
+def attach_raw(node: Node, topic: str, msg_type, publishers, callback) -> bool:
+    """Feed ``callback(data, info)`` the bytes of ``topic`` in-process if every one of its
+    ``publishers`` (rclpy's TopicEndpointInfo) is a hosted volatile publisher of
+    ``msg_type``; False (subscribe over DDS instead) otherwise."""
+    fanouts = _HOSTED.get(topic, [])
+    hosted = {f.node for f in fanouts}
+    if not fanouts or any(f.msg_type is not msg_type for f in fanouts) or any(
+            (p.node_name, p.node_namespace) not in hosted for p in publishers):
+        return False
+    if len(publishers) != len(fanouts):
+        return False
+    return all(f.add_raw(node, callback) for f in fanouts)

@@ -113,6 +113,9 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
             wired = connect(nodes)
             nodes[0].get_logger().info(f'intra-process delivery of {", ".join(wired)}')
         spinner = make_executor(executor)
+        if intra_process and hasattr(spinner, 'after_ticks'):
+            from .intra_process import deliver_after_ticks
+            spinner.after_ticks.append(deliver_after_ticks())
         for node in nodes:
             spinner.add_node(node)
         spinner.spin()

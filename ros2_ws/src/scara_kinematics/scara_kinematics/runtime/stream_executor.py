@@ -96,6 +96,9 @@ class StreamExecutor:
         self._lock = threading.Lock()
         self._polling = False  # raw subscriptions taken after each tick, not waited on
         self._polled: list = []
+        #: called after every round of ticks and of callbacks
+        #: (runtime.intra_process.deliver_after_ticks)
+        self.after_ticks: list[Callable[[], None]] = []
 
     def add_node(self, node: Node) -> None:
         if node in self.nodes:
@@ -179,6 +182,8 @@ class StreamExecutor:
                     schedule.run_due(now)
                 for sub, log in self._polled:
                     self._drain(sub, log)
+                for hook in self.after_ticks:
+                    hook()
 
     def _serve(self, context) -> None:
         try:
@@ -252,6 +257,8 @@ class StreamExecutor:
                     if not context.ok():
                         return
                     self._handle(wait_set, subscriptions, timers, waiting, waitables)
+                    for hook in self.after_ticks:
+                        hook()
 
     def _handle(self, wait_set, subscriptions, timers, waiting, waitables) -> None:
         """Everything the wait found ready, then the pending tasks."""
