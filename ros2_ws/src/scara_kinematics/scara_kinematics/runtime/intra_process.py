@@ -18,7 +18,9 @@ publisher is hosted is serialized once per message, in Python (runtime.cdr:
 rmw's exact bytes), and the bytes go to each raw consumer and, when an outside
 subscriber is matched, to DDS as a serialized publish; no DDS write or take
 is spent on the hosted consumers. Latched (transient-local) topics keep their
-DDS subscriptions: their history is what a late subscriber needs.
+DDS subscriptions: their history is what a late subscriber needs. As with the
+subscriptions above, a publisher that appears outside the process later, on a
+topic already fed in-process, is not heard by the hosted consumers.
 
 Callbacks get the publisher's message object: they must not keep or modify it
 (the suite's nodes copy what they keep into arrays). A callback that raises is
