@@ -89,6 +89,15 @@ def test_the_suite_answers_records_and_stops_on_a_signal(
         executor.spin_once(timeout_sec=0.05)
     assert future.result().success
     node.destroy_client(client)
+    # eight processes start slower than the servers answer: wait for the stream itself
+    from sensor_msgs.msg import JointState
+    states = []
+    sub = node.create_subscription(JointState, '/scara/joint_states', states.append, 10)
+    deadline = time.monotonic() + 60.0
+    while len(states) < 1000 and time.monotonic() < deadline:
+        executor.spin_once(timeout_sec=0.05)
+    node.destroy_subscription(sub)
+    assert len(states) >= 1000, launch.output()
     time.sleep(2.0)
     launch.process.send_signal(sig)
     assert launch.wait() == 0, launch.output()
