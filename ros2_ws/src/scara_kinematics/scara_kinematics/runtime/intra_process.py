@@ -51,10 +51,10 @@ def deliver_after_ticks():
     _deferred = pending = []
 
     def flush() -> None:
-        while pending:
-            data, info, consumers = pending.pop(0)
+        for data, info, consumers in pending:
             for deliver in consumers:
                 deliver(data, info)
+        pending.clear()
     return flush
 
 
@@ -145,10 +145,8 @@ def attach_raw(node: Node, topic: str, msg_type, publishers, callback) -> bool:
     ``publishers`` (rclpy's TopicEndpointInfo) is a hosted volatile publisher of
     ``msg_type``; False (subscribe over DDS instead) otherwise."""
     fanouts = _HOSTED.get(topic, [])
-    hosted = {f.node for f in fanouts}
-    if not fanouts or any(f.msg_type is not msg_type for f in fanouts) or any(
-            (p.node_name, p.node_namespace) not in hosted for p in publishers):
-        return False
-    if len(publishers) != len(fanouts):
+    if (not fanouts or len(publishers) != len(fanouts)
+            or any(f.msg_type is not msg_type for f in fanouts)
+            or {(p.node_name, p.node_namespace) for p in publishers} != {f.node for f in fanouts}):
         return False
     return all(f.add_raw(node, callback) for f in fanouts)
