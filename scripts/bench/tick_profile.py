@@ -41,7 +41,12 @@ HOT = (
     ('scara_dynamics.nodes.state_publisher', 'StatePublisher', 'on_state',
      '  state publisher (reads; /tf at 20 Hz)'),
     ('rclpy.publisher', 'Publisher', 'publish', 'rclpy publish (DDS write), any node'),
+    ('scara_kinematics.runtime.intra_process', 'Fanout', 'dds',
+     'DDS write of a hosted publisher (bytes or rclpy)'),
 )
+#: the DDS writes of runtime.intra_process's fan-outs: per-instance attributes, wrapped as
+#: each fan-out is made (the key ('Fanout', 'dds') of HOT)
+FANOUT_WRITES = ('_dds_publish', '_dds_publish_bytes')
 
 
 def _wrap(totals, calls, key, function):
@@ -62,6 +67,16 @@ def main(argv: list[str]) -> int:
     totals, calls = collections.Counter(), collections.Counter()
     for module, cls, method, _ in HOT:
         owner = getattr(importlib.import_module(module), cls)
+        if cls == 'Fanout':
+            make = owner.__init__
+
+            def init(self, *args, _make=make, **kwargs):
+                _make(self, *args, **kwargs)
+                for name in FANOUT_WRITES:
+                    setattr(self, name, _wrap(totals, calls, ('Fanout', 'dds'),
+                                              getattr(self, name)))
+            owner.__init__ = init
+            continue
         setattr(owner, method, _wrap(totals, calls, (cls, method), getattr(owner, method)))
     observer = None
     if '--observer' in argv:

@@ -159,6 +159,48 @@ def test_the_bytes_are_rmws_own(ros_client, make):
         assert ours == theirs, f'message {k}: {ours.hex()} != {theirs.hex()}'
 
 
+def _stream(make, rng, count=80):
+    """A stream's messages: one shape (the first message's strings and lengths), new
+    numbers and stamps each time, and now and then another frame or name (a new shape
+    that the encoder must see: its packer of the old shape would write the old strings)."""
+    import copy
+
+    first = make(rng)
+    messages = []
+    for k in range(count):
+        msg = copy.deepcopy(first)
+        for field, kind in msg.get_fields_and_field_types().items():
+            value = getattr(msg, field)
+            if kind.startswith('sequence<double') and len(value):
+                setattr(msg, field, _floats(rng, len(value)))
+        if hasattr(msg, 'header'):
+            msg.header.stamp.sec = rng.randrange(0, 2**31)
+            msg.header.stamp.nanosec = rng.randrange(0, 10**9)
+            if k % 10 == 9:
+                msg.header.frame_id = 'changed'
+        if k % 15 == 14 and hasattr(msg, 'name') and msg.name:
+            msg.name = ['renamed'] + list(msg.name[1:])
+        messages.append(msg)
+    return messages
+
+
+@pytest.mark.parametrize('make', [_joint_state, _joint_setpoint, _controller_state,
+                                  _multi_array], ids=lambda m: m.__name__.strip('_'))
+def test_a_streams_bytes_are_rmws_own(ros_client, make):
+    """The same over a stream: its shape's packer serves most messages, a change of shape
+    makes a new one, and every message is still rmw's bytes."""
+    from scara_kinematics.runtime.cdr import encoder
+
+    node, executor = ros_client
+    messages = _stream(make, random.Random(hash(make.__name__) % 2**32 + 1))
+    encode = encoder(type(messages[0]))
+    for k, (theirs, msg) in enumerate(zip(_rmw_bytes(node, executor, messages), messages)):
+        ours = encode(msg)
+        assert ours == theirs, f'message {k}: {ours.hex()} != {theirs.hex()}'
+    shapes = encode.__self__
+    assert shapes.hits > len(messages) // 2, 'the shape packer served too few messages'
+
+
 def _same(a, b, path='msg'):
     """rosbags' dataclass ``a`` equals rclpy's message ``b``, field by field."""
     if hasattr(b, 'get_fields_and_field_types'):

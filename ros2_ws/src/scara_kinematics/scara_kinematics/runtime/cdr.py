@@ -37,27 +37,82 @@ _ARRAY = re.compile(r'(.+)\[(\d+)\]$')
 _STRING = re.compile(r'string(<\d+>)?$')
 _LITTLE = sys.byteorder == 'little'
 
+#: A type whose shapes keep changing (more misses than hits past this many) stops being
+#: specialized: each miss compiles a packer (~0.1 ms).
+MISS_LIMIT = 32
+#: The most values a specialized packer takes (a bigger message is written field by field).
+PACK_LIMIT = 1024
+
 _encoders: dict[type, object] = {}
+
+
+class _Unspecializable(Exception):
+    """A message this module writes field by field only (octet or char data, too big)."""
 
 
 def encoder(msg_type: type):
     """``encode(msg) -> bytes``: the CDR payload of a message of ``msg_type`` (a rosidl
-    Python class), encapsulation header included, as a raw subscription receives it."""
-    found = _encoders.get(msg_type)
-    if found is None:
+    Python class), encapsulation header included, as a raw subscription receives it.
+
+    A stream's messages keep one shape (the same strings, the same sequence lengths):
+    the encoder compiles, for the shape of the message it last saw, one struct.Struct
+    that packs the whole payload at once (strings, counts and padding are constants
+    of it), guarded by a check of that shape. A message of another shape compiles
+    a new one; a stream whose shapes keep changing is written field by field. One
+    encoder per stream (each call makes a new one: two publishers of a type keep a
+    shape each)."""
+    generic = _encoders.get(msg_type)
+    if generic is None:
         write = _writer(msg_type)
 
-        def encode(msg) -> bytes:
+        def generic(msg) -> bytes:
             out = bytearray(HEADER)
             write(out, msg)
             return bytes(out)
-        found = _encoders[msg_type] = encode
-    return found
+        _encoders[msg_type] = generic
+    return _ShapeCache(msg_type, generic).encode
+
+
+class _ShapeCache:
+    """The packer of the last shape seen, recompiled on a change of shape (see encoder)."""
+
+    def __init__(self, msg_type: type, generic) -> None:
+        self.msg_type = msg_type
+        self.generic = generic
+        self.packer = None
+        self.hits = self.misses = 0
+
+    def encode(self, msg) -> bytes:
+        packer = self.packer
+        if packer is not None:
+            try:
+                data = packer(msg)
+            except Exception:  # a field of an unexpected type: the generic writer says why
+                data = None
+            if data is not None:
+                self.hits += 1
+                return data
+        if self.misses > MISS_LIMIT and self.misses > self.hits:
+            self.packer = None
+            return self.generic(msg)
+        self.misses += 1
+        try:
+            self.packer = _packer(self.msg_type, msg)
+            data = self.packer(msg)
+        except Exception:
+            self.packer, data = None, None
+        return data if data is not None else self.generic(msg)
+
+
+_by_type: dict[type, object] = {}
 
 
 def encode(msg) -> bytes:
-    """The CDR payload of ``msg`` (see encoder)."""
-    return encoder(type(msg))(msg)
+    """The CDR payload of ``msg`` (see encoder; one encoder per type)."""
+    found = _by_type.get(type(msg))
+    if found is None:
+        found = _by_type[type(msg)] = encoder(type(msg))
+    return found(msg)
 
 
 # -- compiling ---------------------------------------------------------------------------
@@ -114,6 +169,108 @@ def _field(value: str, kind: str, k: int, names: dict) -> list[str]:
         names[name] = _writer(_message_type(kind))
         return [f'{name}(out, {value})']
     raise ValueError(f'CDR encoding of {kind!r} fields is not supported')
+
+
+class _Shape:
+    """The struct format of one message shape, built field by field at static offsets."""
+
+    def __init__(self) -> None:
+        self.fmt = ['<']
+        self.args: list[str] = []  # Python expressions, in the order of the format
+        self.checks: list[str] = []  # Python conditions: the message has this shape
+        self.names: dict = {}
+        self.offset = 0  # from the start of the payload (after the encapsulation header)
+        self.values = 0
+
+    def pad(self, size: int) -> None:
+        gap = -self.offset % size
+        if gap:
+            self.fmt.append(f'{gap}x')
+            self.offset += gap
+
+    def constant(self, data: bytes) -> None:
+        name = f'_c{len(self.names)}'
+        self.names[name] = data
+        self.fmt.append(f'{len(data)}s')
+        self.args.append(name)
+        self.offset += len(data)
+
+    def check(self, expression: str, value) -> None:
+        name = f'_k{len(self.names)}'
+        self.names[name] = value
+        self.checks.append(f'{expression} == {name}')
+
+    def numbers(self, code: str, size: int, expression: str, count: int | None) -> None:
+        if count == 0:  # an empty sequence is its count alone: no alignment after it
+            return
+        self.pad(size)
+        self.values += 1 if count is None else count
+        if self.values > PACK_LIMIT:
+            raise _Unspecializable('too many values')
+        if count is None:
+            self.fmt.append(code)
+            self.args.append(expression)
+        else:
+            self.fmt.append(f'{count}{code}')
+            self.args.append(f'*{expression}')
+        self.offset += size * (1 if count is None else count)
+
+    def string(self, expression: str, value: str) -> None:
+        self.check(expression, value)
+        text = _text(value)
+        self.pad(4)
+        self.constant(struct.pack('<I', len(text) + 1) + text + b'\x00')
+
+    def message(self, msg_type: type, expression: str, msg) -> None:
+        for field, kind in msg_type.get_fields_and_field_types().items():
+            self.field(kind, f'{expression}.{field}', getattr(msg, field))
+
+    def field(self, kind: str, expression: str, value) -> None:
+        if kind in _PRIMITIVES:
+            code, size = _PRIMITIVES[kind]
+            if code == 'c':
+                raise _Unspecializable(kind)
+            self.numbers(code, size, expression, None)
+            return
+        if _STRING.match(kind):
+            self.string(expression, value)
+            return
+        sequence, array = _SEQUENCE.match(kind), _ARRAY.match(kind)
+        if sequence or array:
+            element = (sequence or array).group(1)
+            count = len(value)
+            if sequence:
+                self.check(f'len({expression})', count)
+                self.pad(4)
+                self.constant(struct.pack('<I', count))
+            if element in _PRIMITIVES:
+                code, size = _PRIMITIVES[element]
+                if code == 'c' or (count and isinstance(value, (bytes, bytearray))):
+                    raise _Unspecializable(kind)
+                self.numbers(code, size, expression, count)
+                return
+            for k in range(count):
+                self.field(element, f'{expression}[{k}]', value[k])
+            return
+        if '/' in kind:
+            self.message(_message_type(kind), expression, value)
+            return
+        raise _Unspecializable(kind)
+
+
+def _packer(msg_type: type, msg):
+    """``pack(msg) -> bytes | None``: the payload of any message of ``msg``'s shape, None
+    for a message of another shape."""
+    shape = _Shape()
+    shape.message(msg_type, 'msg', msg)
+    names = dict(shape.names, _header=HEADER)
+    condition = ' and '.join(shape.checks) or 'True'
+    arguments = ', '.join(['_header'] + shape.args)
+    source = (f'def pack(msg):\n    if {condition}:\n        return _pack({arguments})\n'
+              '    return None\n')
+    names['_pack'] = struct.Struct('<4s' + ''.join(shape.fmt)[1:]).pack
+    exec(compile(source, f'<cdr shape {msg_type.__name__}>', 'exec'), names)
+    return names['pack']
 
 
 def _message_type(kind: str) -> type:

@@ -80,20 +80,24 @@ class Fanout:
         self.msg_type = publisher.msg_type
         self.local = local
         self.raw: list = []
-        self.encode = None
+        try:
+            self.encode = encoder(self.msg_type)
+        except ValueError:  # a type runtime.cdr cannot write: rclpy converts it
+            self.encode = None
         self.sequence = 0
+        # rclpy's handle itself: Publisher.publish's checks and context manager cost
+        # ~10 us a call in a 1 kHz loop here; the executor never destroys it while ticking
+        handle = publisher.handle
         self._dds_publish = publisher.publish
-        self._matched = publisher.get_subscription_count
+        self._dds_publish_bytes = handle.publish_raw
+        self._matched = handle.get_subscription_count
         publisher.publish = self.publish
 
     def add_raw(self, node: Node, callback) -> bool:
         """Feed ``callback(data, info)`` (info as rclpy gives a raw subscription: rmw's
         timestamps and sequence numbers); False if the type cannot be encoded here."""
         if self.encode is None:
-            try:
-                self.encode = encoder(self.msg_type)
-            except ValueError:
-                return False
+            return False
         self.raw.append(_local_callback(node, callback))
         return True
 
@@ -101,7 +105,7 @@ class Fanout:
         if self.raw:
             data = self.encode(msg)
             if self._matched():  # someone outside the process listens
-                self._dds_publish(data)
+                self._dds_publish_bytes(data)
             now = time.time_ns()
             self.sequence += 1
             info = {'source_timestamp': now, 'received_timestamp': now,
@@ -112,8 +116,11 @@ class Fanout:
             else:
                 for deliver in self.raw:
                     deliver(data, info)
-        elif self._matched():
-            self._dds_publish(msg)
+        elif self._matched():  # bytes: rmw takes them as they are, cheaper than rclpy's
+            if self.encode is None:  # conversion of the message object
+                self._dds_publish(msg)
+            else:
+                self._dds_publish_bytes(self.encode(msg))
         for deliver in self.local:
             deliver(msg)
 
