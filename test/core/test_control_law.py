@@ -39,6 +39,32 @@ def test_error_dynamics_are_exact_on_a_perfect_model(backend, trial):
     assert not out.saturated.any()
 
 
+@pytest.mark.parametrize('backend', ['closed_form', 'pinocchio'])
+@pytest.mark.parametrize('trial', range(5))
+def test_each_term_is_pinocchios_with_friction(backend, trial):
+    """feedforward = rnea(q, qd, qdd_d) + viscous qd + coulomb sign(qd), feedback =
+    crba(q) (Kd e' + Kp e): Pinocchio's two algorithms against the law's own route (the
+    closed form's fused products, on floats), one joint at rest (sign 0)."""
+    rng = np.random.default_rng(200 + trial)
+    robot = random_robot(rng)
+    viscous, coulomb = rng.uniform(0, 2, size=4), rng.uniform(0, 3, size=4)
+    kp, kd = rng.uniform(10, 500, size=4), rng.uniform(1, 50, size=4)
+    law = ComputedTorqueLaw(make_dynamics(robot, backend), kp, kd, BIG, (viscous, coulomb))
+    q, qd, _ = random_state(rng)
+    qd[trial % 4] = 0.0
+    q_ref, qd_ref, qdd_ref = random_state(rng)
+    out = law.compute(q, qd, q_ref, qd_ref, qdd_ref)
+    model = build_pinocchio_model(robot)
+    data = model.createData()
+    mass = pin.crba(model, data, q)
+    mass = np.triu(mass) + np.triu(mass, 1).T
+    feedforward = pin.rnea(model, data, q, qd, qdd_ref) + viscous * qd + coulomb * np.sign(qd)
+    feedback = mass @ (kd * (qd_ref - qd) + kp * (q_ref - q))
+    np.testing.assert_allclose(out.feedforward, feedforward, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(out.feedback, feedback, rtol=1e-12, atol=1e-9)
+    np.testing.assert_allclose(out.commanded, feedforward + feedback, rtol=1e-12, atol=1e-9)
+
+
 def test_on_the_reference_the_plant_gets_exactly_the_reference_acceleration():
     law = ComputedTorqueLaw(make_dynamics(ROBOT), *critically_damped(20.0), BIG)
     q, qd, qdd = (np.array([0.08, 0.3, 0.2, 0.05]), np.array([0.1, 0.5, -0.3, 0.05]),

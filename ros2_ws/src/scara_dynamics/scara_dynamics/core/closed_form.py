@@ -179,6 +179,29 @@ class ClosedFormDynamics:
             self.m4 * (w4 - self.gz),
         ])
 
+    def law_terms(self, q, qd, qdd, v) -> tuple[list[float], list[float]]:
+        """(M qdd + C qd + g, M v), fused: the computed-torque law's two products of M with
+        one evaluation of the trigonometry. Takes and returns plain floats (sequences of
+        4): on 4-vectors Python's arithmetic is cheaper than numpy's calls (a 1 kHz loop)."""
+        angles = self._angles(q)
+        p, qq, dp, dq, m12, dm12 = self._terms(*angles)
+        c2, s2, _, _, cg, sg = angles
+        m1, k33 = self.m_total, self.k33
+        m22 = self.k22 + 2.0 * self.a2 * qq
+        m23 = k33 + self.a2 * qq
+        k1, k2, k3 = self._coriolis_terms(dp, dq * self.a2, dm12, qd)
+        g2, g3 = self._gravity_terms(c2, s2, cg, sg)
+        w1, w2, w3, w4 = qdd
+        v1, v2, v3, v4 = v
+        return ([m1 * (w1 - self.gy) + m12 * w2 + p * w3 + k1,
+                 m12 * w1 + m22 * w2 + m23 * w3 + k2 + g2,
+                 p * w1 + m23 * w2 + k33 * w3 + k3 + g3,
+                 self.m4 * (w4 - self.gz)],
+                [m1 * v1 + m12 * v2 + p * v3,
+                 m12 * v1 + m22 * v2 + m23 * v3,
+                 p * v1 + m23 * v2 + k33 * v3,
+                 self.m4 * v4])
+
     def forward_dynamics(self, q, qd, tau) -> np.ndarray:
         """qdd = M^-1 (tau - C qd - g), fused. M is block-diagonal (the arm's 3x3 and m4):
         the 3x3 symmetric system is solved by its adjugate, the quill directly."""

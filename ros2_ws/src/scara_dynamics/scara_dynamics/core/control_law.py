@@ -50,8 +50,32 @@ class ComputedTorqueLaw:
         self.kp = np.array(kp, dtype=float)
         self.kd = np.array(kd, dtype=float)
         self.effort_limit = np.array(effort_limit, dtype=float)
+        self._limits = self.effort_limit.tolist()
+        self._friction = list(zip(self.viscous.tolist(), self.coulomb.tolist()))
+        #: the backend's fused (M qdd + C qd + g, M v) on floats, if it has one (closed_form)
+        self._fused = getattr(dynamics, 'law_terms', None)
+
+    @property
+    def kp(self) -> np.ndarray:
+        return self._kp
+
+    @kp.setter
+    def kp(self, value) -> None:
+        self._kp = np.array(value, dtype=float)
+        self._kp_list = self._kp.tolist()
+
+    @property
+    def kd(self) -> np.ndarray:
+        return self._kd
+
+    @kd.setter
+    def kd(self, value) -> None:
+        self._kd = np.array(value, dtype=float)
+        self._kd_list = self._kd.tolist()
 
     def compute(self, q, qd, q_ref, qd_ref, qdd_ref) -> ControlOutput:
+        if self._fused is not None:
+            return self._compute_fused(q, qd, q_ref, qd_ref, qdd_ref)
         error = q_ref - q
         error_rate = qd_ref - qd
         mass = self.dynamics.mass_matrix(q)
@@ -61,6 +85,24 @@ class ComputedTorqueLaw:
         feedforward = mass @ qdd_ref + bias
         feedback = mass @ (self.kd * error_rate + self.kp * error)
         return self._saturate(error, error_rate, feedforward, feedback)
+
+    def _compute_fused(self, q, qd, q_ref, qd_ref, qdd_ref) -> ControlOutput:
+        """compute() on floats, with the backend's fused products: the same law, a few
+        numpy calls instead of some thirty (it runs on every joint state)."""
+        q, qd = q.tolist(), qd.tolist()
+        error = [a - b for a, b in zip(q_ref.tolist(), q)]
+        rate = [a - b for a, b in zip(qd_ref.tolist(), qd)]
+        v = [kd * r + kp * e for kd, r, kp, e in zip(self._kd_list, rate, self._kp_list, error)]
+        feedforward, feedback = self._fused(q, qd, qdd_ref.tolist(), v)
+        if self.has_friction:
+            feedforward = [f + c * x + s * (x > 0.0) - s * (x < 0.0)  # sign(qd), 0 at rest
+                           for f, x, (c, s) in zip(feedforward, qd, self._friction)]
+        effort = [a + b for a, b in zip(feedforward, feedback)]
+        commanded = [lim if x > lim else -lim if x < -lim else x
+                     for x, lim in zip(effort, self._limits)]
+        rows = np.array((error, rate, feedforward, feedback, commanded))
+        saturated = np.array([c != x for c, x in zip(commanded, effort)])
+        return ControlOutput(rows[0], rows[1], rows[2], rows[3], rows[4], saturated)
 
     def _saturate(self, error, error_rate, feedforward, feedback) -> ControlOutput:
         effort = feedforward + feedback
