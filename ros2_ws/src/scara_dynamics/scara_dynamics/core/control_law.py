@@ -10,7 +10,7 @@ No rclpy import here.
 """
 from __future__ import annotations
 
-import dataclasses
+from typing import NamedTuple
 
 import numpy as np
 
@@ -22,8 +22,7 @@ def critically_damped(omega: float) -> tuple[np.ndarray, np.ndarray]:
     return np.full(4, omega * omega), np.full(4, 2.0 * omega)
 
 
-@dataclasses.dataclass(frozen=True)
-class ControlOutput:
+class ControlOutput(NamedTuple):
     """One step of the law, every array in joint order."""
 
     error: np.ndarray

@@ -58,6 +58,7 @@ class JointSimulator:
         self.lower = np.array(description.lower, dtype=float)
         self.upper = np.array(description.upper, dtype=float)
         self.effort_limit = np.array(description.effort_limit, dtype=float)
+        self._floor = -self.effort_limit
         self._lower, self._upper = self.lower.tolist(), self.upper.tolist()
         self.viscous = np.array(settings.viscous, dtype=float)
         self.coulomb = np.array(settings.coulomb, dtype=float)
@@ -86,8 +87,9 @@ class JointSimulator:
 
     def set_effort(self, effort) -> np.ndarray:
         """Apply ``effort`` (joint order; N | N*m), clamped to the limits; returns it."""
-        self.effort = np.clip(np.asarray(effort, dtype=float),
-                              -self.effort_limit, self.effort_limit)
+        # minimum/maximum: np.clip's wrapper costs 4x as much on 4 values
+        self.effort = np.minimum(np.maximum(np.asarray(effort, dtype=float), self._floor),
+                                 self.effort_limit)
         return self.effort
 
     def acceleration(self, q, qd, effort) -> np.ndarray:

@@ -16,7 +16,8 @@ process's monotonic clock. No rclpy import here.
 """
 from __future__ import annotations
 
-import dataclasses
+import math
+from typing import NamedTuple
 
 import numpy as np
 from scara_kinematics.core.checks import InputError
@@ -29,9 +30,9 @@ CATCH_UP_LIMIT = 10_000
 MODES = ('dynamic', 'kinematic')
 
 
-@dataclasses.dataclass(frozen=True)
-class Tick:
-    """The state at one tick's stamp, and what happened on the way there."""
+class Tick(NamedTuple):
+    """The state at one tick's stamp, and what happened on the way there (a NamedTuple:
+    made every tick, ~3x cheaper than a frozen dataclass)."""
 
     q: np.ndarray
     qd: np.ndarray
@@ -86,7 +87,7 @@ class SimulatorLoop:
         if len(data) != 4:
             raise InputError(f'{len(data)} values, expected 4 in joint order')
         effort = np.array(data, dtype=float)
-        if not np.isfinite(effort).all():
+        if not all(map(math.isfinite, data)):  # a 1 kHz stream: cheaper than numpy's
             raise InputError(f'{effort.tolist()} is not finite')
         self.command = (effort, monotonic_ns)
 

@@ -17,7 +17,7 @@ messages, ``monotonic`` on the process's monotonic clock. No rclpy import here.
 from __future__ import annotations
 
 import dataclasses
-from typing import Any, Mapping
+from typing import Any, Mapping, NamedTuple
 
 import numpy as np
 from scara_kinematics.core.checks import bounded, choice, float_array
@@ -58,8 +58,7 @@ class ControllerSettings:
         return int(self.timeout * 1e9)
 
 
-@dataclasses.dataclass(frozen=True)
-class ControlStep:
+class ControlStep(NamedTuple):
     """The controller's answer to one joint state (or to a silence of the joint states)."""
 
     stamp_ns: int

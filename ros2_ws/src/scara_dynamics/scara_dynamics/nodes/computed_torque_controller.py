@@ -106,6 +106,9 @@ class ComputedTorqueController(Node):
                                 settings.kd, self.description.effort_limit)
         self.supervisor = ControllerSupervisor(law, self.description, settings)
         self.joint_names = list(self.description.joint_names)
+        # the node clock's own reading (ROS time when use_sim_time): Clock.now() wraps it in
+        # a Time object, a few us of every joint state
+        self._clock_now = self.get_clock().handle.get_now
         self.reader = JointStateReader(self.joint_names)
         self.dropped = 0
         self.log = ThrottledLog(self.get_logger())
@@ -222,7 +225,7 @@ class ComputedTorqueController(Node):
         except InputError as error:
             self.drop(f'joint state dropped: {error}')
             return
-        step = self.supervisor.on_state(stamp, q, qd, self.get_clock().now().nanoseconds,
+        step = self.supervisor.on_state(stamp, q, qd, self._clock_now().nanoseconds,
                                         time.monotonic_ns())
         self.publish(step, msg.header.stamp)
         if self.active is not None and step.tracking:
