@@ -132,7 +132,9 @@ class ComputedTorqueController(Node):
             cancel_callback=self.on_cancel_request)
         rate = declare_float(self, 'action_monitor_rate', 20.0,
                              'feedback rate of follow_joint_trajectory (Hz)', 0.1, 1000.0)
-        self.create_timer(1.0 / rate, self.on_monitor)
+        # runs only while a goal is active (a 20 Hz wake of the executor less otherwise)
+        self.monitor_timer = self.create_timer(1.0 / rate, self.on_monitor)
+        self.monitor_timer.cancel()
         self.get_logger().info(
             f'computed-torque control ({backend}), Kp {settings.kp.tolist()}, Kd '
             f'{settings.kd.tolist()}, watchdog {settings.timeout * 1e3:g} ms -> '
@@ -275,6 +277,7 @@ class ComputedTorqueController(Node):
         active = ActiveGoal(handle, GoalMonitor(self.joint_names, tolerances, stamp or now,
                                                 spline.duration), Future())
         self.active = active
+        self.monitor_timer.reset()
         self.get_logger().info(f'follow_joint_trajectory: {len(read)} points, '
                                f'{spline.duration:g} s (degree {spline.degree})')
         how, outcome = await active.done
@@ -298,6 +301,7 @@ class ComputedTorqueController(Node):
         """End the active goal (its execute task resumes with ``how``); with ``hold`` the arm
         holds the last measured position."""
         active, self.active = self.active, None
+        self.monitor_timer.cancel()
         if hold and self.supervisor.last_q is not None:
             self.supervisor.hold(self.supervisor.last_q, self.get_clock().now().nanoseconds)
         active.done.set_result((how, outcome))

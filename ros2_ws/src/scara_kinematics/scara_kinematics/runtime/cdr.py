@@ -172,7 +172,8 @@ def _field(value: str, kind: str, k: int, names: dict) -> list[str]:
 
 
 class _Shape:
-    """The struct format of one message shape, built field by field at static offsets."""
+    """The struct format of one message shape, built field by field at static offsets.
+    Constant bytes in a row (strings, counts, padding) become one ``Ns`` item."""
 
     def __init__(self) -> None:
         self.fmt = ['<']
@@ -181,19 +182,26 @@ class _Shape:
         self.names: dict = {}
         self.offset = 0  # from the start of the payload (after the encapsulation header)
         self.values = 0
+        self.pending = bytearray(HEADER)  # constant bytes not yet in the format
 
     def pad(self, size: int) -> None:
         gap = -self.offset % size
         if gap:
-            self.fmt.append(f'{gap}x')
+            self.pending += bytes(gap)
             self.offset += gap
 
     def constant(self, data: bytes) -> None:
-        name = f'_c{len(self.names)}'
-        self.names[name] = data
-        self.fmt.append(f'{len(data)}s')
-        self.args.append(name)
+        self.pending += data
         self.offset += len(data)
+
+    def flush(self) -> None:
+        """Put the pending constant bytes in the format, as one argument."""
+        if self.pending:
+            name = f'_c{len(self.names)}'
+            self.names[name] = bytes(self.pending)
+            self.fmt.append(f'{len(self.pending)}s')
+            self.args.append(name)
+            self.pending = bytearray()
 
     def check(self, expression: str, value) -> None:
         name = f'_k{len(self.names)}'
@@ -204,6 +212,7 @@ class _Shape:
         if count == 0:  # an empty sequence is its count alone: no alignment after it
             return
         self.pad(size)
+        self.flush()
         self.values += 1 if count is None else count
         if self.values > PACK_LIMIT:
             raise _Unspecializable('too many values')
@@ -239,6 +248,17 @@ class _Shape:
         if sequence or array:
             element = (sequence or array).group(1)
             count = len(value)
+            if sequence and _STRING.match(element) and isinstance(value, (list, tuple)):
+                # names: one comparison of the whole list (of its own type: a list never
+                # equals a tuple) checks the count and every string
+                self.check(expression, type(value)(value))
+                self.pad(4)
+                self.constant(struct.pack('<I', count))
+                for text in value:
+                    self.pad(4)
+                    encoded = _text(text)
+                    self.constant(struct.pack('<I', len(encoded) + 1) + encoded + b'\x00')
+                return
             if sequence:
                 self.check(f'len({expression})', count)
                 self.pad(4)
@@ -247,6 +267,16 @@ class _Shape:
                 code, size = _PRIMITIVES[element]
                 if code == 'c' or (count and isinstance(value, (bytes, bytearray))):
                     raise _Unspecializable(kind)
+                if count and getattr(value, 'typecode', None) == code and _LITTLE:
+                    # rosidl keeps numeric sequences as array.array: its buffer is the CDR
+                    self.check(f'{expression}.typecode', code)
+                    self.pad(size)
+                    self.flush()
+                    self.values += 1
+                    self.fmt.append(f'{size * count}s')
+                    self.args.append(f'{expression}.tobytes()')
+                    self.offset += size * count
+                    return
                 self.numbers(code, size, expression, count)
                 return
             for k in range(count):
@@ -263,12 +293,13 @@ def _packer(msg_type: type, msg):
     for a message of another shape."""
     shape = _Shape()
     shape.message(msg_type, 'msg', msg)
-    names = dict(shape.names, _header=HEADER)
+    shape.flush()
+    names = dict(shape.names)
     condition = ' and '.join(shape.checks) or 'True'
-    arguments = ', '.join(['_header'] + shape.args)
+    arguments = ', '.join(shape.args)
     source = (f'def pack(msg):\n    if {condition}:\n        return _pack({arguments})\n'
               '    return None\n')
-    names['_pack'] = struct.Struct('<4s' + ''.join(shape.fmt)[1:]).pack
+    names['_pack'] = struct.Struct(''.join(shape.fmt)).pack
     exec(compile(source, f'<cdr shape {msg_type.__name__}>', 'exec'), names)
     return names['pack']
 
