@@ -10,7 +10,10 @@ delivered twice. The DDS write still happens whenever a subscriber outside
 the process is matched (recorders, observers, other stacks), so the topic
 looks the same from outside. The other volatile publishers of the hosted nodes
 write only when a subscriber is matched too: with nobody listening, rclpy would
-still convert and serialize every message (~30 us of a 1 kHz tick here).
+still convert and serialize every message (~30 us of a 1 kHz tick here). What is
+written goes as runtime.cdr's bytes, ~10 us a write cheaper than rclpy's conversion
+of the message object. runtime.startup gives a node in a process of its own the
+same publishers (``connect(nodes, wire=False)``: no in-process delivery).
 
 Hosted consumers of bytes (the recorder's and the bridge's raw subscriptions,
 bag.raw_topics) are fed the same way, ``attach_raw``: a topic whose every
@@ -125,14 +128,17 @@ class Fanout:
             deliver(msg)
 
 
-def connect(nodes: list[Node]) -> list[str]:
-    """Wire same-topic publishers and subscriptions of ``nodes``; returns the topics wired."""
+def connect(nodes: list[Node], wire: bool = True) -> list[str]:
+    """Wire same-topic publishers and subscriptions of ``nodes``; returns the topics wired.
+    With ``wire`` False nothing is delivered in-process: the volatile publishers only get
+    their fan-out's DDS path (written when matched, as runtime.cdr's bytes), which is
+    what a node in a process of its own uses."""
     wired = []
     _HOSTED.clear()
     for node in nodes:
         for publisher in list(node.publishers):
             local = []
-            for other in nodes:
+            for other in nodes if wire else ():
                 for sub in list(other.subscriptions):
                     if (sub.topic_name == publisher.topic_name
                             and sub.msg_type is publisher.msg_type and not sub.raw):

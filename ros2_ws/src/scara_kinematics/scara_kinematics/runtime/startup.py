@@ -92,7 +92,9 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
     start-up error.
 
     With ``intra_process`` the nodes' own topics are delivered among them directly
-    (runtime.intra_process) and over DDS only to outside subscribers.
+    (runtime.intra_process) and over DDS only to outside subscribers. Either way a
+    volatile publisher writes to DDS only when a subscriber is matched, and writes the
+    bytes of runtime.cdr (cheaper than rclpy's conversion of the message object).
     """
     factories = [node_factories] if callable(node_factories) else list(node_factories)
     argv = list(sys.argv if args is None else args)
@@ -108,10 +110,12 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
     try:
         for factory in factories:
             nodes.append(factory())
+        from .intra_process import connect
         if intra_process:
-            from .intra_process import connect
             wired = connect(nodes)
             nodes[0].get_logger().info(f'intra-process delivery of {", ".join(wired)}')
+        else:  # each volatile publisher writes runtime.cdr's bytes, and only when matched
+            connect(nodes, wire=False)
         spinner = make_executor(executor)
         if intra_process and hasattr(spinner, 'after_ticks'):
             from .intra_process import deliver_after_ticks
