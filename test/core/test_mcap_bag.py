@@ -81,6 +81,30 @@ def test_rosbags_and_mcap_read_back_every_message(tmp_path):
     assert info['duration']['nanoseconds'] == 499 * 10**6
 
 
+def test_the_fast_message_path_writes_the_librarys_own_file(tmp_path):
+    """BagWriter appends Message records itself (one struct pack); the mcap library's
+    add_message, fed the same messages, must write the same file byte for byte: chunks,
+    message indexes, statistics and summary. Three topics, sizes that cross many chunk
+    boundaries, log times out of order (a late message), a sequence past 32 bits."""
+    rng = np.random.default_rng(3)
+    files = []
+    for fast in (True, False):
+        bag = BagWriter(tmp_path / f'bag_{fast}', chunk_size=4096, file_name='bag_0.mcap',
+                        fast=fast)
+        for k, topic in enumerate(('/a', '/b', '/c')):
+            bag.add_topic(topic, JOINT_STATE, message_definition(JOINT_STATE, READ_MSG), QOS)
+        rng = np.random.default_rng(3)
+        for k in range(3000):
+            topic = ('/a', '/b', '/c')[int(rng.integers(0, 3))]
+            data = rng.bytes(int(rng.integers(0, 700)))
+            log = 10**18 + k * 10**6 - (5 * 10**6 if k % 97 == 0 else 0)
+            bag.write(topic, data, log, log - 1000, sequence=k + (2**32 if k == 7 else 0))
+        bag.close()
+        files.append((tmp_path / f'bag_{fast}' / 'bag_0.mcap').read_bytes())
+    assert len(files[0]) > 20 * 4096  # many chunks
+    assert files[0] == files[1]
+
+
 def test_a_bag_is_never_overwritten(tmp_path):
     write_bag(tmp_path / 'bag', 3)
     with pytest.raises(BagError, match='not empty'):

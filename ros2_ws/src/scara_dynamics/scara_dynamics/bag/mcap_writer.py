@@ -22,6 +22,7 @@ from typing import Callable, Iterable
 import yaml
 from mcap.exceptions import EndOfFile
 from mcap.reader import NonSeekingReader
+from mcap.records import MessageIndex
 from mcap.writer import CompressionType, Writer
 
 ROS_DISTRO = 'jazzy'
@@ -101,7 +102,9 @@ class BagWriter:
     """One bag directory being written. ``add_topic`` once per topic, then ``write``."""
 
     def __init__(self, directory, chunk_size: int = 256 * 1024,
-                 file_name: str | None = None) -> None:
+                 file_name: str | None = None, fast: bool = True) -> None:
+        """``fast`` False: messages go through the mcap library's add_message (the
+        reference the fast path is tested against)."""
         self.directory = pathlib.Path(directory)
         if file_name is None and self.directory.exists() and any(self.directory.iterdir()):
             raise BagError(f'{self.directory}: exists and is not empty (a bag is never '
@@ -112,6 +115,7 @@ class BagWriter:
         self._writer = Writer(self._stream, chunk_size=chunk_size,
                               compression=CompressionType.ZSTD)
         self._writer.start(profile='ros2', library='scara-suite bag_recorder')
+        self._append = _message_appender(self._writer, fast)
         self._schemas: dict[str, int] = {}
         self.topics: dict[str, dict] = {}
         self.first = self.last = None
@@ -138,9 +142,8 @@ class BagWriter:
         entry = self.topics[topic]
         entry['count'] += 1
         entry['sequence'] = sequence if sequence is not None else entry['count']
-        self._writer.add_message(entry['channel'], log_time=log_time_ns, data=data,
-                                 publish_time=publish_time_ns or log_time_ns,
-                                 sequence=entry['sequence'] & 0xFFFFFFFF)
+        self._append(entry['channel'], log_time_ns, data, publish_time_ns or log_time_ns,
+                     entry['sequence'] & 0xFFFFFFFF)
         if self.first is None:
             self.first = log_time_ns
         self.first = min(self.first, log_time_ns)
@@ -191,6 +194,68 @@ class BagWriter:
         self._stream.close()
         self.write_metadata()
         return self.metadata()
+
+
+#: A Message record's opcode, length, channel id, sequence, log and publish times.
+_MESSAGE = struct.Struct('<BQHIQQ')
+_MESSAGE_OPCODE = 0x05
+_MESSAGE_FIXED = 22  # bytes of a Message record's fields before its data
+
+
+def _message_appender(writer: Writer, fast: bool = True
+                      ) -> Callable[[int, int, bytes, int, int], None]:
+    """``append(channel, log_time, data, publish_time, sequence)``: what
+    ``writer.add_message`` does to a chunked file, in one struct pack instead of the
+    library's dozens of small writes (a recorder at 5 kHz of messages: ~7 -> ~2 us a
+    message). It keeps the same statistics, chunk time bounds and message index, so the
+    file is byte for byte the library's (test/core/test_mcap_bag.py). For an mcap
+    whose Writer is not laid out as 1.6's (or with ``fast`` False), the library's own
+    add_message."""
+    try:
+        statistics = writer._Writer__statistics
+        chunk = writer._Writer__chunk_builder
+        chunk_size = writer._Writer__chunk_size
+        finalize = writer._Writer__finalize_chunk
+        buffer_of = chunk.record_writer
+        buffer_of._buffer.tell()
+    except AttributeError:
+        chunk = None
+    if chunk is None or not fast:
+        def append(channel, log_time, data, publish_time, sequence):
+            writer.add_message(channel, log_time=log_time, data=data,
+                               publish_time=publish_time, sequence=sequence)
+        return append
+    pack = _MESSAGE.pack
+    indices = chunk.message_indices
+    counts = statistics.channel_message_counts
+
+    def append(channel, log_time, data, publish_time, sequence):
+        if statistics.message_count == 0:
+            statistics.message_start_time = log_time
+        elif log_time < statistics.message_start_time:
+            statistics.message_start_time = log_time
+        if log_time > statistics.message_end_time:
+            statistics.message_end_time = log_time
+        counts[channel] += 1
+        statistics.message_count += 1
+        if chunk.num_messages == 0:
+            chunk.message_start_time = log_time
+        elif log_time < chunk.message_start_time:
+            chunk.message_start_time = log_time
+        if log_time > chunk.message_end_time:
+            chunk.message_end_time = log_time
+        index = indices.get(channel)
+        if index is None:
+            index = indices[channel] = MessageIndex(channel_id=channel, records=[])
+        buffer = buffer_of._buffer  # a new BytesIO after each chunk
+        index.records.append((log_time, buffer.tell()))
+        chunk.num_messages += 1
+        buffer.write(pack(_MESSAGE_OPCODE, _MESSAGE_FIXED + len(data), channel, sequence,
+                          log_time, publish_time))
+        buffer.write(data)
+        if buffer.tell() > chunk_size:  # the library's __maybe_finalize_chunk
+            finalize()
+    return append
 
 
 def recover(directory) -> dict:
