@@ -21,7 +21,6 @@ from scara_kinematics.core.description import RobotDescription
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 
 INTEGRATORS = ('rk4', 'semi_implicit')
-_RK4_WEIGHTS = np.array([1.0, 2.0, 2.0, 1.0]) / 6.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -63,7 +62,6 @@ class JointSimulator:
         self.viscous = np.array(settings.viscous, dtype=float)
         self.coulomb = np.array(settings.coulomb, dtype=float)
         self.has_friction = bool(self.viscous.any() or self.coulomb.any())
-        self._stages = np.empty((4, 8))
         # the hot path calls aba directly when there is no friction to add
         self._accelerate = self.acceleration if self.has_friction else functools.partial(
             pin.aba, self.model, self.data)
@@ -106,52 +104,62 @@ class JointSimulator:
             tau += self.viscous * qd + self.coulomb * np.sign(qd)
         return tau
 
-    def _rk4(self, x: np.ndarray, h: float) -> np.ndarray:
-        k, tau, f = self._stages, self.effort, self._accelerate
-        half = 0.5 * h
-        k[0, :4] = x[4:]
-        k[0, 4:] = f(x[:4], x[4:], tau)
-        y = x + half * k[0]
-        k[1, :4] = y[4:]
-        k[1, 4:] = f(y[:4], y[4:], tau)
-        y = x + half * k[1]
-        k[2, :4] = y[4:]
-        k[2, 4:] = f(y[:4], y[4:], tau)
-        y = x + h * k[2]
-        k[3, :4] = y[4:]
-        k[3, 4:] = f(y[:4], y[4:], tau)
-        return x + h * (_RK4_WEIGHTS @ k)
+    def _acceleration_list(self, q: list[float], qd: list[float]) -> list[float]:
+        return self._accelerate(np.array(q), np.array(qd), self.effort).tolist()
 
-    def _semi_implicit(self, x: np.ndarray, h: float) -> np.ndarray:
-        qd = x[4:] + h * self._accelerate(x[:4], x[4:], self.effort)
-        return np.concatenate((x[:4] + h * qd, qd))
+    def _rk4(self, x: list[float], h: float) -> list[float]:
+        """One RK4 step of the state as 8 floats: Python's arithmetic on the stages (numpy's
+        calls on 4-vectors cost more than the sums), Pinocchio's aba for qdd."""
+        f = self._acceleration_list
+        q1, q2, q3, q4, v1, v2, v3, v4 = x
+        half = 0.5 * h
+        a1, a2, a3, a4 = f(x[:4], x[4:])
+        b = [v1 + half * a1, v2 + half * a2, v3 + half * a3, v4 + half * a4]
+        p = f([q1 + half * v1, q2 + half * v2, q3 + half * v3, q4 + half * v4], b)
+        c = [v1 + half * p[0], v2 + half * p[1], v3 + half * p[2], v4 + half * p[3]]
+        r = f([q1 + half * b[0], q2 + half * b[1], q3 + half * b[2], q4 + half * b[3]], c)
+        e = [v1 + h * r[0], v2 + h * r[1], v3 + h * r[2], v4 + h * r[3]]
+        s = f([q1 + h * c[0], q2 + h * c[1], q3 + h * c[2], q4 + h * c[3]], e)
+        w = h / 6.0
+        return [q1 + w * (v1 + 2.0 * (b[0] + c[0]) + e[0]),
+                q2 + w * (v2 + 2.0 * (b[1] + c[1]) + e[1]),
+                q3 + w * (v3 + 2.0 * (b[2] + c[2]) + e[2]),
+                q4 + w * (v4 + 2.0 * (b[3] + c[3]) + e[3]),
+                v1 + w * (a1 + 2.0 * (p[0] + r[0]) + s[0]),
+                v2 + w * (a2 + 2.0 * (p[1] + r[1]) + s[1]),
+                v3 + w * (a3 + 2.0 * (p[2] + r[2]) + s[2]),
+                v4 + w * (a4 + 2.0 * (p[3] + r[3]) + s[3])]
+
+    def _semi_implicit(self, x: list[float], h: float) -> list[float]:
+        a = self._acceleration_list(x[:4], x[4:])
+        qd = [v + h * acc for v, acc in zip(x[4:], a)]
+        return [q + h * v for q, v in zip(x[:4], qd)] + qd
 
     def step(self, dt: float) -> bool:
         """Advance by ``dt`` seconds; False (state kept) if the step went non-finite."""
         substeps = self.settings.substeps
         h = dt / substeps
         advance = self._rk4 if self.settings.integrator == 'rk4' else self._semi_implicit
-        x = self.x
+        values = self.x.tolist()
+        lo, hi = self._lower, self._upper
         for _ in range(substeps):
-            x = advance(x, h)
-            values = x.tolist()  # scalar compares: cheaper than numpy on 4 values
+            values = advance(values, h)
             if not math.isfinite(sum(values)):  # any NaN or inf makes the sum non-finite
                 return False
-            lo, hi = self._lower, self._upper
             if not (lo[0] <= values[0] <= hi[0] and lo[1] <= values[1] <= hi[1]
                     and lo[2] <= values[2] <= hi[2] and lo[3] <= values[3] <= hi[3]):
-                x = self._stop(values)
-        self.x = x
+                values = self._stop(values)
+        self.x = np.array(values)
         return True
 
-    def _stop(self, values: list[float]) -> np.ndarray:
+    def _stop(self, values: list[float]) -> list[float]:
         """Hard stops: clamp q to the limits, zero the velocity that pushes into them."""
         for k, (lo, hi) in enumerate(zip(self._lower, self._upper)):
             if values[k] < lo:
                 values[k], values[k + 4] = lo, max(values[k + 4], 0.0)
             elif values[k] > hi:
                 values[k], values[k + 4] = hi, min(values[k + 4], 0.0)
-        return np.array(values)
+        return values
 
     def energy(self) -> float:
         """Kinetic plus potential energy of the current state (J), by Pinocchio."""
