@@ -1,14 +1,15 @@
 """CDR bytes of a ROS 2 message object, written in Python, byte for byte what rmw writes.
 
-The container serializes a hosted topic once for its hosted consumers of bytes (the
-recorder, the Foxglove bridge: runtime.intra_process): ``encoder(msg_type)``
-compiles, once per type, a function that writes the XCDR1 little-endian stream
-straight from the message's fields (arrays of numbers are copied whole from their
-array.array / numpy buffers). The bytes go to those consumers, and to DDS with
-``Publisher.publish(bytes)`` when an outside subscriber is matched (rmw publishes
-serialized messages as they are). In a 1 kHz loop this costs about what rclpy's
-own conversion does, so it is used only where bytes are needed anyway: for
-publishing alone rclpy's path is as fast.
+The suite's volatile publishers write these bytes (runtime.intra_process): the
+container serializes a hosted topic once for its hosted consumers of bytes (the
+recorder, the Foxglove bridge) and for DDS, a node in a process of its own for DDS;
+rmw publishes serialized messages as they are. ``encoder(msg_type)`` compiles,
+once per type, a function that writes the XCDR1 little-endian stream straight from
+the message's fields, and, per shape of the stream (its strings and sequence
+lengths), one struct.Struct that packs the whole payload in one call: ~1.6 us a
+JointState here, against ~6 us for rclpy's serialize_message; in the 1 kHz loop
+a DDS write of these bytes costs ~10 us less than rclpy's conversion of the
+message object.
 
 ``serialize_message`` is no substitute: here it returns the buffer it allocated,
 with stray trailing bytes and uninitialised padding (strict readers refuse
