@@ -202,6 +202,15 @@ _MESSAGE_OPCODE = 0x05
 _MESSAGE_FIXED = 22  # bytes of a Message record's fields before its data
 
 
+def _widen(span, first: bool, log_time: int) -> None:
+    """Extend the message time bounds of ``span`` (the file's statistics, or a chunk) to
+    ``log_time``, as the library does; ``first``: ``span`` has no message yet."""
+    if first or log_time < span.message_start_time:
+        span.message_start_time = log_time
+    if log_time > span.message_end_time:
+        span.message_end_time = log_time
+
+
 def _message_appender(writer: Writer, fast: bool = True
                       ) -> Callable[[int, int, bytes, int, int], None]:
     """``append(channel, log_time, data, publish_time, sequence)``: what
@@ -230,20 +239,10 @@ def _message_appender(writer: Writer, fast: bool = True
     counts = statistics.channel_message_counts
 
     def append(channel, log_time, data, publish_time, sequence):
-        if statistics.message_count == 0:
-            statistics.message_start_time = log_time
-        elif log_time < statistics.message_start_time:
-            statistics.message_start_time = log_time
-        if log_time > statistics.message_end_time:
-            statistics.message_end_time = log_time
+        _widen(statistics, statistics.message_count == 0, log_time)
         counts[channel] += 1
         statistics.message_count += 1
-        if chunk.num_messages == 0:
-            chunk.message_start_time = log_time
-        elif log_time < chunk.message_start_time:
-            chunk.message_start_time = log_time
-        if log_time > chunk.message_end_time:
-            chunk.message_end_time = log_time
+        _widen(chunk, chunk.num_messages == 0, log_time)
         index = indices.get(channel)
         if index is None:
             index = indices[channel] = MessageIndex(channel_id=channel, records=[])

@@ -46,31 +46,18 @@ class ComputedTorqueLaw:
         self.viscous = np.array(friction[0], dtype=float)
         self.coulomb = np.array(friction[1], dtype=float)
         self.has_friction = bool(self.viscous.any() or self.coulomb.any())
-        self.kp = np.array(kp, dtype=float)
-        self.kd = np.array(kd, dtype=float)
+        self.set_gains(kp, kd)
         self.effort_limit = np.array(effort_limit, dtype=float)
         self._limits = self.effort_limit.tolist()
         self._friction = list(zip(self.viscous.tolist(), self.coulomb.tolist()))
         #: the backend's fused (M qdd + C qd + g, M v) on floats, if it has one (closed_form)
         self._fused = getattr(dynamics, 'law_terms', None)
 
-    @property
-    def kp(self) -> np.ndarray:
-        return self._kp
-
-    @kp.setter
-    def kp(self, value) -> None:
-        self._kp = np.array(value, dtype=float)
-        self._kp_list = self._kp.tolist()
-
-    @property
-    def kd(self) -> np.ndarray:
-        return self._kd
-
-    @kd.setter
-    def kd(self, value) -> None:
-        self._kd = np.array(value, dtype=float)
-        self._kd_list = self._kd.tolist()
+    def set_gains(self, kp, kd) -> None:
+        """New gains per joint (Kp 1/s^2, Kd 1/s), in force from the next step."""
+        self.kp = np.array(kp, dtype=float)
+        self.kd = np.array(kd, dtype=float)
+        self._kp_list, self._kd_list = self.kp.tolist(), self.kd.tolist()  # compute's floats
 
     def compute(self, q, qd, q_ref, qd_ref, qdd_ref) -> ControlOutput:
         if self._fused is not None:

@@ -94,7 +94,7 @@ class ControllerSupervisor:
     def apply(self, settings: ControllerSettings) -> None:
         """New settings, in force from the next step."""
         self.settings = settings
-        self.law.kp, self.law.kd = settings.kp, settings.kd
+        self.law.set_gains(settings.kp, settings.kd)
 
     # -- setpoint sources -----------------------------------------------------------------
 

@@ -227,9 +227,13 @@ class _Shape:
 
     def string(self, expression: str, value: str) -> None:
         self.check(expression, value)
-        text = _text(value)
+        self.text(value)
+
+    def text(self, value: str) -> None:
+        """A string's bytes as a constant: aligned count (NUL included), UTF-8, NUL."""
+        encoded = _text(value)
         self.pad(4)
-        self.constant(struct.pack('<I', len(text) + 1) + text + b'\x00')
+        self.constant(struct.pack('<I', len(encoded) + 1) + encoded + b'\x00')
 
     def message(self, msg_type: type, expression: str, msg) -> None:
         for field, kind in msg_type.get_fields_and_field_types().items():
@@ -256,9 +260,7 @@ class _Shape:
                 self.pad(4)
                 self.constant(struct.pack('<I', count))
                 for text in value:
-                    self.pad(4)
-                    encoded = _text(text)
-                    self.constant(struct.pack('<I', len(encoded) + 1) + encoded + b'\x00')
+                    self.text(text)
                 return
             if sequence:
                 self.check(f'len({expression})', count)
