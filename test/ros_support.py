@@ -84,13 +84,28 @@ def ros_client():
 
 
 def service_client(ros_client, service_type, name: str, timeout: float = 20.0):
-    """A client of ``name`` on the test node, returned once the service is discovered."""
-    from scara_kinematics.runtime.services import wait_for_service
+    """A client of ``name`` on the test node, returned once the service has answered it.
+
+    Discovered is not enough: the server's rmw_fastrtps drops a response when it has not
+    yet matched this client's response reader within the writer's max_blocking_time
+    (100 ms; rclpy logs "failed to send response (timeout)"), and on a loaded machine
+    discovery can take longer than that. So the type's default request, which every
+    service the tests call answers or refuses without a side effect, is sent until an
+    answer comes back (a lost one is given up after 1 s)."""
+    from scara_kinematics.runtime.services import ServiceTimeout, call, wait_for_service
 
     node, executor = ros_client
     client = node.create_client(service_type, name)
+    deadline = time.monotonic() + timeout
     wait_for_service(executor, client, timeout)
-    return client
+    while True:
+        try:
+            call(executor, client, service_type.Request(), timeout=1.0)
+            return client
+        except ServiceTimeout:
+            if time.monotonic() > deadline:
+                raise ServiceTimeout(f'service {name} discovered but answered nothing '
+                                     f'in {timeout} s') from None
 
 
 @pytest.fixture(scope='module')

@@ -55,8 +55,9 @@ def test_a_failing_callback_is_answered_and_logged_once(server, ros_client, name
         assert response.message == 'internal error: ZeroDivisionError: division by zero'
     assert process.poll() is None
     text = log.read_text()
-    # five failures, a traceback at most every 2 s (throttled): one here, as the calls
-    # take milliseconds; fewer than five even on a machine that stalls between them
+    # six failures (service_client's probe, then five), a traceback at most every 2 s
+    # (throttled): one here, as the calls take milliseconds; fewer than five even on a
+    # machine that stalls between them
     logged = text.count(f'[service_errors.failing_server]: {name} failed:')
     assert 1 <= logged < 5, text
     assert 'ZeroDivisionError' in text

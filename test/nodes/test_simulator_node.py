@@ -84,15 +84,25 @@ def test_effort_is_clamped_to_the_limits(sim):
     sim.command([0.0, 0.0, 0.0, HOLD], 100)
 
 
+@pytest.fixture(scope='module')
+def patient_sim(ros_client, start_node, capture):
+    """A second simulator whose commands stay fresh for 2 s: a stall can be survived."""
+    return Sim(ros_client, start_node, capture, '/scara_patient', '-p', 'command_timeout:=2.0')
+
+
 @pytest.mark.parametrize('bad', [[1.0, 2.0, 3.0], [0.0, math.nan, 0.0, 0.0],
                                  [0.0, 0.0, math.inf, 0.0], []])
-def test_bad_commands_are_dropped_and_the_last_good_one_stays(sim, bad):
+def test_bad_commands_are_dropped_and_the_last_good_one_stays(patient_sim, bad):
+    # on the patient simulator: with the default 0.1 s timeout, a stall of the machine
+    # while the bad commands go out lets the good one go stale (zero effort), rightly
+    sim = patient_sim
     sim.command([0.0, 0.0, 0.0, HOLD], 100)
     states = sim.command(bad, 50)
     assert states, 'no joint states while bad commands came'
     np.testing.assert_allclose(states[-1].effort, [0.0, 0.0, 0.0, HOLD], atol=1e-12)
     assert all(np.isfinite(m.position).all() and np.isfinite(m.velocity).all()
                for m in states)
+    assert 'effort_command dropped' in sim.process.output()  # refused, not just lost
 
 
 def test_a_stale_command_counts_as_zero_effort(sim):
@@ -105,12 +115,6 @@ def test_a_stale_command_counts_as_zero_effort(sim):
     assert states[-1].effort.tolist() == [0.0, 0.0, 0.0, 0.0]
     assert states[-1].position[3] == pytest.approx(0.2)  # fallen onto its stop, held there
     assert states[-1].velocity[3] == 0.0
-
-
-@pytest.fixture(scope='module')
-def patient_sim(ros_client, start_node, capture):
-    """A second simulator whose commands stay fresh for 2 s: a stall can be survived."""
-    return Sim(ros_client, start_node, capture, '/scara_patient', '-p', 'command_timeout:=2.0')
 
 
 def test_a_stalled_simulator_catches_up_with_the_physics_of_its_stamps(patient_sim):
