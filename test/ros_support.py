@@ -108,6 +108,38 @@ def service_client(ros_client, service_type, name: str, timeout: float = 20.0):
                                      f'in {timeout} s') from None
 
 
+def action_client(ros_client, action_type, name: str, probe, timeout: float = 30.0):
+    """An ActionClient of ``name`` on the test node, returned once the server has answered
+    it on each of its three services: goal, result and cancel (the discovery race of
+    service_client, three times). ``probe`` is a goal the server refuses or aborts at
+    once, leaving the arm as it is; it is sent, its result asked for and its cancel
+    requested, each again after 1 s without an answer."""
+    from rclpy.action import ActionClient
+
+    node, executor = ros_client
+    client = ActionClient(node, action_type, name)
+    deadline = time.monotonic() + timeout
+
+    def answered(send) -> object:
+        while True:
+            future = send()
+            wait = min(time.monotonic() + 1.0, deadline)
+            while not future.done() and time.monotonic() < wait:
+                executor.spin_once(timeout_sec=0.02)
+            if future.done():
+                return future.result()
+            assert time.monotonic() < deadline, f'action {name} answered nothing in {timeout} s'
+
+    while not client.server_is_ready():
+        assert time.monotonic() < deadline, f'no action server {name} after {timeout} s'
+        executor.spin_once(timeout_sec=0.05)
+    handle = answered(lambda: client.send_goal_async(probe))
+    if handle.accepted:
+        answered(handle.get_result_async)
+        answered(handle.cancel_goal_async)
+    return client
+
+
 @pytest.fixture(scope='module')
 def start_node(tmp_path_factory):
     """Start installed executables; at teardown each must stop cleanly on SIGINT."""

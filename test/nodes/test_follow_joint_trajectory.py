@@ -14,9 +14,8 @@ from builtin_interfaces.msg import Duration
 from control_msgs.action import FollowJointTrajectory
 from control_msgs.msg import JointComponentTolerance, JointTolerance
 from conftest import CONFIG
-from rclpy.action import ActionClient
 from scara_interfaces.msg import ControllerState
-from ros_support import stamp_of
+from ros_support import action_client, stamp_of
 from scara_kinematics.core.description import load_description
 from scara_kinematics.core.stamps import set_stamp
 from scara_kinematics.runtime.qos import STREAM_QOS
@@ -44,8 +43,7 @@ class Arm:
 
     def __init__(self, ros_client, capture):
         self.node, self.executor = ros_client
-        self.client = ActionClient(self.node, FollowJointTrajectory, ACTION)
-        spin_until(self.executor, self.client.server_is_ready, 30.0, 'no action server')
+        self.client = action_client(ros_client, FollowJointTrajectory, ACTION, PROBE)
         self.states = capture({'/scara/joint_states': JointState,
                                '/scara/controller_state': ControllerState}, 'fjt')
         self.states.wait_for('/scara/joint_states', 100)
@@ -92,6 +90,10 @@ def goal_of(points, names=NAMES, **fields) -> FollowJointTrajectory.Goal:
     goal.trajectory.joint_names = list(names)
     goal.trajectory.points = list(points)
     return goal
+
+
+# aborted at once (INVALID_GOAL: not finite), the arm untouched: action_client's probe
+PROBE = goal_of([point(1.0, [0.1, math.nan, 0.0, 0.05])])
 
 
 def tolerances(position: float):
@@ -276,9 +278,9 @@ def test_the_processes_deployment_serves_the_action_too(ros_client, start_node):
     for name in ('reference_generator', 'joint_state_simulator', 'computed_torque_controller'):
         start_node('scara_dynamics', name, namespace='/fjt_processes')
     node, executor = ros_client
-    client = ActionClient(node, FollowJointTrajectory,
-                          '/fjt_processes/computed_torque_controller/follow_joint_trajectory')
-    spin_until(executor, client.server_is_ready, 30.0, 'no action server')
+    client = action_client(ros_client, FollowJointTrajectory,
+                           '/fjt_processes/computed_torque_controller/follow_joint_trajectory',
+                           PROBE)
     goal = goal_of([point(t, q) for t, q in WAYPOINTS[:2]], goal_tolerance=tolerances(1e-3),
                    goal_time_tolerance=Duration(sec=2))
     sent = client.send_goal_async(goal)
