@@ -28,11 +28,12 @@ def executable(package: str, name: str) -> pathlib.Path:
 
 
 class NodeProcess:
-    """One executable started as its own process; stopped with SIGINT, exit code checked."""
+    """One executable started as its own process; stopped with SIGINT, exit code checked.
+    ``env``: variables added to the test's environment for it."""
 
     def __init__(self, package: str, name: str, *ros_args: str, params_file=CONFIG,
                  namespace: str = NAMESPACE, log_dir: pathlib.Path | None = None,
-                 arguments=()):
+                 arguments=(), env: dict | None = None):
         args = [str(executable(package, name)), *arguments, '--ros-args']
         if params_file is not None:  # first, so later --params-file override it
             args += ['--params-file', str(params_file)]
@@ -43,7 +44,8 @@ class NodeProcess:
         stamp = time.monotonic_ns()
         self.log_path = (log_dir or pathlib.Path('/tmp')) / f'{name}-{stamp}.log'
         self._log = open(self.log_path, 'w+b')
-        self.process = subprocess.Popen(args, stdout=self._log, stderr=subprocess.STDOUT)
+        self.process = subprocess.Popen(args, stdout=self._log, stderr=subprocess.STDOUT,
+                                        env=None if env is None else {**os.environ, **env})
 
     def alive(self) -> bool:
         return self.process.poll() is None

@@ -20,6 +20,7 @@ from rclpy.utilities import remove_ros_args
 
 from ..core.parameter_files import (ParameterFileError, check_readable,
                                     params_file_arguments, rcl_error_line, where_set)
+from .middleware import use_suite_profile
 
 EXECUTORS = ('single', 'stream', 'batched', 'events')
 #: The batched executor's least interval between wakes (s): 10 messages a topic at 1 kHz.
@@ -99,6 +100,7 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
     factories = [node_factories] if callable(node_factories) else list(node_factories)
     argv = list(sys.argv if args is None else args)
     files = params_file_arguments(argv)
+    use_suite_profile()  # before rclpy.init creates the DDS participant
     try:
         plain_arguments(argv)  # every ROS argument and parameter file, checked by rcl
         rclpy.init(args=argv)
