@@ -7,8 +7,9 @@ wakes and takes the writer's lock for every sample: 2 500 wakes a second for one
 1 kHz topic with one reliable reader here. ``fastdds_profile.xml`` sets the
 duration to 10 ms, so one event turns every sample sent in those 10 ms back into
 "unacknowledged": ~250 wakes a second (test/nodes/test_middleware_profile.py).
-Measured on the container loop with the loop benchmark's observer: dds.ev.0 from
-3.6-4.2 % to 1.0 % of a core, the process from 36-43 % to 32-33 %.
+Measured on the container loop with the loop benchmark's observer, interleaved
+with Fast DDS's default: dds.ev.0 from 3.2 % to 0.7-0.9 % of a core, the process
+from 31-32 % to 24-27 %.
 
 What it changes: a NACK for a sample sent less than 10 ms before is answered when
 the 10 ms are up, so a sample lost on the way is repaired up to 10 ms later.
