@@ -85,6 +85,25 @@ def ros_client():
     rclpy.shutdown(context=context)
 
 
+def _answered(executor, send, deadline: float, what: str, forget=None):
+    """The result of ``send()``'s future, sent again after 1 s without an answer (a
+    response lost to the discovery race of service_client); ``forget(future)`` drops a
+    lost one. ServiceTimeout naming ``what`` once ``deadline`` (monotonic) has passed."""
+    from scara_kinematics.runtime.services import ServiceTimeout
+
+    while True:
+        future = send()
+        wait = min(time.monotonic() + 1.0, deadline)
+        while not future.done() and time.monotonic() < wait:
+            executor.spin_once(timeout_sec=0.02)
+        if future.done():
+            return future.result()
+        if forget is not None:
+            forget(future)
+        if time.monotonic() >= deadline:
+            raise ServiceTimeout(f'{what} answered nothing in time')
+
+
 def service_client(ros_client, service_type, name: str, timeout: float = 20.0):
     """A client of ``name`` on the test node, returned once the service has answered it.
 
@@ -94,20 +113,15 @@ def service_client(ros_client, service_type, name: str, timeout: float = 20.0):
     discovery can take longer than that. So the type's default request, which every
     service the tests call answers or refuses without a side effect, is sent until an
     answer comes back (a lost one is given up after 1 s)."""
-    from scara_kinematics.runtime.services import ServiceTimeout, call, wait_for_service
+    from scara_kinematics.runtime.services import wait_for_service
 
     node, executor = ros_client
     client = node.create_client(service_type, name)
     deadline = time.monotonic() + timeout
     wait_for_service(executor, client, timeout)
-    while True:
-        try:
-            call(executor, client, service_type.Request(), timeout=1.0)
-            return client
-        except ServiceTimeout:
-            if time.monotonic() > deadline:
-                raise ServiceTimeout(f'service {name} discovered but answered nothing '
-                                     f'in {timeout} s') from None
+    _answered(executor, lambda: client.call_async(service_type.Request()), deadline,
+              f'service {name}', client.remove_pending_request)
+    return client
 
 
 def action_client(ros_client, action_type, name: str, probe, timeout: float = 30.0):
@@ -121,24 +135,14 @@ def action_client(ros_client, action_type, name: str, probe, timeout: float = 30
     node, executor = ros_client
     client = ActionClient(node, action_type, name)
     deadline = time.monotonic() + timeout
-
-    def answered(send) -> object:
-        while True:
-            future = send()
-            wait = min(time.monotonic() + 1.0, deadline)
-            while not future.done() and time.monotonic() < wait:
-                executor.spin_once(timeout_sec=0.02)
-            if future.done():
-                return future.result()
-            assert time.monotonic() < deadline, f'action {name} answered nothing in {timeout} s'
-
     while not client.server_is_ready():
         assert time.monotonic() < deadline, f'no action server {name} after {timeout} s'
         executor.spin_once(timeout_sec=0.05)
-    handle = answered(lambda: client.send_goal_async(probe))
+    what = f'action {name}'
+    handle = _answered(executor, lambda: client.send_goal_async(probe), deadline, what)
     if handle.accepted:
-        answered(handle.get_result_async)
-        answered(handle.cancel_goal_async)
+        _answered(executor, handle.get_result_async, deadline, what)
+        _answered(executor, handle.cancel_goal_async, deadline, what)
     return client
 
 
