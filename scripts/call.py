@@ -11,8 +11,8 @@ import rclpy
 from rclpy.executors import SingleThreadedExecutor
 from scara_interfaces.srv import ComputeFK, ComputeIK, ComputeJacobian
 from scara_kinematics.core.rotations import arm_quaternion
-from scara_kinematics.runtime.cli import ArgumentParser
-from scara_kinematics.runtime.services import ServiceTimeout, call, wait_for_service
+from scara_runtime.cli import ArgumentParser
+from scara_runtime.services import ServiceTimeout, call, wait_for_service
 
 
 def _joints(text: list[str]) -> list[float]:

@@ -7,7 +7,7 @@ import sys
 
 from scara_dynamics.core.urdf import urdf_text
 from scara_kinematics.core.description import ConfigError, load_description
-from scara_kinematics.runtime.cli import ArgumentParser
+from scara_runtime.cli import ArgumentParser
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 

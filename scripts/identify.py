@@ -22,7 +22,7 @@ import sys
 import time
 
 import numpy as np
-from scara_kinematics.runtime.cli import ArgumentParser
+from scara_runtime.cli import ArgumentParser
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CONFIG = ROOT / 'config' / 'scara.yaml'
@@ -129,7 +129,7 @@ def main(argv: list[str]) -> int:
     from scara_dynamics.core.physical_parameters import ConsistencyError, complete
     from scara_dynamics.core.regressor import Regressor
     from scara_kinematics.core.description import ConfigError, load_description
-    from scara_kinematics.core.parameter_files import robot_parameter_file
+    from scara_runtime.parameter_files import robot_parameter_file
 
     topic = args.namespace.rstrip('/') + '/joint_states'
     started = time.perf_counter()

@@ -23,8 +23,8 @@ import time
 import yaml
 from scara_dynamics.core.profiles import PROFILES
 from scara_dynamics.nodes import BRIDGE, SUITE, VIEWER, layered_parameter_files
-from scara_kinematics.core.parameter_files import ParameterFileError, check_readable
-from scara_kinematics.runtime.cli import ArgumentParser
+from scara_runtime.parameter_files import ParameterFileError, check_readable
+from scara_runtime.cli import ArgumentParser
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 INSTALL = ROOT / 'ros2_ws' / 'install'
@@ -67,7 +67,17 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--foxglove', action='store_true',
                         help='also the Foxglove bridge (ws://127.0.0.1:8765; prints the URL)')
     parser.add_argument('--duration', type=float, metavar='SECONDS',
-                        help='stop after this long (default: until SIGINT/SIGTERM)')
+                        help='stop after this long (simulated seconds under --sim-time; '
+                        'default: until SIGINT/SIGTERM)')
+    parser.add_argument('--sim-time', action='store_true',
+                        help='the simulator publishes /clock and every node runs on it '
+                        '(use_sim_time)')
+    parser.add_argument('--real-time-factor', metavar='R|max',
+                        help='simulated seconds per wall second (default 1; max: as fast as '
+                        'it goes); implies --sim-time')
+    parser.add_argument('--lockstep', action='store_true',
+                        help='the simulator waits for the controller\'s answer to each tick '
+                        'before the next; implies --sim-time')
     parser.add_argument('--log-dir', metavar='DIR', help='where the logs go (default: '
                         'log/launch-<time>)')
     parser.add_argument('--deployment', choices=['container', 'processes'],
@@ -86,10 +96,40 @@ def parse(argv: list[str]) -> argparse.Namespace:
         parser.error(f'--namespace {args.namespace!r}: expected an absolute name like /scara')
     if args.duration is not None and not args.duration > 0:
         parser.error(f'--duration {args.duration}: expected a positive number of seconds')
+    args.real_time_factor = real_time_factor(parser, args.real_time_factor)
+    args.sim_time = args.sim_time or args.lockstep or args.real_time_factor is not None
     if args.record and pathlib.Path(args.record).exists() and any(
             pathlib.Path(args.record).iterdir()):
         parser.error(f'--record {args.record}: exists and is not empty')
     return args
+
+
+def real_time_factor(parser, given: str | None) -> float | None:
+    """``--real-time-factor`` as the simulator's clock.real_time_factor (max: 0)."""
+    if given is None:
+        return None
+    if given == 'max':
+        return 0.0
+    try:
+        factor = float(given)
+    except ValueError:
+        factor = float('nan')
+    if not 0.0 < factor <= 1000.0:
+        parser.error(f'--real-time-factor {given}: expected a number in (0, 1000] or max')
+    return factor
+
+
+def time_arguments(args) -> list[str]:
+    """The overrides of --sim-time, --real-time-factor and --lockstep (for every node: a
+    node that does not declare one ignores it)."""
+    if not args.sim_time:
+        return []
+    ros = ['-p', 'use_sim_time:=true', '-p', 'clock.publish:=true']
+    if args.real_time_factor is not None:
+        ros += ['-p', f'clock.real_time_factor:={args.real_time_factor!r}']
+    if args.lockstep:
+        ros += ['-p', 'lockstep:=true']
+    return ros
 
 
 def ros_arguments(args) -> list[str]:
@@ -98,12 +138,12 @@ def ros_arguments(args) -> list[str]:
     for path in args.params_files:
         ros += ['--params-file', path]
     return ros + ['-r', f'__ns:={args.namespace}', '-p', f'mode:={args.mode}',
-                  '-p', f'profile:={args.profile}']
+                  '-p', f'profile:={args.profile}', *time_arguments(args)]
 
 
 def print_params(args) -> int:
     """The parameters each node ends up with, as a ROS 2 parameter file on stdout."""
-    from scara_kinematics.runtime.startup import StartupError, parameters_of, report
+    from scara_runtime.startup import StartupError, parameters_of, report
 
     try:
         found = parameters_of([n.node_class() for n in SUITE],
@@ -141,6 +181,38 @@ def commands(args) -> list[tuple[str, list[str]]]:
         started = [(n.executable, [executable(n.package, n.executable), *ros])
                    for n in suite(args)]
     return started
+
+
+class SimulatedTime:
+    """The latest /clock, for --duration under --sim-time (seconds since the simulation's
+    origin)."""
+
+    def __init__(self) -> None:
+        import rclpy
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from rclpy.signals import SignalHandlerOptions
+        from rosgraph_msgs.msg import Clock
+
+        self.context = rclpy.Context()
+        rclpy.init(args=[], context=self.context, signal_handler_options=SignalHandlerOptions.NO)
+        self.node = rclpy.create_node('launch_clock', context=self.context)
+        self.seconds = 0.0
+        self.node.create_subscription(Clock, '/clock', self.on_clock, QoSProfile(
+            depth=1, reliability=ReliabilityPolicy.BEST_EFFORT))
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+
+    def on_clock(self, msg) -> None:
+        self.seconds = msg.clock.sec + msg.clock.nanosec * 1e-9
+
+    def wait(self, timeout: float) -> float:
+        self.executor.spin_once(timeout_sec=timeout)
+        return self.seconds
+
+    def close(self) -> None:
+        self.node.destroy_node()
+        self.context.try_shutdown()
 
 
 class Launcher:
@@ -205,11 +277,13 @@ class Launcher:
               f'{args.mode}, reference {args.profile}; logs in {self.log_dir}', flush=True)
         if args.record and args.deployment == 'processes':
             self.recorder = self.start('bag_recorder', [
-                executable('scara_dynamics', 'bag_recorder'), str(pathlib.Path(
-                    args.record).resolve()), '--ros-args', '-r', f'__ns:={args.namespace}'])
+                executable('scara_runtime', 'bag_recorder'), str(pathlib.Path(
+                    args.record).resolve()), '--ros-args', '-r', f'__ns:={args.namespace}',
+                *(['-p', 'use_sim_time:=true'] if args.sim_time else [])])
         for name, command in commands(args):
             self.nodes[name] = self.start(name, command)
         end = time.monotonic() + args.duration if args.duration else None
+        clock = SimulatedTime() if args.sim_time and args.duration else None
         died = None
         logs = [self.log_dir / f'{name}.log' for name in self.nodes]
         urls = ({'[viewer] the arm live: '} if args.view else set()) | (
@@ -222,9 +296,15 @@ class Launcher:
                 if process.poll() is not None:
                     died = (name, process.returncode)
                     break
-            if died or (end is not None and time.monotonic() >= end):
+            if died or (clock is None and end is not None and time.monotonic() >= end):
                 break
-            time.sleep(0.1)
+            if clock is not None:
+                if clock.wait(0.1) >= args.duration:
+                    break
+            else:
+                time.sleep(0.1)
+        if clock is not None:
+            clock.close()
         startup_error = None
         if died:
             name, code = died

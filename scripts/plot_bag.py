@@ -21,7 +21,7 @@ import numpy as np
 
 matplotlib.use('Agg')
 import matplotlib.pyplot as plt  # noqa: E402 (after choosing the backend)
-from scara_kinematics.runtime.cli import ArgumentParser  # noqa: E402
+from scara_runtime.cli import ArgumentParser  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CONFIG = ROOT / 'config' / 'scara.yaml'

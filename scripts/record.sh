@@ -16,7 +16,7 @@ fi
 "$root/scripts/setup.sh" >&2
 # shellcheck disable=SC1091
 . "$root/scripts/env.sh"
-recorder="$root/ros2_ws/install/scara_dynamics/lib/scara_dynamics/bag_recorder"
+recorder="$root/ros2_ws/install/scara_runtime/lib/scara_runtime/bag_recorder"
 if [[ "$1" == "--recover" ]]; then
     exec "$recorder" "$@"
 fi

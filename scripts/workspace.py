@@ -18,7 +18,7 @@ import sys
 import time
 
 import numpy as np
-from scara_kinematics.runtime.cli import ArgumentParser
+from scara_runtime.cli import ArgumentParser
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 

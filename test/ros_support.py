@@ -89,7 +89,7 @@ def _answered(executor, send, deadline: float, what: str, forget=None):
     """The result of ``send()``'s future, sent again after 1 s without an answer (a
     response lost to the discovery race of service_client); ``forget(future)`` drops a
     lost one. ServiceTimeout naming ``what`` once ``deadline`` (monotonic) has passed."""
-    from scara_kinematics.runtime.services import ServiceTimeout
+    from scara_runtime.services import ServiceTimeout
 
     while True:
         future = send()
@@ -113,7 +113,7 @@ def service_client(ros_client, service_type, name: str, timeout: float = 20.0):
     discovery can take longer than that. So the type's default request, which every
     service the tests call answers or refuses without a side effect, is sent until an
     answer comes back (a lost one is given up after 1 s)."""
-    from scara_kinematics.runtime.services import wait_for_service
+    from scara_runtime.services import wait_for_service
 
     node, executor = ros_client
     client = node.create_client(service_type, name)
@@ -179,7 +179,7 @@ class Capture:
 
         import rclpy
         from rclpy.qos import QoSProfile, ReliabilityPolicy
-        from scara_kinematics.runtime.stream_executor import StreamExecutor
+        from scara_runtime.stream_executor import StreamExecutor
 
         self.context = rclpy.Context()
         rclpy.init(context=self.context)
@@ -254,7 +254,7 @@ def set_parameters(ros_client, node: str, values: dict, timeout: float = 20.0) -
     service, as ``ros2 param set`` does; returns one SetParametersResult per value."""
     from rcl_interfaces.srv import SetParameters
     from rclpy.parameter import Parameter
-    from scara_kinematics.runtime.services import call
+    from scara_runtime.services import call
 
     client = service_client(ros_client, SetParameters, f'{node}/set_parameters', timeout)
     request = SetParameters.Request(parameters=[

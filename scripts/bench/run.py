@@ -17,7 +17,7 @@ import time
 import timeit
 
 import numpy as np
-from scara_kinematics.runtime.cli import ArgumentParser
+from scara_runtime.cli import ArgumentParser
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CONFIG = ROOT / 'config' / 'scara.yaml'

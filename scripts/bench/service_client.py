@@ -12,7 +12,7 @@ import time
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
-from scara_kinematics.runtime.services import ServiceTimeout, call, wait_for_service
+from scara_runtime.services import ServiceTimeout, call, wait_for_service
 
 Q = [0.08, 0.3, 0.2, 0.05]
 

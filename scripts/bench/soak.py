@@ -69,7 +69,7 @@ def show(report: dict) -> None:
 
 
 def parse(argv: list[str]) -> float:
-    from scara_kinematics.runtime.cli import ArgumentParser
+    from scara_runtime.cli import ArgumentParser
 
     parser = ArgumentParser(prog='scripts/soak.sh', description='Load and soak of compute_ik.')
     parser.add_argument('seconds', nargs='?', type=float, default=300.0,

@@ -22,7 +22,7 @@ from rclpy.executors import SingleThreadedExecutor
 from scara_interfaces.srv import ComputeIK
 from scara_kinematics.core.description import load_description
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
-from scara_kinematics.runtime.services import ServiceTimeout, call, wait_for_service
+from scara_runtime.services import ServiceTimeout, call, wait_for_service
 
 CONFIG = sys.path[0] + '/../../config/scara.yaml'
 R = ComputeIK.Response

@@ -12,7 +12,7 @@ import sys
 import time
 
 import rclpy
-from scara_kinematics.runtime.qos import PUBLISH_QOS
+from scara_runtime.qos import PUBLISH_QOS
 from sensor_msgs.msg import JointState
 
 

@@ -24,7 +24,7 @@ import time
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 #: (module, class, method, what it is): wrapped in this order; nested ones include inner
 HOT = (
-    ('scara_kinematics.runtime.fixed_rate', 'FixedRate', 'run_due',
+    ('scara_runtime.fixed_rate', 'FixedRate', 'run_due',
      'every tick of both schedules (all below)'),
     ('scara_dynamics.nodes.reference_generator', 'ReferenceGenerator', 'on_tick',
      'reference: sample, JointSetpoint, deliver to the controller'),
@@ -41,7 +41,7 @@ HOT = (
     ('scara_dynamics.nodes.state_publisher', 'StatePublisher', 'on_state',
      '  state publisher (reads; /tf at 20 Hz)'),
     ('rclpy.publisher', 'Publisher', 'publish', 'rclpy publish (DDS write), any node'),
-    ('scara_kinematics.runtime.intra_process', 'Fanout', 'dds',
+    ('scara_runtime.intra_process', 'Fanout', 'dds',
      'DDS write of a hosted publisher (bytes or rclpy)'),
 )
 #: the DDS writes of runtime.intra_process's fan-outs: per-instance attributes, wrapped as

@@ -1,5 +1,6 @@
 """The rooms keep their promise: nothing under ``core/`` (nor the bag writer) imports rclpy,
-and every executable's module lives under ``nodes/`` (or ``bag/`` for the recorder).
+and every executable's module lives under ``nodes/`` (or scara_runtime's ``bag/`` for the
+recorder).
 
 The modules are discovered from the tree, so a new core module is checked without
 being listed here.
@@ -11,7 +12,7 @@ import sys
 from conftest import ROOT
 
 SRC = ROOT / 'ros2_ws' / 'src'
-PACKAGES = ('scara_kinematics', 'scara_dynamics')
+PACKAGES = ('scara_runtime', 'scara_kinematics', 'scara_dynamics')
 
 
 def _module(path) -> str:
@@ -23,7 +24,9 @@ def ros_free_modules() -> list[str]:
     paths = []
     for package in PACKAGES:
         paths += sorted((SRC / package / package / 'core').glob('*.py'))
-    paths += [SRC / 'scara_dynamics/scara_dynamics/bag/mcap_writer.py']
+    # scara_runtime's ROS-free modules: the schedule arithmetic, parameter files, bag writer
+    paths += [SRC / 'scara_runtime/scara_runtime' / name for name in (
+        'fixed_rate.py', 'parameter_files.py', 'bag/mcap_writer.py')]
     return [_module(p) for p in paths if p.name != '__init__.py']
 
 
@@ -55,6 +58,6 @@ def test_every_entry_point_is_a_nodes_module_with_main():
             name, target = script.split(' = ')
             module, function = target.split(':')
             room = module.split('.')[1]
-            assert room == 'nodes' or module == 'scara_dynamics.bag.recorder', script
+            assert room == 'nodes' or module == 'scara_runtime.bag.recorder', script
             path = SRC / package / (module.replace('.', '/') + '.py')
             assert f'def {function}(' in path.read_text(), script

@@ -9,7 +9,7 @@ from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
-from scara_dynamics.bag.mcap_writer import BagError, BagWriter, message_definition, recover, \
+from scara_runtime.bag.mcap_writer import BagError, BagWriter, message_definition, recover, \
     share_msg_reader
 
 READ_MSG = share_msg_reader(os.environ['AMENT_PREFIX_PATH'].split(':'))

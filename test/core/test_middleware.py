@@ -3,7 +3,7 @@ the module says (a default writer profile that only sets the NACK suppression)."
 import xml.etree.ElementTree as ET
 
 import pytest
-from scara_kinematics.runtime.middleware import PROFILE, use_suite_profile
+from scara_runtime.middleware import PROFILE, use_suite_profile
 
 NS = {'p': 'http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles'}
 

@@ -3,9 +3,9 @@ was set, and rcl's error text as one line (the strings below are rcl's, as print
 Jazzy wheels)."""
 import pytest
 from scara_dynamics.nodes import layered_parameter_files
-from scara_kinematics.core.parameter_files import (ParameterFileError, applies, check_readable,
-                                                   located_parameters, params_file_arguments,
-                                                   rcl_error_line, where_set)
+from scara_runtime.parameter_files import (ParameterFileError, applies, check_readable,
+                                           located_parameters, params_file_arguments,
+                                           rcl_error_line, where_set)
 
 NODE = '/scara/computed_torque_controller'
 

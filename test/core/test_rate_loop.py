@@ -1,6 +1,6 @@
 """The fixed-rate schedule, driven with invented clock readings (no sleeping, no timing)."""
 import pytest
-from scara_kinematics.runtime.fixed_rate import FixedRate
+from scara_runtime.fixed_rate import FixedRate
 
 MS = 1_000_000
 

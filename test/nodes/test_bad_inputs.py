@@ -22,7 +22,7 @@ EXECUTABLES = [('scara_kinematics', 'kinematics_server'),
                ('scara_dynamics', 'state_publisher'),
                ('scara_dynamics', 'viewer'),
                ('scara_dynamics', 'scara_container'),
-               ('scara_dynamics', 'bag_recorder')]
+               ('scara_runtime', 'bag_recorder')]
 #: A parameter of each node set to a string where it takes a number (or a number for a
 #: string), and the words of its answer.
 WRONG_TYPE = {'kinematics_server': ('ik.reach_tolerance: "far"', 'ik.reach_tolerance'),

@@ -148,7 +148,7 @@ def _rmw_bytes(node, executor, messages):
 
 @pytest.mark.parametrize('make', MAKERS, ids=lambda m: m.__name__.strip('_'))
 def test_the_bytes_are_rmws_own(ros_client, make):
-    from scara_kinematics.runtime.cdr import encoder
+    from scara_runtime.cdr import encoder
 
     node, executor = ros_client
     rng = random.Random(hash(make.__name__) % 2**32)
@@ -189,7 +189,7 @@ def _stream(make, rng, count=80):
 def test_a_streams_bytes_are_rmws_own(ros_client, make):
     """The same over a stream: its shape's packer serves most messages, a change of shape
     makes a new one, and every message is still rmw's bytes."""
-    from scara_kinematics.runtime.cdr import encoder
+    from scara_runtime.cdr import encoder
 
     node, executor = ros_client
     messages = _stream(make, random.Random(hash(make.__name__) % 2**32 + 1))
@@ -219,7 +219,7 @@ def _same(a, b, path='msg'):
 @pytest.mark.parametrize('make', MAKERS, ids=lambda m: m.__name__.strip('_'))
 def test_a_second_reader_reads_the_fields_back(make):
     from rosbags.typesys import Stores, get_typestore
-    from scara_kinematics.runtime.cdr import encode
+    from scara_runtime.cdr import encode
 
     store = get_typestore(Stores.ROS2_JAZZY)
     if make in (_joint_setpoint, _controller_state, _jacobian):
@@ -238,7 +238,7 @@ def test_a_second_reader_reads_the_fields_back(make):
 
 
 def test_a_type_with_an_unsupported_field_is_refused_by_name():
-    from scara_kinematics.runtime.cdr import _field
+    from scara_runtime.cdr import _field
 
     with pytest.raises(ValueError, match='wstring'):
         _field('msg.text', 'wstring', 0, {})

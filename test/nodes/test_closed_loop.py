@@ -18,7 +18,7 @@ from scara_dynamics.core.profiles import make_profile
 from scara_dynamics.core.simulator import JointSimulator
 from scara_interfaces.msg import ControllerState, JointSetpoint
 from scara_kinematics.core.description import load_description
-from scara_kinematics.runtime.qos import STREAM_QOS
+from scara_runtime.qos import STREAM_QOS
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 

@@ -12,7 +12,7 @@ from ros_support import set_parameters, stamp_of
 from scara_interfaces.msg import ControllerState, JointSetpoint
 from scara_kinematics.core.description import load_description
 from scara_kinematics.core.stamps import set_stamp
-from scara_kinematics.runtime.qos import STREAM_QOS
+from scara_runtime.qos import STREAM_QOS
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray

@@ -8,7 +8,7 @@ from scara_dynamics.core.pinocchio_dynamics import PinocchioDynamics
 from scara_interfaces.srv import ComputeDynamics
 from scara_kinematics.core.description import load_description
 from ros_support import service_client
-from scara_kinematics.runtime.services import call
+from scara_runtime.services import call
 
 pytestmark = pytest.mark.ros
 PIN = PinocchioDynamics(load_description(str(CONFIG)))

@@ -18,7 +18,7 @@ from scara_interfaces.msg import ControllerState
 from ros_support import action_client, stamp_of
 from scara_kinematics.core.description import load_description
 from scara_kinematics.core.stamps import set_stamp
-from scara_kinematics.runtime.qos import STREAM_QOS
+from scara_runtime.qos import STREAM_QOS
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import (JointTrajectory, JointTrajectoryPoint, MultiDOFJointTrajectory,
                                  MultiDOFJointTrajectoryPoint)

@@ -59,7 +59,7 @@ def test_identified_model_tracks_within_twice_the_perfect_model(loop, tmp_path):
                        {'profile': 'excitation',
                         'excitation': {'base_frequency': BASE_FREQUENCY}})
     bag = tmp_path / 'excitation-bag'
-    recorder = NodeProcess('scara_dynamics', 'bag_recorder', log_dir=tmp_path,
+    recorder = NodeProcess('scara_runtime', 'bag_recorder', log_dir=tmp_path,
                            arguments=[str(bag), 'joint_states'])
     time.sleep(1.0)
     loop.reference = loop.start('reference_generator', params=[excitation])

@@ -10,7 +10,7 @@ import pytest
 from conftest import CONFIG, ROOT
 from offline_run import closed_loop
 from rosbags.typesys import Stores, get_typestore
-from scara_dynamics.bag.mcap_writer import BagWriter, message_definition, share_msg_reader
+from scara_runtime.bag.mcap_writer import BagWriter, message_definition, share_msg_reader
 from scara_dynamics.core.profiles import checked_profile
 from scara_kinematics.core.description import load_description
 

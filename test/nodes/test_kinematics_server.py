@@ -11,7 +11,7 @@ from scara_kinematics.core.forward import forward
 from scara_kinematics.core.jacobian import jacobian
 from scara_kinematics.core.model import kinematic_model
 from ros_support import service_client
-from scara_kinematics.runtime.services import call
+from scara_runtime.services import call
 
 ROBOT = load_description(str(CONFIG))
 MODEL = kinematic_model(ROBOT)

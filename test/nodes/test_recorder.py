@@ -9,7 +9,7 @@ from mcap_ros2.decoder import DecoderFactory
 from ros_support import NodeProcess
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
-from scara_kinematics.runtime.qos import PUBLISH_QOS
+from scara_runtime.qos import PUBLISH_QOS
 from sensor_msgs.msg import JointState
 
 pytestmark = pytest.mark.ros
@@ -23,7 +23,7 @@ def record(ros_client, tmp_path, namespace, count, rate=1000.0, stop=signal.SIGI
     publishers = [node.create_publisher(JointState, f'{namespace}/{name}', PUBLISH_QOS)
                   for name in ('joint_states', 'other')]
     bag = tmp_path / namespace.strip('/')
-    recorder = NodeProcess('scara_dynamics', 'bag_recorder', namespace=namespace,
+    recorder = NodeProcess('scara_runtime', 'bag_recorder', namespace=namespace,
                            params_file=None, log_dir=tmp_path,
                            arguments=[str(bag), *topics])
     deadline = time.monotonic() + 20.0
@@ -83,7 +83,7 @@ def test_sigterm_finishes_the_bag_and_explicit_topics_are_all_it_takes(ros_clien
 
 def test_a_killed_recording_is_recovered(ros_client, tmp_path):
     bag, _ = record(ros_client, tmp_path, '/reckill', 6000, stop=signal.SIGKILL)
-    fixer = NodeProcess('scara_dynamics', 'bag_recorder', params_file=None, namespace='',
+    fixer = NodeProcess('scara_runtime', 'bag_recorder', params_file=None, namespace='',
                         log_dir=tmp_path, arguments=['--recover', str(bag)])
     assert fixer.process.wait(60) == 0, fixer.output()
     stamps = read_stamps(bag, '/reckill/joint_states')
@@ -94,6 +94,6 @@ def test_a_killed_recording_is_recovered(ros_client, tmp_path):
 def test_an_existing_bag_is_refused(tmp_path):
     (tmp_path / 'full').mkdir()
     (tmp_path / 'full' / 'x').write_text('x')
-    recorder = NodeProcess('scara_dynamics', 'bag_recorder', params_file=None,
+    recorder = NodeProcess('scara_runtime', 'bag_recorder', params_file=None,
                            log_dir=tmp_path, arguments=[str(tmp_path / 'full')])
     assert recorder.process.wait(30) == 2 and 'not empty' in recorder.output()

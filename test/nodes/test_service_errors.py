@@ -7,7 +7,7 @@ import sys
 
 import pytest
 from ros_support import service_client
-from scara_kinematics.runtime.services import call
+from scara_runtime.services import call
 from std_srvs.srv import Trigger
 
 pytestmark = pytest.mark.ros
@@ -15,8 +15,8 @@ pytestmark = pytest.mark.ros
 SERVER = '''
 from rclpy.node import Node
 from std_srvs.srv import Trigger
-from scara_kinematics.runtime.services import serve
-from scara_kinematics.runtime.startup import run
+from scara_runtime.services import serve
+from scara_runtime.startup import run
 
 
 def fail(request, response):

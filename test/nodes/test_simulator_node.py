@@ -8,7 +8,7 @@ import time
 import numpy as np
 import pytest
 from ros_support import stamp_of
-from scara_kinematics.runtime.qos import STREAM_QOS
+from scara_runtime.qos import STREAM_QOS
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 

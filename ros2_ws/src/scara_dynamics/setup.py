@@ -28,7 +28,6 @@ setup(
             'viewer = scara_dynamics.nodes.viewer:main',
             'foxglove_bridge = scara_dynamics.nodes.foxglove_bridge:main',
             'scara_container = scara_dynamics.nodes.container:main',
-            'bag_recorder = scara_dynamics.bag.recorder:main',
         ],
     },
 )

@@ -16,6 +16,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "srv/ComputeIK.srv"
   "srv/ComputeJacobian.srv"
   "srv/ComputeDynamics.srv"
+  "srv/StepSimulation.srv"
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs
 )
 

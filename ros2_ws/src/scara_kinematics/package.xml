@@ -7,6 +7,7 @@
   <maintainer email="scara-suite@example.org">SCARA suite developers</maintainer>
   <license>Apache-2.0</license>
 
+  <exec_depend>scara_runtime</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>scara_interfaces</exec_depend>

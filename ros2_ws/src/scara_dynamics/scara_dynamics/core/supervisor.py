@@ -12,7 +12,8 @@ A trajectory replaces the one before and, while loaded, takes precedence over
 the reference; it starts from the setpoint in force (or the last joint state)
 and holds its last point after its end; ``cancel_trajectory`` drops it.
 Every time is in integer nanoseconds: ``stamp`` on the ROS clock of the
-messages, ``monotonic`` on the process's monotonic clock. No rclpy import here.
+messages, ``monotonic`` on the clock the node's timeouts count on (the process's
+monotonic clock, or the ROS clock under simulated time). No rclpy import here.
 """
 from __future__ import annotations
 
@@ -183,6 +184,15 @@ class ControllerSupervisor:
         if silence <= self.settings.timeout:
             return None
         return self._safe(now_ns, self.last_q, f'no joint state for {silence * 1e3:.0f} ms')
+
+    def clock_jumped_back(self, jump_ns: int) -> None:
+        """The clock went back by ``-jump_ns`` (a simulation restarted, a second /clock):
+        every setpoint and the watchdog's memory belong to the old time. Safe output
+        follows until a fresh joint state and setpoint pair arrives."""
+        self.setpoints.clear()
+        self.last_state_monotonic = None
+        self.last_stamp_ns = None
+        self.safe_reason = f'the clock jumped back by {-jump_ns * 1e-9:.3f} s'
 
     def _safe(self, stamp_ns: int, q, reason: str) -> ControlStep:
         transition = 'safe' if self.safe_reason is None else None

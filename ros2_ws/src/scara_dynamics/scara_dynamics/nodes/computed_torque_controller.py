@@ -40,11 +40,12 @@ read-only.
 from __future__ import annotations
 
 import dataclasses
-import time
 
 import numpy as np
 from control_msgs.action import FollowJointTrajectory
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.clock import JumpThreshold
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.task import Future
 from scara_interfaces.msg import ControllerState, JointSetpoint
@@ -52,11 +53,12 @@ from scara_kinematics.core.checks import InputError, NonFiniteInput
 from scara_kinematics.core.joint_state import (JointStateReader, read_setpoint,
                                                read_trajectory_point)
 from scara_kinematics.core.stamps import copy_stamp, set_stamp, stamp_ns
-from scara_kinematics.runtime.parameters import (LiveSettings, declare_choice, declare_float,
-                                                 declare_floats, declare_robot)
-from scara_kinematics.runtime.qos import PUBLISH_QOS, STREAM_QOS
-from scara_kinematics.runtime.startup import run
-from scara_kinematics.runtime.throttled_log import ThrottledLog
+from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.parameters import LiveSettings, declare_choice, declare_float, declare_floats
+from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
+from scara_runtime.startup import run
+from scara_runtime.stream_executor import steady_clock_ns
+from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory
@@ -109,6 +111,11 @@ class ComputedTorqueController(Node):
         # the node clock's own reading (ROS time when use_sim_time): Clock.now() wraps it in
         # a Time object, a few us of every joint state
         self._clock_now = self.get_clock().handle.get_now
+        self._steady_ns = steady_clock_ns(self)  # what the watchdog's silence counts on
+        # a clock that goes back (a restarted simulation, a second /clock): start afresh
+        self._jump = self.get_clock().create_jump_callback(
+            JumpThreshold(min_forward=None, min_backward=Duration(nanoseconds=-1),
+                          on_clock_change=False), post_callback=self.on_clock_jump)
         self.reader = JointStateReader(self.joint_names)
         self.dropped = 0
         self.log = ThrottledLog(self.get_logger())
@@ -228,7 +235,7 @@ class ComputedTorqueController(Node):
             self.drop(f'joint state dropped: {error}')
             return
         step = self.supervisor.on_state(stamp, q, qd, self._clock_now().nanoseconds,
-                                        time.monotonic_ns())
+                                        self._steady_ns())
         self.publish(step, msg.header.stamp)
         if self.active is not None and step.tracking:
             outcome = self.active.monitor.check(stamp, q, qd, step.setpoint.position,
@@ -237,8 +244,18 @@ class ComputedTorqueController(Node):
                 self.end_goal('succeed' if outcome.succeeded else 'abort', outcome,
                               hold=not outcome.succeeded)
 
+    def on_clock_jump(self, jump) -> None:
+        """Post-jump callback of the node's clock (rclpy's TimeJump, called where /clock is
+        taken: inside the executor, between callbacks)."""
+        delta = jump.delta.nanoseconds
+        if delta < 0:
+            self.supervisor.clock_jumped_back(delta)
+            self.log.warning('clock', f'the clock jumped back by {-delta * 1e-9:.3f} s: '
+                             'setpoints and watchdog cleared, safe output until fresh joint '
+                             'states and setpoints arrive')
+
     def on_watchdog(self) -> None:
-        step = self.supervisor.watchdog(self.get_clock().now().nanoseconds, time.monotonic_ns())
+        step = self.supervisor.watchdog(self.get_clock().now().nanoseconds, self._steady_ns())
         if step is not None:
             self.publish(step)
 

@@ -20,8 +20,8 @@ from __future__ import annotations
 import argparse
 import sys
 
-from scara_kinematics.runtime.cli import ArgumentParser
-from scara_kinematics.runtime.startup import StartupError, plain_arguments, report, run
+from scara_runtime.cli import ArgumentParser
+from scara_runtime.startup import StartupError, plain_arguments, report, run
 
 from . import HOSTABLE, LOOP
 
@@ -57,7 +57,7 @@ def main(args=None) -> int:
         return report(argv, str(error))
     factories = [_BY_KEY[name].node_class() for name in options.nodes]
     if options.record:
-        from ..bag.recorder import BagRecorder
+        from scara_runtime.bag.recorder import BagRecorder
         factories.append(lambda: BagRecorder(options.record, []))
     return run(factories, argv, intra_process=not options.no_intra_process)
 

@@ -11,9 +11,10 @@ from __future__ import annotations
 from rclpy.node import Node
 from scara_interfaces.srv import ComputeDynamics
 from scara_kinematics.core.checks import InputError, joint_vector
-from scara_kinematics.runtime.parameters import declare_choice, declare_robot
-from scara_kinematics.runtime.services import serve
-from scara_kinematics.runtime.startup import run
+from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.parameters import declare_choice
+from scara_runtime.services import serve
+from scara_runtime.startup import run
 
 from ..core.backends import BACKENDS, make_dynamics
 

@@ -25,10 +25,11 @@ from __future__ import annotations
 import foxglove
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.node import Node
-from scara_kinematics.runtime.parameters import declare_host, declare_int, declare_robot
-from scara_kinematics.runtime.startup import StartupError, run
+from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.parameters import declare_host, declare_int
+from scara_runtime.startup import StartupError, run
 
-from ..bag.raw_topics import RawTopic, RawTopics, default_topics
+from scara_runtime.bag.raw_topics import RawTopic, RawTopics, default_topics
 from ..core.urdf import urdf_text
 
 URDF_URI = 'package://scara_dynamics/urdf/scara.urdf'

@@ -26,24 +26,47 @@ identification can be tried as on hardware.
 Starts at robot.initial_positions. Malformed messages are dropped with a
 throttled warning; nothing a peer sends can crash it. What a tick does is
 core.simulator_loop's; this node converts messages. Every parameter is read-only.
+
+The simulator as the clock (scara_runtime.sim_time.SimulationClock):
+- ``clock.publish`` (false): publish ``/clock`` (rosgraph_msgs/Clock) each tick, before
+  that tick's ``joint_states``; tick k is then simulated time k / rate_hz from 0, in
+  every run, and ``command_timeout`` counts simulated time. Give the other nodes
+  ``use_sim_time:=true``.
+- ``clock.real_time_factor`` (1.0; 0: as fast as it goes): simulated seconds per wall
+  second. A machine too slow for it slows the simulation down; it never skips.
+- ``lockstep`` (false; needs ``clock.publish``): tick k + 1 is integrated only once an
+  ``effort_command`` answering tick k is in, so a controller that does not answer
+  pauses the simulation instead of dropping the arm; a warning every
+  ``lockstep_timeout`` (1 s of wall time) says what it waits for.
+- ``~/set_pause`` (std_srvs/SetBool) pauses and resumes; ``~/step_simulation``
+  (scara_interfaces/StepSimulation) runs exactly ``steps`` ticks while paused and
+  answers, with the simulated time, once they are done. Both need ``clock.publish``.
+Under ``use_sim_time`` without ``clock.publish`` the simulator ticks on the ROS clock
+that someone else publishes.
 """
 from __future__ import annotations
 
-import time
-
 from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
 from scara_interfaces.msg import JointSetpoint
+from scara_interfaces.srv import StepSimulation
 from scara_kinematics.core.checks import InputError
 from scara_kinematics.core.joint_state import JointStateReader, read_setpoint
 from scara_kinematics.core.stamps import set_stamp, stamp_ns
-from scara_kinematics.runtime.parameters import (declare_choice, declare_float, declare_floats,
-                                                 declare_int, declare_robot)
-from scara_kinematics.runtime.qos import PUBLISH_QOS, STREAM_QOS
-from scara_kinematics.runtime.startup import StartupError, run
-from scara_kinematics.runtime.stream_executor import add_schedule
-from scara_kinematics.runtime.throttled_log import ThrottledLog
+from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.intra_process import local_subscriptions
+from scara_runtime.parameters import (declare_bool, declare_choice, declare_float,
+                                      declare_floats, declare_int)
+from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
+from scara_runtime.services import Deferred
+from scara_runtime.sim_time import SimulationClock
+from scara_runtime.startup import StartupError, run
+from scara_runtime.stream_executor import (add_schedule, attach_schedule, steady_clock_ns,
+                                           uses_sim_time)
+from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import SetBool
 
 from ..core.simulator import INTEGRATORS, JointSimulator, SimulatorSettings
 from ..core.simulator_loop import CATCH_UP_LIMIT, MODES, MeasurementNoise, SimulatorLoop
@@ -88,6 +111,27 @@ class JointStateSimulator(Node):
         self.simulator = JointSimulator(self.description, settings)
         period_ns = int(round(1e9 / rate))
         self.loop = SimulatorLoop(self.simulator, mode, period_ns, int(command_timeout * 1e9))
+        own_clock = declare_bool(self, 'clock.publish', False,
+                                 'publish /clock each tick: the simulator is the ROS clock')
+        factor = declare_float(self, 'clock.real_time_factor', 1.0,
+                               'simulated seconds per wall second with clock.publish (0: as '
+                               'fast as it goes)', 0.0, 1000.0)
+        lockstep = declare_bool(self, 'lockstep', False,
+                                'integrate tick k + 1 only once the effort_command answering '
+                                'tick k is in (needs clock.publish)')
+        lockstep_timeout = declare_float(self, 'lockstep_timeout', 1.0,
+                                         'wall time (s) between two warnings while lockstep '
+                                         'waits for an answer', 0.01, 3600.0)
+        if lockstep and mode != 'dynamic':
+            raise StartupError('lockstep = true: needs mode dynamic (a kinematic simulator '
+                               'follows the reference; no controller answers it)', 'lockstep',
+                               self.get_fully_qualified_name())
+        for name, value, default in (('lockstep', lockstep, False),
+                                     ('clock.real_time_factor', factor, 1.0)):
+            if value != default and not own_clock:
+                raise StartupError(f'{name} = {value}: needs clock.publish true (the '
+                                   'simulator must own the clock to set its pace)', name,
+                                   self.get_fully_qualified_name())
         self.reader = JointStateReader(self.description.joint_names)
         self.dropped = 0
         self.log = ThrottledLog(self.get_logger())
@@ -95,15 +139,89 @@ class JointStateSimulator(Node):
         self.out.name = list(self.description.joint_names)
         self.out.header.frame_id = ''
         self.publisher = self.create_publisher(JointState, 'joint_states', PUBLISH_QOS)
+        self.command_topic = self.resolve_topic_name('effort_command')
         if mode == 'dynamic':
             self.create_subscription(Float64MultiArray, 'effort_command', self.on_command,
                                      STREAM_QOS)
         else:
             self.create_subscription(JointSetpoint, 'reference', self.on_setpoint, STREAM_QOS)
-        self.schedule = add_schedule(self, period_ns, self.on_tick)
+        self.create_service(SetBool, '~/set_pause', self.on_set_pause)
+        self.create_service(StepSimulation, '~/step_simulation', self.on_step)
+        self.clock_msg = Clock()
+        self.clock_pub = None
+        if own_clock:
+            self.clock_pub = self.create_publisher(Clock, '/clock', PUBLISH_QOS)
+            self.schedule = SimulationClock(
+                period_ns, self.on_tick, real_time_factor=factor, lockstep=lockstep,
+                lockstep_timeout_ns=int(lockstep_timeout * 1e9), on_wait=self.on_wait,
+                ready=self.controller_matched, on_error=self.on_tick_error)
+            attach_schedule(self, self.schedule)
+            self.received_ns = lambda: self.schedule.now_ns  # commands age in simulated time
+            pace = ('as fast as it goes' if factor == 0.0 else f'{factor:g}x real time')
+            clocked = f', publishing /clock, {pace}' + (', lockstep' if lockstep else '')
+        else:
+            self.schedule = add_schedule(self, period_ns, self.on_tick)
+            self.received_ns = steady_clock_ns(self)
+            clocked = ', on the ROS clock' if uses_sim_time(self) else ''
         self.get_logger().info(
             f'{mode} simulator at {rate:g} Hz ({settings.integrator}, '
-            f'{settings.substeps} substep(s)), from q = {self.simulator.q.tolist()}')
+            f'{settings.substeps} substep(s){clocked}), from q = {self.simulator.q.tolist()}')
+
+    # -- the clock: lockstep, pause and step ----------------------------------------------
+
+    def controller_matched(self) -> bool:
+        """Lockstep's first tick: someone takes joint_states and publishes effort_command."""
+        taken = (self.publisher.get_subscription_count() > 0
+                 or local_subscriptions(self.publisher.topic_name) > 0)
+        return taken and self.count_publishers(self.command_topic) > 0
+
+    def on_wait(self, seconds: float) -> None:
+        what = ('a controller: a subscriber of joint_states and a publisher of '
+                'effort_command' if self.schedule.k == 0 else
+                f'an effort_command answering joint_states at '
+                f'{self.schedule.now_ns * 1e-9:.3f} s')
+        self.get_logger().warning(f'lockstep: waiting {seconds:.1f} s for {what} (is a '
+                                  'controller running?)')
+
+    def on_tick_error(self, error: Exception) -> None:
+        if self.context.ok():  # a publish racing shutdown fails harmlessly
+            self.log.error('tick', f'loop step failed: {error!r}')
+
+    def on_set_pause(self, request, response):
+        if not isinstance(self.schedule, SimulationClock):
+            response.success = False
+            response.message = 'this simulator does not own the clock (clock.publish false)'
+            return response
+        if request.data:
+            self.schedule.pause()
+        else:
+            self.schedule.resume()
+        now = self.schedule.now_ns * 1e-9
+        response.success = True
+        response.message = f'{"paused" if request.data else "running"} at {now:.3f} s'
+        self.get_logger().info(f'simulation {response.message}')
+        return response
+
+    def on_step(self, request, response):
+        if not isinstance(self.schedule, SimulationClock):
+            response.success = False
+            response.message = 'this simulator does not own the clock (clock.publish false)'
+            return response
+        answer = Deferred()
+
+        def done(stamp: int) -> None:
+            set_stamp(response.time, stamp)
+            response.success = True
+            response.message = f'{request.steps} tick(s) done'
+            answer.answer(response)
+        try:
+            self.schedule.step(request.steps, done)
+        except ValueError as error:
+            set_stamp(response.time, self.schedule.now_ns)
+            response.success = False
+            response.message = f'step refused: {error}'
+            return response
+        return answer
 
     def drop(self, text: str) -> None:
         self.dropped += 1
@@ -111,9 +229,12 @@ class JointStateSimulator(Node):
 
     def on_command(self, msg: Float64MultiArray) -> None:
         try:
-            self.loop.on_command(msg.data, time.monotonic_ns())
+            self.loop.on_command(msg.data, self.received_ns())
         except InputError as error:
             self.drop(f'effort_command dropped: {error}')
+            return
+        if self.clock_pub is not None:
+            self.schedule.answered()
 
     def on_setpoint(self, msg: JointSetpoint) -> None:
         try:
@@ -125,7 +246,10 @@ class JointStateSimulator(Node):
 
     def on_tick(self, k: int) -> None:  # the executor stops ticking at shutdown
         stamp = self.schedule.stamp_ns(k)
-        tick = self.loop.tick(k, stamp, time.monotonic_ns())
+        if self.clock_pub is not None:  # before the joint state of its tick
+            set_stamp(self.clock_msg.clock, stamp)
+            self.clock_pub.publish(self.clock_msg)
+        tick = self.loop.tick(k, stamp, self.received_ns())
         if tick.skipped:
             dt = self.loop.dt
             self.log.warning('catch-up', f'stalled for {(tick.skipped + CATCH_UP_LIMIT) * dt:.1f}'

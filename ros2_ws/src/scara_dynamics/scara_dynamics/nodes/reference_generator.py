@@ -30,12 +30,13 @@ from rclpy.node import Node
 from scara_interfaces.msg import JointSetpoint
 from scara_kinematics.core.checks import float_array
 from scara_kinematics.core.stamps import set_stamp
-from scara_kinematics.runtime.parameters import (LiveSettings, declare_choice, declare_float,
-                                                 declare_floats, declare_int, declare_robot)
-from scara_kinematics.runtime.qos import PUBLISH_QOS
-from scara_kinematics.runtime.startup import run
-from scara_kinematics.runtime.stream_executor import add_schedule
-from scara_kinematics.runtime.throttled_log import ThrottledLog
+from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.parameters import (LiveSettings, declare_choice, declare_float, declare_floats,
+                                      declare_int)
+from scara_runtime.qos import PUBLISH_QOS
+from scara_runtime.startup import run
+from scara_runtime.stream_executor import add_schedule
+from scara_runtime.throttled_log import ThrottledLog
 
 from ..core.excitation import DEFAULT_ACCELERATION, MAX_HARMONICS, series_condition
 from ..core.profiles import PROFILES, ProfileError, checked_profile

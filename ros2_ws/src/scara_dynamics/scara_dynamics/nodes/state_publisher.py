@@ -21,10 +21,11 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from scara_kinematics.core.checks import InputError
 from scara_kinematics.core.joint_state import JointStateReader
 from scara_kinematics.core.stamps import set_stamp, stamp_ns
-from scara_kinematics.runtime.parameters import declare_float, declare_robot, declare_string
-from scara_kinematics.runtime.qos import STREAM_QOS
-from scara_kinematics.runtime.startup import StartupError, run
-from scara_kinematics.runtime.throttled_log import ThrottledLog
+from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.parameters import declare_float, declare_string
+from scara_runtime.qos import STREAM_QOS
+from scara_runtime.startup import StartupError, run
+from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage

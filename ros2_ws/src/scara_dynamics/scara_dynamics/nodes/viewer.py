@@ -29,11 +29,11 @@ from scara_kinematics.core.checks import InputError
 from scara_kinematics.core.forward import forward
 from scara_kinematics.core.joint_state import JointStateReader
 from scara_kinematics.core.model import kinematic_model
-from scara_kinematics.runtime.parameters import (declare_float, declare_host, declare_int,
-                                                 declare_robot)
-from scara_kinematics.runtime.qos import STREAM_QOS
-from scara_kinematics.runtime.startup import StartupError, run
-from scara_kinematics.runtime.throttled_log import ThrottledLog
+from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.parameters import declare_float, declare_host, declare_int
+from scara_runtime.qos import STREAM_QOS
+from scara_runtime.startup import StartupError, run
+from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 
 from ..core.urdf import urdf_text

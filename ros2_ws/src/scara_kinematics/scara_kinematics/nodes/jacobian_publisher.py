@@ -10,15 +10,16 @@ from __future__ import annotations
 from rclpy.node import Node
 from scara_interfaces.msg import JacobianStamped
 from sensor_msgs.msg import JointState
+from scara_runtime.parameters import LiveSettings, declare_float
+from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
+from scara_runtime.startup import run
+from scara_runtime.throttled_log import ThrottledLog
 
 from ..core.checks import InputError
 from ..core.jacobian import jacobian, jacobian_dot, manipulability, near_singular
 from ..core.joint_state import JointStateReader
 from ..core.model import kinematic_model
-from ..runtime.parameters import LiveSettings, declare_float, declare_robot
-from ..runtime.qos import PUBLISH_QOS, STREAM_QOS
-from ..runtime.startup import run
-from ..runtime.throttled_log import ThrottledLog
+from ..robot_parameters import declare_robot
 
 
 class JacobianPublisher(Node):

@@ -17,6 +17,9 @@ from geometry_msgs.msg import PoseStamped
 from rclpy.node import Node
 from scara_interfaces.msg import JointSolution
 from scara_interfaces.srv import ComputeFK, ComputeIK, ComputeJacobian
+from scara_runtime.parameters import LiveSettings, declare_float
+from scara_runtime.services import serve
+from scara_runtime.startup import run
 
 from ..core import inverse as ik
 from ..core.checks import InputError, finite_vector3, joint_vector, unit_quaternion
@@ -25,9 +28,7 @@ from ..core.jacobian import condition_number, jacobian, manipulability, near_sin
 from ..core.model import kinematic_model
 from ..core.rotations import quaternion_to_rotation
 from ..core.stamps import copy_stamp
-from ..runtime.parameters import LiveSettings, declare_float, declare_robot
-from ..runtime.services import serve
-from ..runtime.startup import run
+from ..robot_parameters import declare_robot
 
 
 @dataclasses.dataclass(frozen=True)

@@ -9,6 +9,9 @@ every topic given, or by default to every topic under the node's namespace and
 ``/tf``, ``/tf_static`` (so that a bag with ``robot_description`` opens as a
 scene), as publishers are discovered. The bag is finished on SIGINT or SIGTERM. After a SIGKILL,
 ``--recover`` rewrites it from the chunks that reached the disk.
+Under ``use_sim_time`` (``-p use_sim_time:=true``) it records ``/clock`` too, and each
+message's log time is the ROS clock when it is taken, as ``ros2 bag record
+--use-sim-time`` does.
 Bag writing itself is bag.mcap_writer (no ROS).
 """
 from __future__ import annotations
@@ -16,14 +19,14 @@ from __future__ import annotations
 import sys
 
 from rclpy.node import Node
-from scara_kinematics.runtime.startup import StartupError, plain_arguments, report, run
+from ..startup import StartupError, plain_arguments, report, run
 
 from .mcap_writer import BagError, BagWriter, recover
 from .raw_topics import RawTopic, RawTopics, default_topics
 
 
 class BagRecorder(Node):
-    """Thin adapter: raw subscriptions in, scara_dynamics.bag.mcap_writer out."""
+    """Thin adapter: raw subscriptions in, scara_runtime.bag.mcap_writer out."""
 
     def __init__(self, output: str, topics: list[str]) -> None:
         super().__init__('bag_recorder')
@@ -43,6 +46,13 @@ class BagRecorder(Node):
         self.bag.add_topic(topic.name, topic.type_name, topic.definition, topic.offered,
                            topic.type_hash)
         write, name = self.bag.write, topic.name
+        if self.get_parameter('use_sim_time').value:  # as ros2 bag record --use-sim-time
+            now = self.get_clock().handle.get_now
+
+            def on_message(data: bytes, info: dict) -> None:
+                write(name, data, now().nanoseconds, info['source_timestamp'],
+                      info['publication_sequence_number'])
+            return on_message
 
         def on_message(data: bytes, info: dict) -> None:
             write(name, data, info['received_timestamp'], info['source_timestamp'],

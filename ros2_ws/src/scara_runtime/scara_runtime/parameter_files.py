@@ -14,13 +14,21 @@ from typing import Any, Iterable, Sequence
 
 import yaml
 
-from .description import ConfigError, yaml_error_line
 
 _PARAMS = 'ros__parameters'
 
 
-class ParameterFileError(ConfigError):
+class ParameterFileError(ValueError):
     """A parameter file is missing, unreadable or malformed; the message is one line."""
+
+
+def _not_yaml(path: str, error: Exception) -> str:
+    """``PATH: line N: not valid YAML (problem)``: PyYAML's (or the decoder's) error in one
+    line."""
+    mark = getattr(error, 'problem_mark', None) or getattr(error, 'context_mark', None)
+    where = '' if mark is None else f'line {mark.line + 1}: '
+    problem = getattr(error, 'problem', None) or ' '.join(str(error).split())
+    return f'{path}: {where}not valid YAML ({problem})'
 
 
 def check_readable(path: str) -> None:
@@ -74,7 +82,7 @@ def _load(path: str) -> yaml.Node | None:
         with open(path, encoding='utf-8') as stream:
             return yaml.compose(stream)
     except (yaml.YAMLError, UnicodeDecodeError) as error:
-        raise ParameterFileError(yaml_error_line(path, error)) from None
+        raise ParameterFileError(_not_yaml(path, error)) from None
 
 
 def _flatten(node: yaml.Node, prefix: str, out: dict) -> None:

@@ -11,6 +11,7 @@ from the next one, as ``try_get_params`` does in ros2_controllers.
 from __future__ import annotations
 
 import ipaddress
+import math
 import re
 from typing import Any, Callable, Generic, Iterable, Mapping, TypeVar
 
@@ -19,20 +20,13 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
 from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 
-from ..core.checks import choice, float_array
-from ..core.description import PARAMETERS, ConfigError, RobotDescription, from_parameters
 from .startup import StartupError
 
-_TYPES = {
-    'string': ParameterType.PARAMETER_STRING,
-    'string[]': ParameterType.PARAMETER_STRING_ARRAY,
-    'double[]': ParameterType.PARAMETER_DOUBLE_ARRAY,
-}
 Settings = TypeVar('Settings')
 _NAMED = re.compile(r'([A-Za-z_][\w.]*)')  # the parameter a check's message starts with
 
 
-def _error(node: Node, message: str, name: str | None = None) -> StartupError:
+def parameter_error(node: Node, message: str, name: str | None = None) -> StartupError:
     """A StartupError for ``node`` about parameter ``name`` (by default: the one that
     ``message`` starts with), so that ``run`` can say where the value came from."""
     if name is None:
@@ -47,29 +41,7 @@ def _declare(node: Node, name: str, default, descriptor: ParameterDescriptor):
     except (ParameterException, TypeError, ValueError) as error:  # a bad override
         text = str(error)
         text = text[:-len(name) - 2] if text.endswith(f': {name}') else text  # rclpy's tail
-        raise _error(node, f'{name}: {text}', name) from None
-
-
-def declare_robot(node: Node) -> RobotDescription:
-    """Declare the ``robot.*`` parameters (read-only, with descriptors) and validate them.
-
-    Raises StartupError with one line naming the bad parameter.
-    """
-    values = {}
-    for spec in PARAMETERS:
-        descriptor = ParameterDescriptor(
-            type=_TYPES[spec.kind], description=spec.description,
-            read_only=spec.read_only, dynamic_typing=True)
-        parameter = node.declare_parameter(spec.name, None, descriptor)
-        if parameter.type_ != parameter.Type.NOT_SET:
-            values[spec.name] = parameter.value
-    if 'robot.joint_names' not in values:
-        raise _error(node, 'robot.joint_names: missing: no parameter file given describes the '
-                     'robot (config/scara.yaml does)')
-    try:
-        return from_parameters(values)
-    except ConfigError as error:
-        raise _error(node, str(error)) from None
+        raise parameter_error(node, f'{name}: {text}', name) from None
 
 
 def declare_float(node: Node, name: str, default: float, description: str,
@@ -92,10 +64,20 @@ def declare_floats(node: Node, name: str, default, description: str, size: int =
                                      additional_constraints=constraints,
                                      dynamic_typing=True)  # [0, 1] in YAML is an int[]
     value = _declare(node, name, [float(v) for v in default], descriptor)
-    try:
-        return float_array(name, value, size, minimum)
-    except ValueError as error:
-        raise _error(node, str(error), name) from None
+    if isinstance(value, (str, bytes, bool)) or not hasattr(value, '__iter__'):
+        raise parameter_error(node, f'{name} = {value!r}: expected an array of numbers', name)
+    try:  # dynamic typing: a YAML [0, 1] is an int[], a bad file may give anything
+        values = [float(v) for v in value]
+    except (TypeError, ValueError):
+        raise parameter_error(node, f'{name} = {list(value)!r}: expected numbers',
+                              name) from None
+    problem = (f'expected {size} values in joint order' if size and len(values) != size else
+               'not all finite' if not all(map(math.isfinite, values)) else
+               f'every value must be >= {minimum:g}'
+               if minimum is not None and any(v < minimum for v in values) else None)
+    if problem is not None:
+        raise parameter_error(node, f'{name} = {values}: {problem}', name)
+    return values
 
 
 def declare_choice(node: Node, name: str, default: str, choices, description: str, *,
@@ -106,10 +88,9 @@ def declare_choice(node: Node, name: str, default: str, choices, description: st
                                      description=f'{description}: {listed}',
                                      additional_constraints=f'one of {listed}')
     value = _declare(node, name, default, descriptor)
-    try:
-        return choice(name, value, choices)
-    except ValueError as error:
-        raise _error(node, str(error), name) from None
+    if value not in choices:
+        raise parameter_error(node, f'{name} = {value!r}: expected {listed}', name)
+    return value
 
 
 def declare_string(node: Node, name: str, default: str, description: str) -> str:
@@ -126,10 +107,17 @@ def declare_host(node: Node, description: str, exposed: str) -> str:
     try:
         loopback = ipaddress.ip_address(host).is_loopback
     except ValueError:
-        raise _error(node, f'host = {host!r}: expected an IP address', 'host') from None
+        raise parameter_error(node, f'host = {host!r}: expected an IP address', 'host') from None
     if not loopback:
         node.get_logger().warning(f'listening on {host}: {exposed} (default 127.0.0.1)')
     return host
+
+
+def declare_bool(node: Node, name: str, default: bool, description: str) -> bool:
+    """Declare a read-only boolean parameter."""
+    descriptor = ParameterDescriptor(type=ParameterType.PARAMETER_BOOL, read_only=True,
+                                     description=description)
+    return bool(_declare(node, name, bool(default), descriptor))
 
 
 def declare_int(node: Node, name: str, default: int, description: str,
@@ -160,7 +148,7 @@ class LiveSettings(Generic[Settings]):
         try:
             self.current: Settings = build(self._values())
         except ValueError as error:
-            raise _error(node, str(error)) from None
+            raise parameter_error(node, str(error)) from None
         node.add_on_set_parameters_callback(self._validate)
         node.add_post_set_parameters_callback(self._swap)
 

@@ -153,6 +153,12 @@ def connect(nodes: list[Node], wire: bool = True) -> list[str]:
     return wired
 
 
+def local_subscriptions(topic: str) -> int:
+    """How many subscriptions of this process are fed ``topic`` in-process (their DDS
+    subscriptions are gone: a publisher's matched count does not see them)."""
+    return sum(len(f.local) for f in _HOSTED.get(topic, ()))
+
+
 def attach_raw(node: Node, topic: str, msg_type, publishers, callback) -> bool:
     """Feed ``callback(data, info)`` the bytes of ``topic`` in-process if every one of its
     ``publishers`` (rclpy's TopicEndpointInfo) is a hosted volatile publisher of

@@ -18,9 +18,9 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
-from ..core.parameter_files import (ParameterFileError, check_readable,
-                                    params_file_arguments, rcl_error_line, where_set)
 from .middleware import use_suite_profile
+from .parameter_files import (ParameterFileError, check_readable, params_file_arguments,
+                              rcl_error_line, where_set)
 
 EXECUTORS = ('single', 'stream', 'batched', 'events')
 #: The batched executor's least interval between wakes (s): 10 messages a topic at 1 kHz.

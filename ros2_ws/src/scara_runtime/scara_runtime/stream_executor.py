@@ -11,7 +11,11 @@ setpoints before its states) and calls the callbacks directly.
 
 Fixed-rate work runs here too: a node lists schedules in ``node.rate_schedules``
 (objects with ``start()``, ``next_deadline()`` in monotonic ns and
-``run_due(now)``: runtime.fixed_rate.FixedRate, attached with ``add_schedule``).
+``run_due(now)``: runtime.fixed_rate.FixedRate, attached with ``add_schedule``, or,
+under ``use_sim_time``, runtime.sim_time's schedules on the ROS clock). An *event
+driven* schedule's next deadline may be None (waiting for a /clock, or a
+controller's answer): the spinning thread then waits until the wait thread has
+handled what came, never spinning while time stands still.
 The spinning thread runs them, sleeping until the earliest deadline; a second
 thread waits on the middleware's entities, and one lock keeps every callback
 and tick one at a time, so nodes see a single thread. (One rmw_wait costs
@@ -56,7 +60,8 @@ from rclpy.subscription import Subscription
 from rclpy.task import Task
 
 from .fixed_rate import FixedRate
-from .services import failure_response
+from .services import Deferred, failure_response
+from .sim_time import ClockedSchedule
 from .throttled_log import ThrottledLog
 
 _PR_SET_TIMERSLACK = 29
@@ -99,6 +104,9 @@ class StreamExecutor:
         #: called after every round of ticks and of callbacks
         #: (runtime.intra_process.deliver_after_ticks)
         self.after_ticks: list[Callable[[], None]] = []
+        self._handled = threading.Event()  # set by the wait thread for event-driven schedules
+        self._event_driven = False
+        self._serve_waiting = False  # the wait thread wants the lock
 
     def add_node(self, node: Node) -> None:
         if node in self.nodes:
@@ -155,6 +163,7 @@ class StreamExecutor:
         # The schedules run on this thread, between plain sleeps; the middleware's entities
         # are waited on by a second thread. One lock keeps the callbacks one at a time.
         self._polling = True
+        self._event_driven = any(getattr(s, 'event_driven', False) for s in schedules)
         server = threading.Thread(target=self._serve, args=(context,), name='stream-wait',
                                   daemon=True)
         for schedule in schedules:
@@ -169,11 +178,18 @@ class StreamExecutor:
             server.join(2 * self.poll_ns * 1e-9 + 1.0)
 
     def _run_schedules(self, context, schedules) -> None:
-        lock = self._lock
+        lock, handled = self._lock, self._handled
         while True:
-            pause = min(s.next_deadline() for s in schedules) - time.monotonic_ns()
+            deadlines = [d for d in (s.next_deadline() for s in schedules) if d is not None]
+            pause = (min(deadlines) - time.monotonic_ns()) if deadlines else self.poll_ns
             if pause > 0:
-                time.sleep(pause * 1e-9)
+                if self._event_driven:  # a message may make a schedule due: wake for it
+                    handled.wait(pause * 1e-9)
+                    handled.clear()
+                else:
+                    time.sleep(pause * 1e-9)
+            while self._serve_waiting:  # time flat out: let the wait thread's work in
+                time.sleep(50e-6)
             with lock:
                 if not context.ok():
                     return
@@ -253,12 +269,16 @@ class StreamExecutor:
                         time.sleep(pause * 1e-9)
                     last_wake = time.monotonic_ns()
                 wait_set.wait(max(0, timeout))
+                self._serve_waiting = True
                 with self._lock:
+                    self._serve_waiting = False
                     if not context.ok():
                         return
                     self._handle(wait_set, subscriptions, timers, waiting, waitables)
                     for hook in self.after_ticks:
                         hook()
+                if self._event_driven:
+                    self._handled.set()
 
     def _handle(self, wait_set, subscriptions, timers, waiting, waitables) -> None:
         """Everything the wait found ready, then the pending tasks."""
@@ -305,6 +325,9 @@ class StreamExecutor:
         except Exception as error:
             log.error('service', f'{service.srv_name} failed:\n{traceback.format_exc()}')
             response = failure_response(service.srv_type, error)
+        if isinstance(response, Deferred):  # answered later, by the node
+            response.bind(lambda answer: service.send_response(answer, header))
+            return
         service.send_response(response, header)
 
     def _call(self, log: ThrottledLog, callback, *args) -> None:
@@ -315,10 +338,20 @@ class StreamExecutor:
                 log.error('callback', f'callback failed:\n{traceback.format_exc()}')
 
 
+def attach_schedule(node: Node, schedule) -> None:
+    """Have the node's StreamExecutor run ``schedule`` (a FixedRate, or one of
+    runtime.sim_time's)."""
+    if not hasattr(node, 'rate_schedules'):
+        node.rate_schedules = []
+    node.rate_schedules.append(schedule)
+
+
 def add_schedule(node: Node, period_ns: int, tick: Callable[[int], None],
-                 lead_ns: int = 0) -> FixedRate:
-    """Run ``tick(k)`` every ``period_ns`` on the node's StreamExecutor; stalls and
-    failures go to the node's log, throttled, with the traceback."""
+                 lead_ns: int = 0) -> FixedRate | ClockedSchedule:
+    """Run ``tick(k)`` every ``period_ns`` on the node's StreamExecutor: on the wall
+    clock's grid, or, when the node has ``use_sim_time``, as the ROS clock reaches each
+    stamp (runtime.sim_time.ClockedSchedule); stalls, jumps and failures go to the node's
+    log, throttled, with the traceback."""
     log = ThrottledLog(node.get_logger())
 
     def on_skip(ticks: int) -> None:
@@ -330,8 +363,31 @@ def add_schedule(node: Node, period_ns: int, tick: Callable[[int], None],
             log.error('tick', 'loop step failed:\n' + ''.join(
                 traceback.format_exception(error)))
 
-    schedule = FixedRate(period_ns, tick, on_skip, on_error=on_error, lead_ns=lead_ns)
-    if not hasattr(node, 'rate_schedules'):
-        node.rate_schedules = []
-    node.rate_schedules.append(schedule)
+    if uses_sim_time(node):
+        def on_jump(jump_ns: int) -> None:
+            log.logger.warning(f'the ROS clock jumped {"back" if jump_ns < 0 else "ahead"} by '
+                               f'{abs(jump_ns) * 1e-9:.3f} s: the schedule starts again there')
+        schedule = ClockedSchedule(period_ns, tick, ros_clock_ns(node), lead_ns,
+                                   on_jump=on_jump, on_error=on_error)
+    else:
+        schedule = FixedRate(period_ns, tick, on_skip, on_error=on_error, lead_ns=lead_ns)
+    attach_schedule(node, schedule)
     return schedule
+
+
+def uses_sim_time(node: Node) -> bool:
+    """Whether the node runs on simulated time (rclpy's own ``use_sim_time``)."""
+    return bool(node.get_parameter('use_sim_time').value)
+
+
+def ros_clock_ns(node: Node) -> Callable[[], int]:
+    """The node's ROS clock in integer ns, read through its handle (Clock.now() wraps
+    every reading in a Time object)."""
+    get_now = node.get_clock().handle.get_now
+    return lambda: get_now().nanoseconds
+
+
+def steady_clock_ns(node: Node) -> Callable[[], int]:
+    """What the node's timeouts count on: the monotonic clock, or, under
+    ``use_sim_time``, the ROS clock (a paused simulation is then no silence)."""
+    return ros_clock_ns(node) if uses_sim_time(node) else time.monotonic_ns

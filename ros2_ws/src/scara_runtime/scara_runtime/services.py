@@ -69,3 +69,24 @@ def call(executor: Executor, client: Client, request, timeout: float = 5.0):
             raise ServiceTimeout(f'service {client.srv_name} did not answer in {timeout} s')
         executor.spin_once(timeout_sec=min(remaining, 0.1))
     return future.result()
+
+
+class Deferred:
+    """A service answer given later: a StreamExecutor service callback that returns one
+    sends nothing now; ``answer(response)`` sends it once it is ready (a simulation step
+    that takes several ticks). Until the executor has bound it, an answer is held."""
+
+    def __init__(self) -> None:
+        self._send = None
+        self._held = None
+
+    def bind(self, send) -> None:
+        self._send = send
+        if self._held is not None:
+            send(self._held)
+
+    def answer(self, response) -> None:
+        if self._send is None:
+            self._held = response
+        else:
+            self._send(response)

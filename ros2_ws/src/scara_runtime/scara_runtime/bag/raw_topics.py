@@ -18,9 +18,8 @@ from typing import Callable
 
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
-from scara_kinematics.core.stamps import NS_PER_S
-from scara_kinematics.runtime.intra_process import attach_raw
-from scara_kinematics.runtime.throttled_log import ThrottledLog
+from ..intra_process import attach_raw
+from ..throttled_log import ThrottledLog
 
 from .mcap_writer import INFINITE, BagError, message_definition, share_msg_reader
 
@@ -35,7 +34,7 @@ def _duration(duration) -> dict:
     ns = duration.nanoseconds
     if ns >= _INFINITE_NS or ns < 0:
         return dict(INFINITE)
-    sec, nsec = divmod(ns, NS_PER_S)
+    sec, nsec = divmod(ns, 1_000_000_000)
     return {'sec': sec, 'nsec': nsec}
 
 
@@ -62,10 +61,12 @@ class RawTopic:
 
 
 def default_topics(node: Node) -> Callable[[str], bool]:
-    """Every topic under ``node``'s namespace, and /tf and /tf_static."""
+    """Every topic under ``node``'s namespace, and /tf and /tf_static (and /clock when the
+    node runs on simulated time)."""
     namespace = node.get_namespace()
     prefix = namespace if namespace.endswith('/') else namespace + '/'
-    return lambda topic: ((topic in _TF or topic.startswith(prefix))
+    wide = _TF + (('/clock',) if node.get_parameter('use_sim_time').value else ())
+    return lambda topic: ((topic in wide or topic.startswith(prefix))
                           and not topic.endswith(_NEVER))
 
 

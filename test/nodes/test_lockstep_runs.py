@@ -1,0 +1,56 @@
+"""Two lockstep runs of the container loop are identical bit for bit, one of them beside
+two busy processes, and track the sine (in a module of its own: /clock is global, so no
+other simulator of the tests may publish it meanwhile)."""
+import pathlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from conftest import ROOT
+from ros_support import stamp_of
+
+pytestmark = pytest.mark.ros
+
+
+def _lockstep_run(tmp_path: pathlib.Path, name: str, hogs: int = 0) -> dict:
+    """Joint states {stamp: position + velocity + effort} of 4 simulated seconds of the
+    container loop in lockstep, as fast as it goes, recorded by the hosted recorder."""
+    busy = [subprocess.Popen([sys.executable, '-c', 'while True: pass']) for _ in range(hogs)]
+    try:
+        result = subprocess.run(
+            [str(ROOT / 'scripts' / 'launch.sh'), '--lockstep', '--real-time-factor', 'max',
+             '--duration', '4', '--record', str(tmp_path / name), '--log-dir',
+             str(tmp_path / f'{name}-log')], capture_output=True, text=True, timeout=240)
+    finally:
+        for hog in busy:
+            hog.kill()
+            hog.wait()
+    assert result.returncode == 0, result.stdout + result.stderr
+    from rosbags.highlevel import AnyReader
+
+    states = {}
+    with AnyReader([tmp_path / name]) as reader:
+        wanted = [c for c in reader.connections if c.topic == '/scara/joint_states']
+        for connection, _, raw in reader.messages(connections=wanted):
+            m = reader.deserialize(raw, connection.msgtype)
+            states[stamp_of(m)] = np.concatenate([m.position, m.velocity, m.effort])
+    return states
+
+
+def test_two_lockstep_runs_are_identical_bit_for_bit_one_beside_two_busy_processes(tmp_path):
+    quiet = _lockstep_run(tmp_path, 'quiet')
+    busy = _lockstep_run(tmp_path, 'busy', hogs=2)
+    common = sorted(set(quiet) & set(busy))
+    # the recorder joins after discovery (~0.3 s): thousands of ticks are in both bags
+    assert len(common) > 3000, (len(quiet), len(busy))
+    assert max(common) >= 3_500_000_000
+    for stamp in common:
+        assert np.array_equal(quiet[stamp], busy[stamp]), stamp  # exactly, not nearly
+    # and the run is a real one: the sine is tracked (error of the state against the
+    # reference q0 + A (1 - cos 2 pi f t), f = 0.5 Hz, from robot.initial_positions)
+    q0 = np.array([0.08, 0.0, 0.0, 0.0])
+    amplitude = np.array([0.05, 0.5, 0.5, 0.02])
+    errors = [quiet[s][:4] - (q0 + amplitude * (1 - np.cos(np.pi * s * 1e-9)))
+              for s in common if s > 1_000_000_000]
+    assert np.sqrt(np.mean(np.square(errors), axis=0)).max() < 1e-3

@@ -1,0 +1,100 @@
+"""The simulator as the ROS clock, over DDS: /clock on the tick grid from the origin,
+pause and step (exactly N joint states, answered with the time), lockstep (one tick per
+answer, waiting, never dropping the arm). Two lockstep runs of the whole suite:
+test_lockstep_runs.py (its own module: /clock is global, and these simulators publish it).
+"""
+import time
+
+import numpy as np
+import pytest
+from ros_support import service_client, stamp_of
+from rosgraph_msgs.msg import Clock
+from scara_interfaces.srv import StepSimulation
+from scara_kinematics.core.stamps import stamp_ns
+from scara_runtime.qos import STREAM_QOS
+from scara_runtime.services import call
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import SetBool
+
+pytestmark = pytest.mark.ros
+PERIOD = 1_000_000  # ns: rate_hz 1000
+HOLD = [0.0, 0.0, 0.0, -0.5 * 9.80665]  # N: the quill's weight held, the rest at rest
+
+
+@pytest.fixture(scope='module')
+def clocked(ros_client, start_node, capture):
+    """A simulator that owns the clock (real time), paused and stepped by the tests."""
+    start_node('scara_dynamics', 'joint_state_simulator', '-p', 'clock.publish:=true',
+               namespace='/simclock')
+    rx = capture({'/simclock/joint_states': JointState, '/clock': Clock})
+    rx.wait_for_publishers()
+    rx.wait_for('/simclock/joint_states', 50)
+    pause = service_client(ros_client, SetBool, '/simclock/joint_state_simulator/set_pause')
+    step = service_client(ros_client, StepSimulation,
+                          '/simclock/joint_state_simulator/step_simulation')
+    return rx, pause, step
+
+
+def test_clock_ticks_from_the_origin_and_stamps_every_joint_state(clocked):
+    rx, _, _ = clocked
+    rx.wait_for('/simclock/joint_states', 300)
+    states = [stamp_of(m) for _, m in rx.messages('/simclock/joint_states')]
+    clocks = {stamp_ns(m.clock) for _, m in rx.messages('/clock')}
+    # simulated time: multiples of 1 ms counted from 0, not the wall clock (1.8e18 ns now)
+    assert all(s % PERIOD == 0 for s in states) and max(states) < 3600 * 10 ** 9, states[:5]
+    assert np.all(np.diff(states) == PERIOD), 'a gap or a repeat in the simulated stamps'
+    # each joint state's time was on /clock (published before it, in the same tick)
+    assert set(states[:-1]) <= clocks
+
+
+def test_a_step_of_n_publishes_exactly_n_states_and_answers_with_the_time(ros_client,
+                                                                          clocked):
+    rx, pause, step = clocked
+    node, executor = ros_client
+    refused = call(executor, step, StepSimulation.Request(steps=5), 10.0)
+    assert not refused.success and 'pause it first' in refused.message, refused.message
+    assert call(executor, pause, SetBool.Request(data=True), 10.0).success
+    time.sleep(0.3)  # anything published before the pause has come by now
+    before = rx.count('/simclock/joint_states')
+    time.sleep(0.3)
+    assert rx.count('/simclock/joint_states') == before, 'states published while paused'
+    last = stamp_of(rx.messages('/simclock/joint_states', before - 1)[0][1])
+    for steps in (1, 25):
+        answer = call(executor, step, StepSimulation.Request(steps=steps), 10.0)
+        assert answer.success, answer.message
+        assert stamp_ns(answer.time) == last + steps * PERIOD
+        time.sleep(0.3)
+        new = [stamp_of(m) for _, m in rx.messages('/simclock/joint_states', before)]
+        assert new == [last + (k + 1) * PERIOD for k in range(steps)]
+        before, last = before + steps, new[-1]
+    zero = call(executor, step, StepSimulation.Request(steps=0), 10.0)
+    assert not zero.success and 'at least 1' in zero.message
+    assert call(executor, pause, SetBool.Request(data=False), 10.0).success
+    rx.wait_for('/simclock/joint_states', before + 50)
+
+
+def test_lockstep_runs_one_tick_per_answer_and_waits_for_a_missing_one(ros_client,
+                                                                       start_node, capture):
+    node, _ = ros_client
+    sim = start_node('scara_dynamics', 'joint_state_simulator', '-p', 'clock.publish:=true',
+                     '-p', 'lockstep:=true', '-p', 'lockstep_timeout:=0.2',
+                     '-p', 'clock.real_time_factor:=0.0', namespace='/lockstep')
+    rx = capture({'/lockstep/joint_states': JointState})
+    rx.wait_for_publishers()
+    time.sleep(0.5)  # nobody answers yet: not even tick 0 (no controller is there)
+    assert rx.count('/lockstep/joint_states') == 0
+    answers = node.create_publisher(Float64MultiArray, '/lockstep/effort_command', STREAM_QOS)
+    rx.wait_for('/lockstep/joint_states', 1)  # a controller appeared: tick 0
+    for k in range(1, 30):  # each answer lets exactly one more tick through
+        time.sleep(0.02)
+        assert rx.count('/lockstep/joint_states') == k, 'a tick ran without its answer'
+        answers.publish(Float64MultiArray(data=HOLD))
+        rx.wait_for('/lockstep/joint_states', k + 1)
+    time.sleep(0.6)  # no answer: the simulation waits (at "as fast as it goes"), warning
+    assert rx.count('/lockstep/joint_states') == 30
+    states = [m for _, m in rx.messages('/lockstep/joint_states')]
+    assert [stamp_of(m) for m in states] == [k * PERIOD for k in range(30)]
+    # held by its weight's worth of effort, the quill has not fallen while it waited
+    assert abs(states[-1].position[3] - states[0].position[3]) < 1e-9
+    assert 'lockstep: waiting' in sim.output() and 'effort_command answering' in sim.output()
