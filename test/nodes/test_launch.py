@@ -164,8 +164,13 @@ def test_the_launch_file_names_what_exists():
         code = (ROOT / f'ros2_ws/src/scara_dynamics/scara_dynamics/nodes/{module}.py').read_text()
         assert f"'{parameter}'" in code
     for argument in ('params_file', 'default_params', 'namespace', 'mode', 'profile', 'record',
-                     'deployment'):
+                     'deployment', 'use_sim_time', 'lockstep'):
         assert f"DeclareLaunchArgument('{argument}'" in source
+    # simulated time: the simulator declares what the launch file sets
+    simulator = (ROOT / 'ros2_ws/src/scara_dynamics/scara_dynamics/nodes/'
+                 'joint_state_simulator.py').read_text()
+    for parameter in ('clock.publish', 'lockstep'):
+        assert f"'{parameter}': " in source and f"'{parameter}', " in simulator
     # its files are layered as launch.sh layers them, by the same function
     assert 'layered_parameter_files(' in source
     assert (INSTALL / 'scara_dynamics/share/scara_dynamics/launch/scara.launch.py').exists()

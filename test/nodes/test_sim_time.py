@@ -44,8 +44,9 @@ def test_clock_ticks_from_the_origin_and_stamps_every_joint_state(clocked):
     # simulated time: multiples of 1 ms counted from 0, not the wall clock (1.8e18 ns now)
     assert all(s % PERIOD == 0 for s in states) and max(states) < 3600 * 10 ** 9, states[:5]
     assert np.all(np.diff(states) == PERIOD), 'a gap or a repeat in the simulated stamps'
-    # each joint state's time was on /clock (published before it, in the same tick)
-    assert set(states[:-1]) <= clocks
+    # each joint state's time was on /clock (published before it, in the same tick), from
+    # when this capture's /clock subscription had matched (discovery: after joint_states')
+    assert len(clocks) > 100 and {s for s in states[:-1] if s >= min(clocks)} <= clocks
 
 
 def test_a_step_of_n_publishes_exactly_n_states_and_answers_with_the_time(ros_client,

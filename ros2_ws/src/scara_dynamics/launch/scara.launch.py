@@ -4,6 +4,7 @@
         [default_params:=true|false] [namespace:=/scara]
         [mode:=dynamic|kinematic] [profile:=sine|quintic|cartesian|hold]
         [record:=DIR] [deployment:=container|processes]
+        [use_sim_time:=true|false] [lockstep:=true|false]
 
 ``params_file`` layers files on top of the installed config/scara.yaml (later
 files win, as several --params-file do); ``default_params:=false`` starts from
@@ -11,15 +12,18 @@ nothing, as scripts/launch.sh --no-default-params.
 
 The same nodes and arguments as scripts/launch.sh; --duration and --log-dir
 have their launch counterparts (Ctrl-C, ~/.ros/log). ``record`` runs
-``ros2 bag record -s mcap`` on every topic of the namespace.
+``ros2 bag record -s mcap`` on every topic of the namespace. ``use_sim_time:=true``
+is scripts/launch.sh --sim-time (the simulator publishes /clock, every node runs on
+it, the bag records /clock with --use-sim-time); ``lockstep:=true`` is --lockstep
+(and implies use_sim_time).
 """
 import os
 
 from ament_index_python.packages import get_package_share_directory
 from launch import LaunchDescription
 from launch.actions import DeclareLaunchArgument, ExecuteProcess, GroupAction, OpaqueFunction
-from launch.conditions import IfCondition, LaunchConfigurationEquals
-from launch.substitutions import LaunchConfiguration, PythonExpression
+from launch.conditions import LaunchConfigurationEquals
+from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node, PushRosNamespace
 from scara_dynamics.nodes import SUITE, layered_parameter_files  # as scripts/launch.py
 
@@ -31,8 +35,12 @@ def _suite(context):
     files = layered_parameter_files(
         default, LaunchConfiguration('params_file').perform(context),
         LaunchConfiguration('default_params').perform(context).lower() == 'true')
+    lockstep = LaunchConfiguration('lockstep').perform(context).lower() == 'true'
+    sim_time = lockstep or LaunchConfiguration('use_sim_time').perform(context).lower() == 'true'
     parameters = [*files, {'mode': LaunchConfiguration('mode'),
-                           'profile': LaunchConfiguration('profile')}]
+                           'profile': LaunchConfiguration('profile'),
+                           'use_sim_time': sim_time, 'clock.publish': sim_time,
+                           'lockstep': lockstep}]
     separate = [Node(package=node.package, executable=node.executable, output='screen',
                      parameters=parameters)
                 for node in SUITE]
@@ -46,8 +54,21 @@ def _suite(context):
     ])]
 
 
+def _record(context):
+    """ros2 bag record of the namespace (and /clock, on ROS time, under simulated time)."""
+    output = LaunchConfiguration('record').perform(context)
+    if not output:
+        return []
+    namespace = LaunchConfiguration('namespace').perform(context)
+    sim_time = 'true' in (LaunchConfiguration('use_sim_time').perform(context).lower(),
+                          LaunchConfiguration('lockstep').perform(context).lower())
+    cmd = ['ros2', 'bag', 'record', '-s', 'mcap', '-o', output, '--regex', namespace + '/.*']
+    if sim_time:
+        cmd = [*cmd[:-2], '--regex', f'({namespace}/.*|/clock)', '--use-sim-time']
+    return [ExecuteProcess(cmd=cmd, output='screen')]
+
+
 def generate_launch_description():
-    namespace = LaunchConfiguration('namespace')
     return LaunchDescription([
         DeclareLaunchArgument('params_file', default_value='',
                               description='parameter files on top of config/scara.yaml, '
@@ -62,11 +83,9 @@ def generate_launch_description():
         DeclareLaunchArgument('record', default_value=''),
         DeclareLaunchArgument('deployment', default_value='container',
                               choices=['container', 'processes']),
+        DeclareLaunchArgument('use_sim_time', default_value='false',
+                              choices=['true', 'false']),
+        DeclareLaunchArgument('lockstep', default_value='false', choices=['true', 'false']),
         OpaqueFunction(function=_suite),
-        ExecuteProcess(
-            cmd=['ros2', 'bag', 'record', '-s', 'mcap', '-o', LaunchConfiguration('record'),
-                 '--regex', [namespace, '/.*']],
-            condition=IfCondition(PythonExpression(["'", LaunchConfiguration('record'),
-                                                    "' != ''"])),
-            output='screen'),
+        OpaqueFunction(function=_record),
     ])
