@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import signal
 import sys
 import time
 
@@ -133,9 +134,17 @@ def follow(args) -> int:
     name = f'{args.namespace.rstrip("/")}/computed_torque_controller/follow_joint_trajectory'
     client = ActionClient(node, FollowJointTrajectory, name)
 
-    def spin_until(future, timeout):
+    # Ctrl-C sets a flag that the spin loops below turn into KeyboardInterrupt: raised by
+    # Python wherever the main thread is, it could land inside rclpy's handling of a
+    # feedback callback and be lost there (the goal then ran on to SUCCEEDED)
+    interrupted: list[int] = []
+    signal.signal(signal.SIGINT, lambda signum, frame: interrupted.append(signum))
+
+    def spin_until(future, timeout, cancelling: bool = False):
         deadline = time.monotonic() + timeout
         while not future.done():
+            if interrupted and not cancelling:
+                raise KeyboardInterrupt
             if time.monotonic() > deadline:
                 raise ServiceTimeout(f'{name} did not answer in {timeout:g} s')
             executor.spin_once(timeout_sec=0.05)
@@ -149,6 +158,8 @@ def follow(args) -> int:
     try:
         deadline = time.monotonic() + args.timeout
         while not client.server_is_ready():
+            if interrupted:
+                raise KeyboardInterrupt
             if time.monotonic() > deadline:
                 raise ServiceTimeout(f'action {name} not available after {args.timeout:g} s')
             executor.spin_once(timeout_sec=0.05)
@@ -169,15 +180,16 @@ def follow(args) -> int:
             return 130
         print('Ctrl-C: cancelling the goal', flush=True)
         try:
-            spin_until(sent, args.timeout)  # its feedback can come before its acceptance
+            # its feedback can come before its acceptance
+            spin_until(sent, args.timeout, cancelling=True)
             handle = sent.result()
             if not handle.accepted:
                 print('goal rejected')
                 return 1
             cancelled = handle.cancel_goal_async()
             result = handle.get_result_async()
-            spin_until(cancelled, args.timeout)
-            spin_until(result, args.timeout)
+            spin_until(cancelled, args.timeout, cancelling=True)
+            spin_until(result, args.timeout, cancelling=True)
         except ServiceTimeout as error:
             print(f'call.sh: {error}', file=sys.stderr)
             return 3

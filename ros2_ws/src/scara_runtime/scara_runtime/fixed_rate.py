@@ -20,6 +20,18 @@ import time
 from typing import Callable
 
 
+def run_tick(tick: Callable[[int], None], k: int,
+             on_error: Callable[[Exception], None] | None) -> None:
+    """``tick(k)``; an exception goes to ``on_error`` (the schedule goes on), or propagates
+    without one. Every schedule of the runtime runs its ticks through this."""
+    try:
+        tick(k)
+    except Exception as error:
+        if on_error is None:
+            raise
+        on_error(error)
+
+
 class FixedRate:
     """Calls ``tick(k)`` for k = 0, 1, 2, ... at ``start_ns + k * period_ns`` (monotonic).
 
@@ -77,12 +89,7 @@ class FixedRate:
                 self.on_skip(behind)
         ran = 0
         while self.start_ns + self.k * period <= now_ns:
-            try:
-                self.tick(self.k)
-            except Exception as error:
-                if self.on_error is None:
-                    raise
-                self.on_error(error)
+            run_tick(self.tick, self.k, self.on_error)
             self.k += 1
             ran += 1
         return ran

@@ -36,6 +36,8 @@ from __future__ import annotations
 import time
 from typing import Callable
 
+from .fixed_rate import run_tick
+
 #: Simulated time at tick 0 (ns): a fixed origin, so that two runs stamp alike.
 SIM_TIME_ORIGIN_NS = 0
 #: Ticks run at most in one call of run_due: one, so that the other schedules of the
@@ -115,10 +117,6 @@ class SimulationClock:
         self._steps, self._done = 0, None
         self._anchor = (time.monotonic_ns(), self.k)
 
-    @property
-    def stepping(self) -> bool:
-        return self._done is not None
-
     def step(self, steps: int, done: Callable[[int], None]) -> None:
         """Run ``steps`` ticks (>= 1) while paused; ``done(stamp_ns)`` once they are run
         (and answered, in lockstep). ValueError when not paused or already stepping."""
@@ -188,12 +186,7 @@ class SimulationClock:
         self.k += 1
         if self._steps:
             self._steps -= 1
-        try:
-            self.tick(k)
-        except Exception as error:
-            if self.on_error is None:
-                raise
-            self.on_error(error)
+        run_tick(self.tick, k, self.on_error)
 
 
 class ClockedSchedule:
@@ -259,12 +252,7 @@ class ClockedSchedule:
         self.last_now = now
         ran = 0
         while self.k * self.period_ns - self.lead_ns <= now:
-            try:
-                self.tick(self.k - self.first_k)
-            except Exception as error:
-                if self.on_error is None:
-                    raise
-                self.on_error(error)
+            run_tick(self.tick, self.k - self.first_k, self.on_error)
             self.k += 1
             ran += 1
         return ran

@@ -188,7 +188,8 @@ class StreamExecutor:
                     handled.clear()
                 else:
                     time.sleep(pause * 1e-9)
-            while self._serve_waiting:  # time flat out: let the wait thread's work in
+            # simulated time flat out never sleeps: hand the lock to the wait thread's work
+            while self._event_driven and self._serve_waiting:
                 time.sleep(50e-6)
             with lock:
                 if not context.ok():

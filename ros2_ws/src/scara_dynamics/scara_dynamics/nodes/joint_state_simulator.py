@@ -187,10 +187,17 @@ class JointStateSimulator(Node):
         if self.context.ok():  # a publish racing shutdown fails harmlessly
             self.log.error('tick', f'loop step failed: {error!r}')
 
+    def refused_without_clock(self, response):
+        """The answer of pause and step when the simulator does not own the clock, or
+        None when it does."""
+        if isinstance(self.schedule, SimulationClock):
+            return None
+        response.success = False
+        response.message = 'this simulator does not own the clock (clock.publish false)'
+        return response
+
     def on_set_pause(self, request, response):
-        if not isinstance(self.schedule, SimulationClock):
-            response.success = False
-            response.message = 'this simulator does not own the clock (clock.publish false)'
+        if self.refused_without_clock(response):
             return response
         if request.data:
             self.schedule.pause()
@@ -203,9 +210,7 @@ class JointStateSimulator(Node):
         return response
 
     def on_step(self, request, response):
-        if not isinstance(self.schedule, SimulationClock):
-            response.success = False
-            response.message = 'this simulator does not own the clock (clock.publish false)'
+        if self.refused_without_clock(response):
             return response
         answer = Deferred()
 

@@ -16,6 +16,7 @@ Bag writing itself is bag.mcap_writer (no ROS).
 """
 from __future__ import annotations
 
+import operator
 import sys
 
 from rclpy.node import Node
@@ -35,6 +36,11 @@ class BagRecorder(Node):
             self.bag = BagWriter(output)
         except (BagError, OSError) as error:
             raise StartupError(f'bag {output}: {error}') from None
+        if self.get_parameter('use_sim_time').value:  # as ros2 bag record --use-sim-time
+            now = self.get_clock().handle.get_now
+            self.log_time = lambda info: now().nanoseconds
+        else:  # rmw's receive time
+            self.log_time = operator.itemgetter('received_timestamp')
         self.topics = RawTopics(self, (lambda t: t in wanted) if wanted else
                                 default_topics(self), self._writer_of)
         namespace = self.get_namespace().rstrip('/') + '/'
@@ -45,17 +51,10 @@ class BagRecorder(Node):
     def _writer_of(self, topic: RawTopic):
         self.bag.add_topic(topic.name, topic.type_name, topic.definition, topic.offered,
                            topic.type_hash)
-        write, name = self.bag.write, topic.name
-        if self.get_parameter('use_sim_time').value:  # as ros2 bag record --use-sim-time
-            now = self.get_clock().handle.get_now
-
-            def on_message(data: bytes, info: dict) -> None:
-                write(name, data, now().nanoseconds, info['source_timestamp'],
-                      info['publication_sequence_number'])
-            return on_message
+        write, name, log_time = self.bag.write, topic.name, self.log_time
 
         def on_message(data: bytes, info: dict) -> None:
-            write(name, data, info['received_timestamp'], info['source_timestamp'],
+            write(name, data, log_time(info), info['source_timestamp'],
                   info['publication_sequence_number'])
         return on_message
 
