@@ -1,6 +1,7 @@
-"""Two lockstep runs of the container loop are identical bit for bit, one of them beside
-two busy processes, and track the sine (in a module of its own: /clock is global, so no
-other simulator of the tests may publish it meanwhile)."""
+"""Lockstep runs of the whole suite are identical bit for bit: two in the container, one
+of them beside two busy processes, and one in the processes deployment; and they track
+the sine (a module of its own: /clock is global, so no other simulator of the tests may
+publish it meanwhile)."""
 import pathlib
 import subprocess
 import sys
@@ -13,14 +14,16 @@ from ros_support import stamp_of
 pytestmark = pytest.mark.ros
 
 
-def _lockstep_run(tmp_path: pathlib.Path, name: str, hogs: int = 0) -> dict:
-    """Joint states {stamp: position + velocity + effort} of 4 simulated seconds of the
-    container loop in lockstep, as fast as it goes, recorded by the hosted recorder."""
+def _lockstep_run(tmp_path: pathlib.Path, name: str, hogs: int = 0,
+                  deployment: str = 'container') -> dict:
+    """Joint states {stamp: position + velocity + effort} of 6 simulated seconds of the
+    suite in lockstep, as fast as it goes, recorded to a bag."""
     busy = [subprocess.Popen([sys.executable, '-c', 'while True: pass']) for _ in range(hogs)]
     try:
         result = subprocess.run(
             [str(ROOT / 'scripts' / 'launch.sh'), '--lockstep', '--real-time-factor', 'max',
-             '--duration', '4', '--record', str(tmp_path / name), '--log-dir',
+             '--duration', '6', '--deployment', deployment, '--record', str(tmp_path / name),
+             '--log-dir',
              str(tmp_path / f'{name}-log')], capture_output=True, text=True, timeout=240)
     finally:
         for hog in busy:
@@ -38,15 +41,18 @@ def _lockstep_run(tmp_path: pathlib.Path, name: str, hogs: int = 0) -> dict:
     return states
 
 
-def test_two_lockstep_runs_are_identical_bit_for_bit_one_beside_two_busy_processes(tmp_path):
+def test_lockstep_runs_are_identical_bit_for_bit_loaded_or_not_in_either_deployment(tmp_path):
     quiet = _lockstep_run(tmp_path, 'quiet')
-    busy = _lockstep_run(tmp_path, 'busy', hogs=2)
-    common = sorted(set(quiet) & set(busy))
-    # the recorder joins after discovery (~0.3 s): thousands of ticks are in both bags
-    assert len(common) > 3000, (len(quiet), len(busy))
-    assert max(common) >= 3_500_000_000
-    for stamp in common:
-        assert np.array_equal(quiet[stamp], busy[stamp]), stamp  # exactly, not nearly
+    for other in (_lockstep_run(tmp_path, 'busy', hogs=2),
+                  _lockstep_run(tmp_path, 'processes', deployment='processes')):
+        common = sorted(set(quiet) & set(other))
+        # the recorder joins after discovery (0.3 s of simulated time in the container, 1.5 s
+        # measured in the processes deployment, where the loop runs on meanwhile):
+        # thousands of ticks are in both bags
+        assert len(common) > 3000, (len(quiet), len(other))
+        assert max(common) >= 5_500_000_000
+        for stamp in common:
+            assert np.array_equal(quiet[stamp], other[stamp]), stamp  # exactly, not nearly
     # and the run is a real one: the sine is tracked (error of the state against the
     # reference q0 + A (1 - cos 2 pi f t), f = 0.5 Hz, from robot.initial_positions)
     q0 = np.array([0.08, 0.0, 0.0, 0.0])

@@ -87,15 +87,26 @@ def test_lockstep_runs_one_tick_per_answer_and_waits_for_a_missing_one(ros_clien
     assert rx.count('/lockstep/joint_states') == 0
     answers = node.create_publisher(Float64MultiArray, '/lockstep/effort_command', STREAM_QOS)
     rx.wait_for('/lockstep/joint_states', 1)  # a controller appeared: tick 0
+
+    def ticks() -> list:  # the distinct stamps: a wait of lockstep_timeout repeats one
+        stamps = [stamp_of(m) for _, m in rx.messages('/lockstep/joint_states')]
+        return sorted(set(stamps))
+
     for k in range(1, 30):  # each answer lets exactly one more tick through
         time.sleep(0.02)
-        assert rx.count('/lockstep/joint_states') == k, 'a tick ran without its answer'
+        assert len(ticks()) == k, 'a tick ran without its answer'
         answers.publish(Float64MultiArray(data=HOLD))
-        rx.wait_for('/lockstep/joint_states', k + 1)
+        deadline = time.monotonic() + 20.0
+        while len(ticks()) < k + 1:
+            assert time.monotonic() < deadline, f'tick {k} never came'
+            time.sleep(0.005)
+    before = rx.count('/lockstep/joint_states')
     time.sleep(0.6)  # no answer: the simulation waits (at "as fast as it goes"), warning
-    assert rx.count('/lockstep/joint_states') == 30
+    assert ticks() == [k * PERIOD for k in range(30)]
+    # and each warning publishes the waiting joint state again (for a new controller)
+    repeated = [stamp_of(m) for _, m in rx.messages('/lockstep/joint_states', before)]
+    assert repeated and set(repeated) == {29 * PERIOD}
     states = [m for _, m in rx.messages('/lockstep/joint_states')]
-    assert [stamp_of(m) for m in states] == [k * PERIOD for k in range(30)]
     # held by its weight's worth of effort, the quill has not fallen while it waited
     assert abs(states[-1].position[3] - states[0].position[3]) < 1e-9
     assert 'lockstep: waiting' in sim.output() and 'effort_command answering' in sim.output()

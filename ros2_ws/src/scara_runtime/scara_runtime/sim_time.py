@@ -28,7 +28,9 @@ never spins while time stands still.
   restarts the schedule at the new time (``on_jump(jump_ns)``): tick 0 again, so a
   profile starts over instead of racing through the gap. So does the first clock
   of a node that started before the simulator if it is more than ``FIRST_CLOCK_LAG``
-  periods ahead (a node started late joins at the present), silently.
+  periods ahead (a node started late joins at the present), silently. With
+  ``ready``, tick 0 waits until it says so (a subscriber matched: in lockstep no
+  setpoint may be published to nobody).
 No rclpy import here: the ROS clock comes in as a function.
 """
 from __future__ import annotations
@@ -199,7 +201,7 @@ class ClockedSchedule:
                  ros_now: Callable[[], int], lead_ns: int = 0,
                  on_jump: Callable[[int], None] | None = None,
                  on_error: Callable[[Exception], None] | None = None,
-                 max_lag: int = 10_000) -> None:
+                 max_lag: int = 10_000, ready: Callable[[], bool] | None = None) -> None:
         if period_ns <= 0:
             raise ValueError(f'period {period_ns} ns: must be positive')
         self.period_ns = int(period_ns)
@@ -209,6 +211,7 @@ class ClockedSchedule:
         self.on_jump = on_jump
         self.on_error = on_error
         self.max_lag = max_lag
+        self.ready = ready
         self.first_k: int | None = None  # grid index of tick 0
         self.k = 0  # grid index of the next tick
         self.last_now: int | None = None
@@ -229,6 +232,8 @@ class ClockedSchedule:
         if not self.started:
             return None
         if self.first_k is None:
+            if self.ready is not None and not self.ready():  # discovery: polled
+                return time.monotonic_ns() + READY_POLL_NS
             return 0
         now = self.ros_now()
         if now < self.last_now or now + self.lead_ns >= self.k * self.period_ns:
@@ -237,6 +242,8 @@ class ClockedSchedule:
 
     def run_due(self, now_monotonic_ns: int) -> int:
         if not self.started:
+            return 0
+        if self.first_k is None and self.ready is not None and not self.ready():
             return 0
         now = self.ros_now()
         behind = (now + self.lead_ns - self.k * self.period_ns) // self.period_ns

@@ -348,11 +348,13 @@ def attach_schedule(node: Node, schedule) -> None:
 
 
 def add_schedule(node: Node, period_ns: int, tick: Callable[[int], None],
-                 lead_ns: int = 0) -> FixedRate | ClockedSchedule:
+                 lead_ns: int = 0, ready: Callable[[], bool] | None = None
+                 ) -> FixedRate | ClockedSchedule:
     """Run ``tick(k)`` every ``period_ns`` on the node's StreamExecutor: on the wall
     clock's grid, or, when the node has ``use_sim_time``, as the ROS clock reaches each
-    stamp (runtime.sim_time.ClockedSchedule); stalls, jumps and failures go to the node's
-    log, throttled, with the traceback."""
+    stamp (runtime.sim_time.ClockedSchedule, whose tick 0 waits for ``ready()`` when
+    given); stalls, jumps and failures go to the node's log, throttled, with the
+    traceback."""
     log = ThrottledLog(node.get_logger())
 
     def on_skip(ticks: int) -> None:
@@ -369,7 +371,7 @@ def add_schedule(node: Node, period_ns: int, tick: Callable[[int], None],
             log.logger.warning(f'the ROS clock jumped {"back" if jump_ns < 0 else "ahead"} by '
                                f'{abs(jump_ns) * 1e-9:.3f} s: the schedule starts again there')
         schedule = ClockedSchedule(period_ns, tick, ros_clock_ns(node), lead_ns,
-                                   on_jump=on_jump, on_error=on_error)
+                                   on_jump=on_jump, on_error=on_error, ready=ready)
     else:
         schedule = FixedRate(period_ns, tick, on_skip, on_error=on_error, lead_ns=lead_ns)
     attach_schedule(node, schedule)

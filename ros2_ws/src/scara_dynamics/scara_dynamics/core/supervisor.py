@@ -152,6 +152,12 @@ class ControllerSupervisor:
             return None
         return found[0]
 
+    def has_setpoint_for(self, stamp_ns: int) -> bool:
+        """Whether the setpoint of ``stamp_ns`` is in: a trajectory is loaded, or the
+        reference stream has reached that stamp (lockstep answers only then)."""
+        newest = self.setpoints.newest_stamp()
+        return self.trajectory is not None or (newest is not None and newest >= stamp_ns)
+
     # -- steps ----------------------------------------------------------------------------
 
     def on_state(self, stamp_ns: int, q, qd, now_ns: int, monotonic_ns: int) -> ControlStep:

@@ -40,11 +40,12 @@ read-only.
 from __future__ import annotations
 
 import dataclasses
+import time
 
 import numpy as np
 from control_msgs.action import FollowJointTrajectory
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
-from rclpy.clock import JumpThreshold
+from rclpy.clock import Clock, ClockType, JumpThreshold
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.task import Future
@@ -54,7 +55,8 @@ from scara_kinematics.core.joint_state import (JointStateReader, read_setpoint,
                                                read_trajectory_point)
 from scara_kinematics.core.stamps import copy_stamp, set_stamp, stamp_ns
 from scara_kinematics.robot_parameters import declare_robot
-from scara_runtime.parameters import LiveSettings, declare_choice, declare_float, declare_floats
+from scara_runtime.parameters import (LiveSettings, declare_bool, declare_choice, declare_float,
+                                      declare_floats)
 from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
 from scara_runtime.startup import run
 from scara_runtime.stream_executor import steady_clock_ns
@@ -71,6 +73,8 @@ from ..core.trajectory_goal import (INVALID_GOAL, SUCCESSFUL, GoalError, GoalMon
                                     Outcome, Tolerances, check_goal)
 
 _ZEROS = [0.0] * 4
+#: Lockstep: how long (ns of wall time) the first joint state waits for a first setpoint.
+LOCKSTEP_START_NS = 5_000_000_000
 _FALSES = [False] * 4
 
 
@@ -129,6 +133,15 @@ class ComputedTorqueController(Node):
         self.create_subscription(JointSetpoint, 'reference', self.on_setpoint, STREAM_QOS)
         self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
         self.watchdog_timer = self.create_timer(settings.timeout / 2.0, self.on_watchdog)
+        self.lockstep = declare_bool(
+            self, 'lockstep', False, 'answer each joint state only once the setpoint of its '
+            'stamp is in (with a simulator in lockstep, which waits for the answer, a late '
+            'reference then cannot change the run); after watchdog.timeout of wall time '
+            'without it, answer anyway')
+        self.pending = None  # lockstep: (stamp, q, qd, monotonic ns) waiting for its setpoint
+        self.reference_due = True  # lockstep waits for setpoints (until one is overdue)
+        if self.lockstep:
+            self.create_timer(0.01, self.on_pending, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.declare_action_parameters()
         self.active: ActiveGoal | None = None
         self.feedback = FollowJointTrajectory.Feedback(joint_names=self.joint_names)
@@ -199,6 +212,9 @@ class ComputedTorqueController(Node):
             self.drop(f'reference dropped: {error}')
             return
         self.supervisor.add_setpoint(stamp_ns(msg.header.stamp), q, qd, qdd)
+        self.reference_due = True
+        if self.pending is not None and self.supervisor.has_setpoint_for(self.pending[0]):
+            self.answer_pending()
 
     def on_trajectory(self, msg: JointTrajectory) -> None:
         if self.active is not None:
@@ -221,6 +237,8 @@ class ComputedTorqueController(Node):
             return
         self.get_logger().info(f'trajectory of {len(msg.points)} points, {spline.duration:g} s '
                                f'(degree {spline.degree}) loaded')
+        if self.pending is not None:  # its setpoint is the trajectory's now
+            self.answer_pending()
 
     def on_state(self, msg: JointState) -> None:
         stamp = stamp_ns(msg.header.stamp)
@@ -234,15 +252,43 @@ class ComputedTorqueController(Node):
         except InputError as error:
             self.drop(f'joint state dropped: {error}')
             return
+        if self.lockstep and self.reference_due and not self.supervisor.has_setpoint_for(stamp):
+            if self.pending is None or self.pending[0] != stamp:  # (the simulator may repeat
+                self.pending = (stamp, q, qd, time.monotonic_ns())  # it: the wait goes on)
+            return
+        self.answer(stamp, q, qd)
+
+    def answer(self, stamp: int, q, qd) -> None:
+        """The step of a good joint state, published, and the active goal checked."""
         step = self.supervisor.on_state(stamp, q, qd, self._clock_now().nanoseconds,
                                         self._steady_ns())
-        self.publish(step, msg.header.stamp)
+        self.publish(step)
         if self.active is not None and step.tracking:
             outcome = self.active.monitor.check(stamp, q, qd, step.setpoint.position,
                                                 step.setpoint.velocity)
             if outcome is not None:
                 self.end_goal('succeed' if outcome.succeeded else 'abort', outcome,
                               hold=not outcome.succeeded)
+
+    def answer_pending(self) -> None:
+        pending, self.pending = self.pending, None
+        self.answer(*pending[:3])
+
+    def on_pending(self) -> None:
+        """Lockstep, on the steady clock: a joint state held for its setpoint longer than
+        watchdog.timeout of wall time (LOCKSTEP_START_NS before the first setpoint: the
+        reference may still be starting) is answered without it (the reference is gone:
+        simulated time would stand still for it); so are the next ones, until a setpoint
+        comes again."""
+        if self.pending is None:
+            return
+        waited = time.monotonic_ns() - self.pending[3]
+        started = self.supervisor.setpoints.newest_stamp() is not None
+        if waited > (self.supervisor.settings.timeout_ns if started else LOCKSTEP_START_NS):
+            self.reference_due = False
+            self.log.warning('lockstep', f'lockstep: no setpoint for {waited * 1e-6:.0f} ms of '
+                             'wall time: answering without one until the reference is back')
+            self.answer_pending()
 
     def on_clock_jump(self, jump) -> None:
         """Post-jump callback of the node's clock (rclpy's TimeJump, called where /clock is

@@ -37,7 +37,9 @@ The simulator as the clock (scara_runtime.sim_time.SimulationClock):
 - ``lockstep`` (false; needs ``clock.publish``): tick k + 1 is integrated only once an
   ``effort_command`` answering tick k is in, so a controller that does not answer
   pauses the simulation instead of dropping the arm; a warning every
-  ``lockstep_timeout`` (1 s of wall time) says what it waits for.
+  ``lockstep_timeout`` (1 s of wall time) says what it waits for, and the joint state
+  waiting for its answer is published again then (a controller that started since,
+  replacing one that stopped, has never seen it).
 - ``~/set_pause`` (std_srvs/SetBool) pauses and resumes; ``~/step_simulation``
   (scara_interfaces/StepSimulation) runs exactly ``steps`` ticks while paused and
   answers, with the simulated time, once they are done. Both need ``clock.publish``.
@@ -182,6 +184,9 @@ class JointStateSimulator(Node):
                 f'{self.schedule.now_ns * 1e-9:.3f} s')
         self.get_logger().warning(f'lockstep: waiting {seconds:.1f} s for {what} (is a '
                                   'controller running?)')
+        if self.schedule.k > 0:  # a node started since has never seen them: again
+            self.clock_pub.publish(self.clock_msg)
+            self.publisher.publish(self.out)
 
     def on_tick_error(self, error: Exception) -> None:
         if self.context.ok():  # a publish racing shutdown fails harmlessly

@@ -31,8 +31,9 @@ from scara_interfaces.msg import JointSetpoint
 from scara_kinematics.core.checks import float_array
 from scara_kinematics.core.stamps import set_stamp
 from scara_kinematics.robot_parameters import declare_robot
-from scara_runtime.parameters import (LiveSettings, declare_choice, declare_float, declare_floats,
-                                      declare_int)
+from scara_runtime.intra_process import local_subscriptions
+from scara_runtime.parameters import (LiveSettings, declare_bool, declare_choice, declare_float,
+                                      declare_floats, declare_int)
 from scara_runtime.qos import PUBLISH_QOS
 from scara_runtime.startup import run
 from scara_runtime.stream_executor import add_schedule
@@ -107,7 +108,11 @@ class ReferenceGenerator(Node):
                              'publish each setpoint this long (s) before its stamp, so it '
                              'reaches the controller before the joint state it answers',
                              0.0, 1.0)
-        self.schedule = add_schedule(self, self.period_ns, self.on_tick, int(lead * 1e9))
+        lockstep = declare_bool(self, 'lockstep', False, 'under use_sim_time, publish the '
+                                'first setpoint only once a subscriber is matched (a '
+                                'simulation in lockstep then loses none)')
+        self.schedule = add_schedule(self, self.period_ns, self.on_tick, int(lead * 1e9),
+                                     ready=self.subscribed if lockstep else None)
         duration = self.profile.current.duration
         length = ('periodic' if sine else
                   f'{self.profile.current.approach:g} s to the start, then periodic, '
@@ -118,6 +123,10 @@ class ReferenceGenerator(Node):
             length += (', regressor condition number '
                        f'{series_condition(self.description, self.profile.current.series):.3g}')
         self.get_logger().info(f'{name} reference at {rate:g} Hz ({length})')
+
+    def subscribed(self) -> bool:
+        topic = self.publisher.topic_name
+        return self.publisher.get_subscription_count() > 0 or local_subscriptions(topic) > 0
 
     def on_tick(self, k: int) -> None:  # the executor stops ticking at shutdown
         try:
