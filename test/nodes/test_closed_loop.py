@@ -1,9 +1,12 @@
 """The 1 kHz closed loop over DDS, in both deployments: simulator, reference generator
 and controller as three processes, and simulator and controller hosted in one
 scara_container (in-process delivery between them) with the reference generator
-as its own process. Tracking is judged on the simulator's joint states against
-the reference topic (not on what the controller says about itself), then the
-controller's report is checked against that."""
+as its own process. Both run in lockstep on the simulator's clock (real time, as far
+as the machine keeps up): a stall of the machine only slows the simulation, so these
+tests judge the loop, not the machine (the wall-clock loop is scripts/bench.sh loop's,
+and the watchdog on a stalled stream has test_controller_node.py). Tracking is judged
+on the simulator's joint states against the reference topic (not on what the
+controller says about itself), then the controller's report is checked against that."""
 import signal
 import time
 
@@ -28,6 +31,8 @@ TOPICS = {'/scara/joint_states': JointState, '/scara/reference': JointSetpoint,
           '/scara/controller_state': ControllerState}
 TRANSIENT = 3.0  # s
 WINDOW = 2.0  # s of steady state judged
+#: every node on the simulator's clock, in lockstep
+LOCKSTEP = ('-p', 'use_sim_time:=true', '-p', 'clock.publish:=true', '-p', 'lockstep:=true')
 HEAVY = [float(1.2 * m) for m in ROBOT.mass]  # the controller's model 20 % off
 
 
@@ -50,7 +55,7 @@ class Loop:
 
     def start(self, name, *args, params=()):
         extra = [a for p in params for a in ('--params-file', str(p))]
-        process = NodeProcess('scara_dynamics', name, *extra, log_dir=self.log_dir,
+        process = NodeProcess('scara_dynamics', name, *extra, *LOCKSTEP, log_dir=self.log_dir,
                               arguments=args)
         self.processes.append(process)
         return process
@@ -92,6 +97,13 @@ class Loop:
         time.sleep(seconds)
         self.assert_alive()
 
+    def settle(self, seconds):
+        """Until ``seconds`` of simulated time have passed: counted in joint states (1 ms
+        each), so a machine slower than real time only takes longer."""
+        self.rx.wait_for('/scara/joint_states', self.rx.count('/scara/joint_states')
+                         + int(seconds * 1000), timeout=20 + 10 * seconds)
+        self.assert_alive()
+
     def assert_alive(self):
         for node in self.processes:
             assert node.alive(), f'{node.name} died:\n{node.output()[-2000:]}'
@@ -118,25 +130,17 @@ class Loop:
         dense = (t_ref[after] - t_ref[after - 1]) <= 1.5e6
         return interpolated - q, t.astype(np.int64) + base, dense
 
-    def steady_rms(self, seconds=WINDOW, attempts=6):
+    def steady_rms(self, seconds=WINDOW):
         """(RMS error, errors and the controller's reported errors at matching stamps)
-        over the first window of ``seconds`` without a safe-output step: this shared VM
-        sometimes stalls processes for 0.1-0.3 s and the watchdog then rightly goes
-        safe; such a window says nothing about tracking, so it is measured again (the
-        watchdog has its own test)."""
-        for attempt in range(attempts):
-            marks = self.marks()
-            # counted, not timed: a window holds ``seconds`` worth of joint states
-            self.rx.wait_for('/scara/joint_states', marks['/scara/joint_states']
-                             + int(seconds * 1000), timeout=20 + 10 * seconds)
-            self.assert_alive()
-            error, stamps, dense = self.tracking_error(marks)
-            assert len(error) > 0.5 * seconds * 1000, f'only {len(error)} joint states'
-            answers = self.since(marks, '/scara/controller_state')
-            safe = sum(m.mode != ControllerState.MODE_TRACKING for m in answers)
-            if not safe or attempt == attempts - 1:
-                break
-            print(f'window {attempt}: {safe} safe-output steps, measured again')
+        over a window of ``seconds`` of simulated time, in which the controller tracked
+        at every step (lockstep: a stall of the machine cannot make it go safe)."""
+        marks = self.marks()
+        self.settle(seconds)
+        error, stamps, dense = self.tracking_error(marks)
+        assert len(error) > 0.5 * seconds * 1000, f'only {len(error)} joint states'
+        answers = self.since(marks, '/scara/controller_state')
+        safe = sum(m.mode != ControllerState.MODE_TRACKING for m in answers)
+        assert not safe, f'{safe} safe-output steps in the window'
         reports = {stamp_of(m): m.error for m in answers
                    if m.mode == ControllerState.MODE_TRACKING}
         matched = [k for k, stamp in enumerate(stamps) if stamp in reports and dense[k]]
@@ -145,16 +149,11 @@ class Loop:
         return np.sqrt(np.mean(error ** 2, axis=0)), error[matched], reported
 
 
-# Three 1 kHz Python processes plus this test's capture need ~1.6 of the 2 cores (DESIGN
-# §4; scripts/bench.sh loop): a stall of the shared VM then costs a whole measurement
-# window now and then, so that deployment gets two more tries. The container must pass
-# at once.
-@pytest.fixture(scope='module', params=[
-    pytest.param('processes', marks=pytest.mark.flaky(reruns=2)), 'container'])
+@pytest.fixture(scope='module', params=['processes', 'container'])
 def loop(request, capture, tmp_path_factory):
     loop = Loop(request.param, capture, tmp_path_factory.mktemp('loop-logs'))
     loop.wait_for_tracking()
-    loop.wait(TRANSIENT)
+    loop.settle(TRANSIENT)
     yield loop
     loop.close()
 
@@ -191,9 +190,9 @@ def test_a_three_point_trajectory_is_followed_to_its_end(loop, ros_client):
     final = [0.2, 0.4, -0.6, 0.1]
     publisher.publish(_trajectory([(1.0, [0.15, 0.2, -0.2, 0.05]),
                                    (2.0, [0.25, 0.6, -0.5, 0.12]), (3.0, final)]))
-    loop.wait(3.5)
+    loop.settle(3.5)
     marks = loop.marks()
-    loop.wait(0.3)
+    loop.settle(0.3)
     states = loop.since(marks, '/scara/joint_states')
     q = np.array([m.position for m in states])
     error = np.abs(q - final).max(axis=0)
@@ -201,26 +200,23 @@ def test_a_three_point_trajectory_is_followed_to_its_end(loop, ros_client):
     reported = loop.since(marks, '/scara/controller_state')[-1]
     np.testing.assert_allclose(reported.reference, final, atol=1e-12)
     publisher.publish(JointTrajectory(joint_names=list(ROBOT.joint_names)))  # back to sine
-    loop.wait(TRANSIENT)
+    loop.settle(TRANSIENT)
 
 
 def test_killing_the_reference_gives_the_safe_output_and_a_restart_tracks_again(loop):
-    if loop.reference not in loop.processes:  # a rerun after a try that stopped it
-        loop.reference = loop.start('reference_generator')
-        loop.wait_for_tracking()
-        loop.wait(TRANSIENT)
     marks = loop.marks()
-    loop.wait(0.2)
+    loop.settle(0.2)
     loop.stop(loop.reference)
-    loop.wait(0.5)
+    loop.settle(0.5)
     refs = loop.since(marks, '/scara/reference')
     states = loop.since(marks, '/scara/controller_state')
     last_ref = stamp_of(refs[-1])
-    after = [m for m in states if stamp_of(m) > last_ref]  # (a VM stall before may go safe)
+    after = [m for m in states if stamp_of(m) > last_ref]
     safe = [m for m in after if m.mode == ControllerState.MODE_SAFE]
     assert safe, 'the controller never went to its safe output'
     # the first safe step is the first joint state more than the timeout (0.1 s) after
-    # the last setpoint: stamps are the simulator's, so this holds whatever the load
+    # the last setpoint: stamps are the simulator's, so this holds whatever the load (in
+    # lockstep the controller waits 0.1 s of wall time for the next setpoint first)
     delay = (stamp_of(safe[0]) - last_ref) * 1e-9
     assert 0.1 <= delay <= 0.1 + 0.005, f'safe {delay * 1e3:.1f} ms after the last setpoint'
     assert all(m.mode == ControllerState.MODE_SAFE for m in after
@@ -230,11 +226,8 @@ def test_killing_the_reference_gives_the_safe_output_and_a_restart_tracks_again(
     np.testing.assert_allclose(safe[-1].commanded_effort, gravity, atol=1e-9)
     loop.reference = loop.start('reference_generator')
     loop.wait_for_tracking()
-    loop.wait(TRANSIENT)
-    # the better of two windows: with the reference in a process of its own, a stall of
-    # this shared VM shorter than the watchdog (no safe step, so no re-measure) made one
-    # window's RMS 3.5e-3 in CI; a stall only ever adds error
-    rms = np.minimum(loop.steady_rms()[0], loop.steady_rms()[0])
+    loop.settle(TRANSIENT)
+    rms = loop.steady_rms()[0]
     assert np.all(rms <= 1e-3), f'RMS after the restart {rms}'
 
 
@@ -260,7 +253,7 @@ def test_with_the_model_20_percent_heavy_tracking_is_bounded_and_reported(loop, 
                      f'    robot:\n      links:\n        mass: {HEAVY}\n')
     loop.restart_controller(params=[heavy])
     loop.wait_for_tracking()
-    loop.wait(TRANSIENT)
+    loop.settle(TRANSIENT)
     rms, error, reported = loop.steady_rms()
     predicted = predicted_rms_with_heavy_model()
     # model error shows (the quill: 20 % too much gravity compensation, ~4e-3 m) ...

@@ -1,7 +1,8 @@
 """follow_joint_trajectory over DDS, with rclpy's ActionClient, against the running
 computed-torque controller (simulator, reference and controller in one container, as
-scripts/launch.sh runs them): goal checks and their result codes, execution with
-feedback, path and goal tolerances, cancel, preemption."""
+scripts/launch.sh runs them, in lockstep on the simulator's clock: a stall of the
+machine only slows the simulation): goal checks and their result codes, execution
+with feedback, path and goal tolerances, cancel, preemption."""
 import math
 import pathlib
 import signal
@@ -50,6 +51,11 @@ class Arm:
         self.trajectories = self.node.create_publisher(JointTrajectory, '/scara/trajectory',
                                                        STREAM_QOS)
 
+    def settle(self, seconds: float) -> None:
+        """Until ``seconds`` of simulated time have passed (counted in 1 ms joint states)."""
+        self.states.wait_for('/scara/joint_states', self.states.count('/scara/joint_states')
+                             + int(seconds * 1000), timeout=30.0 + 10 * seconds)
+
     def latest(self) -> JointState:
         count = self.states.count('/scara/joint_states')
         return self.states.messages('/scara/joint_states', count - 1)[-1][1]
@@ -72,7 +78,8 @@ class Arm:
 
 @pytest.fixture(scope='module')
 def arm(ros_client, start_node, capture):
-    start_node('scara_dynamics', 'scara_container',
+    start_node('scara_dynamics', 'scara_container', '-p', 'use_sim_time:=true',
+               '-p', 'clock.publish:=true', '-p', 'lockstep:=true',
                arguments=['--nodes', 'reference,simulator,controller'])
     return Arm(ros_client, capture)
 
@@ -164,7 +171,10 @@ def test_a_bad_goal_is_aborted_with_its_code_and_reason(arm, goal, code, words):
 
 def test_an_old_header_stamp_is_refused(arm):
     goal = goal_of([point(1.0, [0.1, 0.2, 0.0, 0.05])])
-    set_stamp(goal.trajectory.header.stamp, time.time_ns() - 5_000_000_000)  # 5 s ago
+    # 5 s ago on the arm's clock (simulated: the joint states' stamps, from 0)
+    while stamp_of(arm.latest()) < 6_000_000_000:
+        arm.settle(0.5)
+    set_stamp(goal.trajectory.header.stamp, stamp_of(arm.latest()) - 5_000_000_000)
     result = arm.run(goal)
     assert result.status == ABORTED
     assert result.result.error_code == Result.OLD_HEADER_TIMESTAMP
@@ -189,7 +199,7 @@ def test_a_path_tolerance_violation_aborts_and_the_arm_holds(arm):
     assert result.result.error_code == Result.PATH_TOLERANCE_VIOLATED
     assert 'position error' in result.result.error_string
     assert 'beyond the path tolerance 1e-06' in result.result.error_string
-    time.sleep(0.5)  # it comes to rest where it was
+    arm.settle(0.5)  # it comes to rest where it was
     q, qd = _held(arm)
     assert np.abs(qd[-100:]).max() < 1e-3
     assert np.ptp(q[-100:], axis=0).max() < 1e-3
@@ -208,7 +218,7 @@ def test_the_path_tolerance_parameter_applies_to_the_next_goal(arm, ros_client):
         assert result.result.error_string.startswith('joint2 position error')
     finally:
         set_parameters(ros_client, controller, {'constraints.joint2.trajectory': 0.0})
-    time.sleep(0.5)
+    arm.settle(0.5)
 
 
 def test_a_goal_tolerance_missed_after_goal_time_aborts(arm):
@@ -225,7 +235,7 @@ def test_a_cancelled_goal_holds_where_it_was_cancelled(arm):
     start = np.array(arm.latest().position)
     goal = goal_of([point(4.0, start + [0.2, 1.0, -1.0, 0.1])])
     handle = arm.send(goal)
-    time.sleep(1.5)  # moving at about 0.25 rad/s on theta2 by now
+    arm.settle(1.5)  # moving at about 0.25 rad/s on theta2 by now
     before = arm.states.count('/scara/joint_states')
     cancel = handle.cancel_goal_async()
     spin_until(arm.executor, cancel.done, 10.0, 'no cancel response')
@@ -233,7 +243,7 @@ def test_a_cancelled_goal_holds_where_it_was_cancelled(arm):
     assert result.status == CANCELED
     assert result.result.error_code == Result.SUCCESSFUL
     assert 'canceled' in result.result.error_string
-    time.sleep(0.5)
+    arm.settle(0.5)
     q, qd = _held(arm)
     assert np.abs(qd[-100:]).max() < 1e-3  # at rest
     # the position it holds is a joint state measured while the cancel was under way
@@ -249,7 +259,7 @@ def test_a_cancelled_goal_holds_where_it_was_cancelled(arm):
 def test_a_new_goal_preempts_the_active_one(arm):
     start = np.array(arm.latest().position)
     first = arm.send(goal_of([point(4.0, start + [0.1, 0.5, 0.5, 0.05])]))
-    time.sleep(0.3)
+    arm.settle(0.3)
     second = arm.send(goal_of([point(1.0, start)], goal_tolerance=tolerances(1e-3),
                               goal_time_tolerance=Duration(sec=2)))
     result = arm.result(first)
@@ -261,14 +271,14 @@ def test_a_new_goal_preempts_the_active_one(arm):
 def test_a_trajectory_message_preempts_the_active_goal(arm):
     start = np.array(arm.latest().position)
     handle = arm.send(goal_of([point(4.0, start + [0.1, 0.5, 0.5, 0.05])]))
-    time.sleep(0.3)
+    arm.settle(0.3)
     message = JointTrajectory(joint_names=NAMES, points=[point(1.0, start)])
     arm.trajectories.publish(message)
     result = arm.result(handle)
     assert result.status == ABORTED
     assert 'preempted by a trajectory message' in result.result.error_string
     # the message's trajectory then runs: back at the start after its 1 s
-    time.sleep(1.5)
+    arm.settle(1.5)
     np.testing.assert_allclose(arm.latest().position, start, atol=1e-3)
     assert stamp_of(arm.latest()) > 0
 

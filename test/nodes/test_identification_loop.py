@@ -3,7 +3,7 @@
 config; the excitation is recorded by the bag recorder, scripts/identify.sh
 identifies it, and the controller restarted on the identified file tracks the sine
 within twice what a controller given the truth achieves (and better than on the
-default config)."""
+default config). In lockstep, as test_closed_loop's loop runs."""
 import subprocess
 import sys
 import time
@@ -30,13 +30,12 @@ def block(path, node, parameters):
 
 
 def tracking(loop, params):
-    """The tracking RMS per joint with the controller on ``params``: the lower of two
-    windows (a stall of this shared VM only ever adds error, and one in a window can
-    double it; the models are compared on what they achieve)."""
+    """The tracking RMS per joint with the controller on ``params`` (the loop runs in
+    lockstep: a stall of the machine cannot add error to a window)."""
     loop.restart_controller(params=params)
     loop.wait_for_tracking()
-    loop.wait(TRANSIENT)
-    return np.minimum(loop.steady_rms()[0], loop.steady_rms()[0])
+    loop.settle(TRANSIENT)
+    return loop.steady_rms()[0]
 
 
 @pytest.fixture(scope='module')
@@ -63,7 +62,7 @@ def test_identified_model_tracks_within_twice_the_perfect_model(loop, tmp_path):
                            arguments=[str(bag), 'joint_states'])
     time.sleep(1.0)
     loop.reference = loop.start('reference_generator', params=[excitation])
-    loop.wait(1.0 + 2.0 / BASE_FREQUENCY + 1.0)  # the approach, two periods
+    loop.settle(1.0 + 2.0 / BASE_FREQUENCY + 1.0)  # the approach, two periods (simulated)
     assert recorder.stop() == 0, recorder.output()
 
     identified = tmp_path / 'identified.yaml'
