@@ -1,0 +1,133 @@
+"""Bad time over DDS: the controller and the reference generator on use_sim_time, with
+the test as a hostile /clock publisher. A clock that jumps back clears the controller's
+setpoints and watchdog (safe output, said once, then tracking again on fresh data) and
+restarts the reference's schedule; a second /clock publisher and stamps from before the
+clock's start crash nothing."""
+import time
+
+import numpy as np
+import pytest
+from conftest import CONFIG
+from rosgraph_msgs.msg import Clock
+from scara_interfaces.msg import ControllerState, JointSetpoint
+from scara_kinematics.core.description import load_description
+from scara_kinematics.core.stamps import set_stamp
+from scara_runtime.qos import STREAM_QOS
+from sensor_msgs.msg import JointState
+
+pytestmark = pytest.mark.ros
+ROBOT = load_description(str(CONFIG))
+NAMES = list(ROBOT.joint_names)
+S = 1_000_000_000
+SIM = ('-p', 'use_sim_time:=true')
+
+
+class HostileClock:
+    """The test as the simulator: /clock, joint states and setpoints it stamps itself."""
+
+    def __init__(self, ros_client, capture):
+        self.node, _ = ros_client
+        self.clock = self.node.create_publisher(Clock, '/clock', 10)
+        self.states = self.node.create_publisher(JointState, '/hostile/joint_states',
+                                                 STREAM_QOS)
+        self.setpoints = self.node.create_publisher(JointSetpoint, '/hostile/reference',
+                                                    STREAM_QOS)
+        self.out = capture({'/hostile/controller_state': ControllerState})
+        self.references = capture({'/reference_under_test/reference': JointSetpoint})
+        self.out.wait_for_publishers()
+        self.references.wait_for_publishers()
+        deadline = time.monotonic() + 20.0
+        while min(p.get_subscription_count() for p in (self.clock, self.states,
+                                                       self.setpoints)) == 0:
+            assert time.monotonic() < deadline, 'subscriptions not discovered'
+            time.sleep(0.05)
+
+    def at(self, stamp_ns: int) -> None:
+        msg = Clock()
+        set_stamp(msg.clock, stamp_ns)
+        self.clock.publish(msg)
+        time.sleep(0.03)  # taken by every node before what follows
+
+    def step(self, stamp_ns: int, setpoint: bool = True) -> ControllerState:
+        """Clock, setpoint and joint state at ``stamp_ns``: the controller's answer."""
+        self.at(stamp_ns)
+        q = list(map(float, ROBOT.initial_positions))
+        if setpoint:
+            msg = JointSetpoint(name=NAMES, position=q, velocity=[0.0] * 4,
+                                acceleration=[0.0] * 4)
+            set_stamp(msg.header.stamp, stamp_ns)
+            self.setpoints.publish(msg)
+            time.sleep(0.02)
+        before = self.out.count('/hostile/controller_state')
+        state = JointState(name=NAMES, position=q, velocity=[0.0] * 4)
+        set_stamp(state.header.stamp, stamp_ns)
+        self.states.publish(state)
+        self.out.wait_for('/hostile/controller_state', before + 1, timeout=10.0)
+        return self.out.messages('/hostile/controller_state', before)[0][1]
+
+
+@pytest.fixture(scope='module')
+def hostile(ros_client, start_node, capture):
+    controller = start_node('scara_dynamics', 'computed_torque_controller', *SIM,
+                            namespace='/hostile')
+    reference = start_node('scara_dynamics', 'reference_generator', *SIM,
+                           namespace='/reference_under_test')
+    clock = HostileClock(ros_client, capture)
+    for k in range(3):  # discovery: until the controller tracks on this clock
+        if clock.step(100 * S + k * 1_000_000).mode == ControllerState.MODE_TRACKING:
+            break
+    return clock, controller, reference
+
+
+def test_a_clock_that_jumps_back_gives_the_safe_output_once_then_tracking(hostile):
+    clock, controller, _ = hostile
+    assert clock.step(100 * S + 10_000_000).mode == ControllerState.MODE_TRACKING
+    clock.at(50 * S)  # 50 s back
+    # the setpoints of the old time are gone: the first state of the new time (its
+    # setpoint not in yet) is answered safe, as is any before a fresh setpoint
+    first = clock.step(50 * S + 1_000_000, setpoint=False)
+    assert first.mode == ControllerState.MODE_SAFE
+    assert clock.step(50 * S + 2_000_000).mode == ControllerState.MODE_TRACKING
+    log = controller.output()
+    assert log.count('the clock jumped back by 50.0') == 1, log[-2000:]
+    assert controller.alive()
+
+
+def test_the_reference_restarts_its_schedule_where_the_clock_went_back(hostile):
+    clock, _, reference = hostile
+    clock.at(200 * S)
+    clock.at(200 * S + 50_000_000)
+    time.sleep(0.3)
+    marks = clock.references.count('/reference_under_test/reference')
+    clock.at(20 * S)  # back by 180 s
+    clock.at(20 * S + 30_000_000)
+    time.sleep(0.3)
+    stamps = [m.header.stamp.sec for _, m in clock.references.messages(
+        '/reference_under_test/reference', marks)]
+    assert stamps and stamps[-1] == 20, stamps[-5:]  # it ticks on the new time
+    assert 'jumped back by 180.' in reference.output(), reference.output()[-2000:]
+    assert reference.alive()
+
+
+def test_two_clocks_and_stamps_from_before_the_start_crash_nothing(hostile, ros_client):
+    clock, controller, reference = hostile
+    node, _ = ros_client
+    other = node.create_publisher(Clock, '/clock', 10)  # a second simulator, say
+    for k in range(40):
+        msg = Clock()
+        set_stamp(msg.clock, (300 if k % 2 else 5) * S + k * 1_000_000)
+        (other if k % 2 else clock.clock).publish(msg)
+        time.sleep(0.005)
+    # a joint state stamped before the clock's start (the clock is at 300 s): old, so safe
+    answer = clock.step(300 * S + 100_000_000, setpoint=True)
+    state = JointState(name=NAMES, position=list(map(float, ROBOT.initial_positions)),
+                       velocity=[0.0] * 4)
+    before = clock.out.count('/hostile/controller_state')
+    clock.states.publish(state)  # stamp 0: before any clock
+    clock.out.wait_for('/hostile/controller_state', before + 1, timeout=10.0)
+    old = clock.out.messages('/hostile/controller_state', before)[0][1]
+    assert old.mode == ControllerState.MODE_SAFE
+    assert answer.mode in (ControllerState.MODE_SAFE, ControllerState.MODE_TRACKING)
+    assert np.isfinite(old.commanded_effort).all()
+    assert controller.alive() and reference.alive()
+    node.destroy_publisher(other)
