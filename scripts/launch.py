@@ -183,38 +183,6 @@ def commands(args) -> list[tuple[str, list[str]]]:
     return started
 
 
-class SimulatedTime:
-    """The latest /clock, for --duration under --sim-time (seconds since the simulation's
-    origin)."""
-
-    def __init__(self) -> None:
-        import rclpy
-        from rclpy.executors import SingleThreadedExecutor
-        from rclpy.qos import QoSProfile, ReliabilityPolicy
-        from rclpy.signals import SignalHandlerOptions
-        from rosgraph_msgs.msg import Clock
-
-        self.context = rclpy.Context()
-        rclpy.init(args=[], context=self.context, signal_handler_options=SignalHandlerOptions.NO)
-        self.node = rclpy.create_node('launch_clock', context=self.context)
-        self.seconds = 0.0
-        self.node.create_subscription(Clock, '/clock', self.on_clock, QoSProfile(
-            depth=1, reliability=ReliabilityPolicy.BEST_EFFORT))
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-
-    def on_clock(self, msg) -> None:
-        self.seconds = msg.clock.sec + msg.clock.nanosec * 1e-9
-
-    def wait(self, timeout: float) -> float:
-        self.executor.spin_once(timeout_sec=timeout)
-        return self.seconds
-
-    def close(self) -> None:
-        self.node.destroy_node()
-        self.context.try_shutdown()
-
-
 class Launcher:
     def __init__(self, args) -> None:
         self.args = args
@@ -283,7 +251,10 @@ class Launcher:
         for name, command in commands(args):
             self.nodes[name] = self.start(name, command)
         end = time.monotonic() + args.duration if args.duration else None
-        clock = SimulatedTime() if args.sim_time and args.duration else None
+        clock = None
+        if args.sim_time and args.duration:
+            from scara_runtime.clock_reader import LatestClock
+            clock = LatestClock('launch_clock')
         died = None
         logs = [self.log_dir / f'{name}.log' for name in self.nodes]
         urls = ({'[viewer] the arm live: '} if args.view else set()) | (
@@ -298,11 +269,9 @@ class Launcher:
                     break
             if died or (clock is None and end is not None and time.monotonic() >= end):
                 break
-            if clock is not None:
-                if clock.wait(0.1) >= args.duration:
-                    break
-            else:
-                time.sleep(0.1)
+            if clock is not None and clock.seconds() >= args.duration:
+                break
+            time.sleep(0.1)
         if clock is not None:
             clock.close()
         startup_error = None

@@ -127,7 +127,7 @@ def bench_kinematics() -> dict:
 def show(group: str, result: dict) -> None:
     print(f'\n== {group} ==')
     if group in MODULES:  # a group in its own module shows its own table
-        importlib.import_module(group).show(result)
+        importlib.import_module(MODULE_OF.get(group, group)).show(result)
     for row in result.get('per_call', []):
         print(f"{row['call']:<22} ours {row['ours_us']:7.2f} us   Pinocchio "
               f"{row['pinocchio_us']:6.2f} us   ratio {row['ratio']:5.2f} (target "
@@ -174,11 +174,13 @@ def bench_dynamics() -> dict:
 #: with the environment variable of the seconds they run, if any.
 MODULES = {'services': None, 'loop': 'SCARA_BENCH_LOOP_SECONDS', 'record': None,
            'action': None, 'see': None, 'identify': None,
-           'stack': 'SCARA_BENCH_STACK_SECONDS'}
+           'stack': 'SCARA_BENCH_STACK_SECONDS', 'time': 'SCARA_BENCH_TIME_SECONDS'}
+#: A group whose module has another name (``time`` would shadow the standard library's).
+MODULE_OF = {'time': 'simulated_time'}
 
 
 def bench_module(group: str) -> dict:
-    run = getattr(importlib.import_module(group), f'bench_{group}')
+    run = getattr(importlib.import_module(MODULE_OF.get(group, group)), f'bench_{group}')
     seconds = MODULES[group]
     return run(float(os.environ[seconds])) if seconds and seconds in os.environ else run()
 
