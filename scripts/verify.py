@@ -44,6 +44,15 @@ def parse(argv: list[str]):
                         help='parameter file on top of config/scara.yaml (repeatable)')
     parser.add_argument('--no-default-params', action='store_true',
                         help='start from nothing instead of config/scara.yaml')
+    parser.add_argument('--sim-time', action='store_true',
+                        help='both experiments on the simulator\'s clock (SCARA_VERIFY_SECONDS '
+                        'then counts simulated seconds), as launch.sh --sim-time')
+    parser.add_argument('--real-time-factor', metavar='R|max',
+                        help='as launch.sh --real-time-factor; implies --sim-time')
+    parser.add_argument('--lockstep', action='store_true',
+                        help='the closed loop in lockstep (the kinematic experiment has no '
+                        'controller to wait for: it runs on simulated time); implies '
+                        '--sim-time')
     args = parser.parse_args(argv)
     for path in args.params_file:
         try:
@@ -62,6 +71,10 @@ def parse(argv: list[str]):
         parser.error(f'SCARA_VERIFY_SECONDS = {args.seconds:g}: expected a positive number')
     args.launch = [a for path in args.params_file for a in ('--params-file', path)] + (
         ['--no-default-params'] if args.no_default_params else [])
+    if args.sim_time or args.lockstep or args.real_time_factor is not None:
+        args.launch.append('--sim-time')
+    if args.real_time_factor is not None:
+        args.launch += ['--real-time-factor', args.real_time_factor]  # launch.sh checks it
     return outdir, args
 
 
@@ -71,7 +84,8 @@ def main(argv: list[str]) -> int:
     seconds = args.seconds
     kinematic = plot_bag(run(outdir, 'kinematic', 'kinematic', seconds, args.launch), outdir,
                          'kinematic')
-    closed = plot_bag(run(outdir, 'closed_loop', 'dynamic', seconds, args.launch), outdir,
+    closed_loop = args.launch + (['--lockstep'] if args.lockstep else [])
+    closed = plot_bag(run(outdir, 'closed_loop', 'dynamic', seconds, closed_loop), outdir,
                       'closed_loop', transient=min(3.0, seconds / 2))
     names = [n for n, _ in EFFORTS]
     units = [u for _, u in EFFORTS]

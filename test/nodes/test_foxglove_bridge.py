@@ -68,11 +68,17 @@ def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(client, ca
         {'id': k, 'channelId': c['id']} for k, c in enumerate(wanted)]}))
     received = {c['topic']: [] for c in wanted}
     start = time.monotonic()
-    while time.monotonic() - start < 10.0:
-        frame = client.recv(timeout=10)
-        if isinstance(frame, bytes) and frame[0] == 0x01:  # message data
-            subscription, = struct.unpack_from('<I', frame, 1)
-            received[wanted[subscription]['topic']].append(frame[13:])
+    try:
+        while time.monotonic() - start < 10.0:
+            frame = client.recv(timeout=10)
+            if isinstance(frame, bytes) and frame[0] == 0x01:  # message data
+                subscription, = struct.unpack_from('<I', frame, 1)
+                received[wanted[subscription]['topic']].append(frame[13:])
+    finally:  # the later tests need no stream: unread, its frames would fill the client's
+        # queue, its reading would stop, and the server's pong be missed (a keepalive
+        # timeout 20 s later, which a slow machine reached before the next test was done)
+        client.send(json.dumps({'op': 'unsubscribe',
+                                'subscriptionIds': list(range(len(wanted)))}))
     types = {c['topic']: get_message(c['schemaName']) for c in wanted}
     decoded = {topic: [deserialize_message(data, types[topic]) for data in frames]
                for topic, frames in received.items()}

@@ -1,5 +1,6 @@
-"""scripts/verify.sh end to end: both experiments recorded, the plots written, the
-summary's verdict; and plot_bag.py's figures from the kinematic bag."""
+"""scripts/verify.sh end to end (on simulated time, the closed loop in lockstep): both
+experiments recorded, the plots written, the summary's verdict; and plot_bag.py's
+figures from the kinematic bag."""
 import json
 import os
 import subprocess
@@ -14,7 +15,9 @@ pytestmark = pytest.mark.ros
 @pytest.fixture(scope='module')
 def report(tmp_path_factory):
     outdir = tmp_path_factory.mktemp('verify') / 'report'
-    result = subprocess.run([str(ROOT / 'scripts' / 'verify.sh'), str(outdir)],
+    # on the simulator's clock (the closed loop in lockstep): the 5 s are simulated, so a
+    # slow machine records as many states as a fast one
+    result = subprocess.run([str(ROOT / 'scripts' / 'verify.sh'), str(outdir), '--lockstep'],
                             capture_output=True, text=True, timeout=300,
                             env={**os.environ, 'SCARA_VERIFY_SECONDS': '5'})
     assert result.returncode == 0, result.stdout + result.stderr
