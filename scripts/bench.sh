@@ -2,6 +2,8 @@
 # Benchmarks of the SCARA suite: figures as ratios to baselines timed in the same run.
 #   scripts/bench.sh [kinematics] [dynamics] [services] [loop] [record] [action] [see]
 #                    [identify] [stack] [time]   (default: all)
+#                    [--sim-time] [--real-time-factor R|max] [--lockstep]  (launch.sh's, for
+#                    identify's records)
 # All groups take about 8 minutes on 2 cores (identify records two 60 s bags, stack runs
 # the whole suite 60 s); the loop runs 60 s per deployment (SCARA_BENCH_LOOP_SECONDS=10
 # shortens it, SCARA_BENCH_STACK_SECONDS the stack; time runs its lockstep cases over

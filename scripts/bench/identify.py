@@ -9,7 +9,8 @@ velocities, 1 % of each effort limit on efforts). For each: the time to identify
 held-out random states against the truth (RMS error / RMS truth, worst joint), and
 each base parameter's distance from the truth in its standard deviations. Then the
 workspace maps over 10^6 configurations, timed.
-Targets: noise-free <= 1e-4; noisy <= 2 % and every |z| <= 3; identification of a
+``bench.sh identify --sim-time | --lockstep [--real-time-factor R|max]`` records on the
+simulator's clock. Targets: noise-free <= 1e-4; noisy <= 2 % and every |z| <= 3; identification of a
 60 s bag < 5 s; maps < 10 s.
 """
 from __future__ import annotations
@@ -34,7 +35,7 @@ NOISE = {'position': [1e-5, 1e-4, 1e-4, 1e-5], 'velocity': [1e-4, 1e-3, 1e-3, 1e
          'effort': [2.0, 0.5, 0.3, 1.0], 'seed': 7}
 
 
-def _record(directory: pathlib.Path, noisy: bool) -> pathlib.Path:
+def _record(directory: pathlib.Path, noisy: bool, launch_options=()) -> pathlib.Path:
     simulator = {'robot': TRUE_ARM}
     if noisy:
         simulator['noise'] = NOISE
@@ -44,7 +45,8 @@ def _record(directory: pathlib.Path, noisy: bool) -> pathlib.Path:
     bag = directory / ('noisy' if noisy else 'clean')
     subprocess.run([str(ROOT / 'scripts' / 'launch.sh'), '--params-file', str(params),
                     '--profile', 'excitation', '--record', str(bag), '--duration',
-                    str(SECONDS + 2.0), '--log-dir', str(directory / 'logs')],
+                    str(SECONDS + 2.0), '--log-dir', str(directory / 'logs'),
+                    *launch_options],
                    check=True, stdout=subprocess.DEVNULL)
     return bag
 
@@ -83,7 +85,9 @@ def _evaluate(bag: pathlib.Path, prior, truth) -> dict:
             'max_abs_z': float(np.abs(z).max())}
 
 
-def bench_identify() -> dict:
+def bench_identify(launch_options=()) -> dict:
+    """``launch_options``: launch.sh's time options for the records (bench.sh identify
+    --lockstep: 60 simulated seconds each, in whatever wall time they take)."""
     from scara_kinematics.core.description import load_description
     from scara_kinematics.core.model import kinematic_model
     from scara_kinematics.core.workspace import workspace_maps
@@ -96,7 +100,8 @@ def bench_identify() -> dict:
     out = {}
     with tempfile.TemporaryDirectory(prefix='scara-identify-') as tmp:
         for name, noisy in (('noise_free', False), ('noisy', True)):
-            out[name] = _evaluate(_record(pathlib.Path(tmp), noisy), prior, truth)
+            out[name] = _evaluate(_record(pathlib.Path(tmp), noisy, launch_options), prior,
+                                  truth)
     model = kinematic_model(prior)
     started = time.perf_counter()
     maps = workspace_maps(model, 1_000_000)

@@ -179,10 +179,17 @@ MODULES = {'services': None, 'loop': 'SCARA_BENCH_LOOP_SECONDS', 'record': None,
 MODULE_OF = {'time': 'simulated_time'}
 
 
-def bench_module(group: str) -> dict:
+#: Groups that run scripts/launch.sh, and so take its time options.
+LAUNCHED = ('identify',)
+
+
+def bench_module(group: str, launch_options=()) -> dict:
     run = getattr(importlib.import_module(MODULE_OF.get(group, group)), f'bench_{group}')
     seconds = MODULES[group]
-    return run(float(os.environ[seconds])) if seconds and seconds in os.environ else run()
+    kwargs = {'launch_options': list(launch_options)} if group in LAUNCHED else {}
+    if seconds and seconds in os.environ:
+        return run(float(os.environ[seconds]), **kwargs)
+    return run(**kwargs)
 
 
 GROUPS = {'kinematics': bench_kinematics, 'dynamics': bench_dynamics,
@@ -193,13 +200,24 @@ def main(argv: list[str]) -> int:
     parser = ArgumentParser(prog='scripts/bench.sh')
     parser.add_argument('groups', nargs='*', choices=[[], *GROUPS], default=[],
                         help='benchmark groups (default: all)')
+    parser.add_argument('--sim-time', action='store_true', help=f'launch.sh --sim-time for '
+                        f'the groups that launch the suite ({", ".join(LAUNCHED)})')
+    parser.add_argument('--real-time-factor', metavar='R|max',
+                        help='launch.sh --real-time-factor, for the same groups')
+    parser.add_argument('--lockstep', action='store_true',
+                        help='launch.sh --lockstep, for the same groups')
     args = parser.parse_args(argv)
+    launch_options = ((['--sim-time'] if args.sim_time else [])
+                      + (['--real-time-factor', args.real_time_factor]
+                         if args.real_time_factor is not None else [])
+                      + (['--lockstep'] if args.lockstep else []))
     groups = args.groups or list(GROUPS)
     results = json.loads(RESULTS.read_text()) if RESULTS.exists() else {}
     results['machine'] = machine()
     print(f"machine: {results['machine']}")
     for group in groups:
-        results[group] = GROUPS[group]()
+        results[group] = (GROUPS[group](launch_options=launch_options)
+                          if group in LAUNCHED else GROUPS[group]())
         results[group]['when'] = time.strftime('%Y-%m-%dT%H:%M:%S%z')
         show(group, results[group])
     RESULTS.parent.mkdir(exist_ok=True)
