@@ -3,6 +3,8 @@ pause and step (exactly N joint states, answered with the time), lockstep (one t
 answer, waiting, never dropping the arm). Two lockstep runs of the whole suite:
 test_lockstep_runs.py (its own module: /clock is global, and these simulators publish it).
 """
+import os
+import pathlib
 import time
 
 import numpy as np
@@ -22,22 +24,28 @@ PERIOD = 1_000_000  # ns: rate_hz 1000
 HOLD = [0.0, 0.0, 0.0, -0.5 * 9.80665]  # N: the quill's weight held, the rest at rest
 
 
+def cpu_seconds(pid: int) -> float:
+    """utime + stime of a process (s), from /proc."""
+    fields = pathlib.Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
 @pytest.fixture(scope='module')
 def clocked(ros_client, start_node, capture):
     """A simulator that owns the clock (real time), paused and stepped by the tests."""
-    start_node('scara_dynamics', 'joint_state_simulator', '-p', 'clock.publish:=true',
-               namespace='/simclock')
+    process = start_node('scara_dynamics', 'joint_state_simulator', '-p', 'clock.publish:=true',
+                         namespace='/simclock')
     rx = capture({'/simclock/joint_states': JointState, '/clock': Clock})
     rx.wait_for_publishers()
     rx.wait_for('/simclock/joint_states', 50)
     pause = service_client(ros_client, SetBool, '/simclock/joint_state_simulator/set_pause')
     step = service_client(ros_client, StepSimulation,
                           '/simclock/joint_state_simulator/step_simulation')
-    return rx, pause, step
+    return rx, pause, step, process
 
 
 def test_clock_ticks_from_the_origin_and_stamps_every_joint_state(clocked):
-    rx, _, _ = clocked
+    rx, _, _, _ = clocked
     rx.wait_for('/simclock/joint_states', 300)
     states = [stamp_of(m) for _, m in rx.messages('/simclock/joint_states')]
     clocks = {stamp_ns(m.clock) for _, m in rx.messages('/clock')}
@@ -51,15 +59,19 @@ def test_clock_ticks_from_the_origin_and_stamps_every_joint_state(clocked):
 
 def test_a_step_of_n_publishes_exactly_n_states_and_answers_with_the_time(ros_client,
                                                                           clocked):
-    rx, pause, step = clocked
+    rx, pause, step, process = clocked
     node, executor = ros_client
     refused = call(executor, step, StepSimulation.Request(steps=5), 10.0)
     assert not refused.success and 'pause it first' in refused.message, refused.message
     assert call(executor, pause, SetBool.Request(data=True), 10.0).success
     time.sleep(0.3)  # anything published before the pause has come by now
     before = rx.count('/simclock/joint_states')
-    time.sleep(0.3)
+    used = cpu_seconds(process.process.pid)
+    time.sleep(1.0)
     assert rx.count('/simclock/joint_states') == before, 'states published while paused'
+    # time stands still and so does the simulator: no spin waiting for it (a spinning
+    # thread takes the whole second; the parameter services' 50 ms polls take ~1 %)
+    assert cpu_seconds(process.process.pid) - used < 0.2
     last = stamp_of(rx.messages('/simclock/joint_states', before - 1)[0][1])
     for steps in (1, 25):
         answer = call(executor, step, StepSimulation.Request(steps=steps), 10.0)
