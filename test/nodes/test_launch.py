@@ -89,15 +89,21 @@ def test_the_suite_answers_records_and_stops_on_a_signal(
         executor.spin_once(timeout_sec=0.05)
     assert future.result().success
     node.destroy_client(client)
-    # eight processes start slower than the servers answer: wait for the stream itself
+    # eight processes start slower than the servers answer: wait for the loop itself, the
+    # controller's answers too (one run under the whole suite's load recorded 103 efforts
+    # in the window: its controller had only just come up)
     from sensor_msgs.msg import JointState
-    states = []
-    sub = node.create_subscription(JointState, '/scara/joint_states', states.append, 10)
+    from std_msgs.msg import Float64MultiArray
+    states, efforts = [], []
+    subs = [node.create_subscription(JointState, '/scara/joint_states', states.append, 10),
+            node.create_subscription(Float64MultiArray, '/scara/effort_command',
+                                     efforts.append, 10)]
     deadline = time.monotonic() + 60.0
-    while len(states) < 1000 and time.monotonic() < deadline:
+    while min(len(states), len(efforts)) < 1000 and time.monotonic() < deadline:
         executor.spin_once(timeout_sec=0.05)
-    node.destroy_subscription(sub)
-    assert len(states) >= 1000, launch.output()
+    for sub in subs:
+        node.destroy_subscription(sub)
+    assert min(len(states), len(efforts)) >= 1000, launch.output()
     time.sleep(2.0)
     launch.process.send_signal(sig)
     assert launch.wait() == 0, launch.output()
