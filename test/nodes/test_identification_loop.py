@@ -58,11 +58,16 @@ def test_identified_model_tracks_within_twice_the_perfect_model(loop, tmp_path):
                        {'profile': 'excitation',
                         'excitation': {'base_frequency': BASE_FREQUENCY}})
     bag = tmp_path / 'excitation-bag'
+    loop.reference = loop.start('reference_generator', params=[excitation])
+    # the arm held where the sine was stopped (a wall-clock moment: anywhere on the sine)
+    # and the excitation starts from start_positions: that jump's saturated transient is
+    # no sample of the model, so the record starts once it is over (the approach: 1 s)
+    loop.wait_for_tracking()
+    loop.settle(1.0)
     recorder = NodeProcess('scara_runtime', 'bag_recorder', log_dir=tmp_path,
                            arguments=[str(bag), 'joint_states'])
-    time.sleep(1.0)
-    loop.reference = loop.start('reference_generator', params=[excitation])
-    loop.settle(1.0 + 2.0 / BASE_FREQUENCY + 1.0)  # the approach, two periods (simulated)
+    time.sleep(1.0)  # the recorder's discovery
+    loop.settle(2.0 / BASE_FREQUENCY + 1.0)  # two periods and more (simulated)
     assert recorder.stop() == 0, recorder.output()
 
     identified = tmp_path / 'identified.yaml'
