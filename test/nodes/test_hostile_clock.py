@@ -48,8 +48,9 @@ class HostileClock:
         self.clock.publish(msg)
         time.sleep(0.03)  # taken by every node before what follows
 
-    def step(self, stamp_ns: int, setpoint: bool = True) -> ControllerState:
-        """Clock, setpoint and joint state at ``stamp_ns``: the controller's answer."""
+    def step(self, stamp_ns: int, setpoint: bool = True, wait: bool = True):
+        """Clock, setpoint and joint state at ``stamp_ns``: the controller's answer (None
+        without ``wait``)."""
         self.at(stamp_ns)
         q = list(map(float, ROBOT.initial_positions))
         if setpoint:
@@ -62,6 +63,8 @@ class HostileClock:
         state = JointState(name=NAMES, position=q, velocity=[0.0] * 4)
         set_stamp(state.header.stamp, stamp_ns)
         self.states.publish(state)
+        if not wait:
+            return None
         self.out.wait_for('/hostile/controller_state', before + 1, timeout=10.0)
         return self.out.messages('/hostile/controller_state', before)[0][1]
 
@@ -73,15 +76,22 @@ def hostile(ros_client, start_node, capture):
     reference = start_node('scara_dynamics', 'reference_generator', *SIM,
                            namespace='/reference_under_test')
     clock = HostileClock(ros_client, capture)
-    for k in range(3):  # discovery: until the controller tracks on this clock
-        if clock.step(100 * S + k * 1_000_000).mode == ControllerState.MODE_TRACKING:
+    # discovery completes on each side in its own time (an answer can be lost while the
+    # controller's side has not matched this capture yet): repeat until answered, tracking
+    deadline = time.monotonic() + 30.0
+    for k in range(10_000):
+        assert time.monotonic() < deadline, 'the controller never tracked on this clock'
+        clock.step(100 * S + k * 1_000_000, wait=False)
+        time.sleep(0.05)
+        answers = clock.out.messages('/hostile/controller_state')
+        if answers and answers[-1][1].mode == ControllerState.MODE_TRACKING:
             break
     return clock, controller, reference
 
 
 def test_a_clock_that_jumps_back_gives_the_safe_output_once_then_tracking(hostile):
     clock, controller, _ = hostile
-    assert clock.step(100 * S + 10_000_000).mode == ControllerState.MODE_TRACKING
+    assert clock.step(100 * S + 900_000_000).mode == ControllerState.MODE_TRACKING
     clock.at(50 * S)  # 50 s back
     # the setpoints of the old time are gone: the first state of the new time (its
     # setpoint not in yet) is answered safe, as is any before a fresh setpoint
@@ -89,7 +99,7 @@ def test_a_clock_that_jumps_back_gives_the_safe_output_once_then_tracking(hostil
     assert first.mode == ControllerState.MODE_SAFE
     assert clock.step(50 * S + 2_000_000).mode == ControllerState.MODE_TRACKING
     log = controller.output()
-    assert log.count('the clock jumped back by 50.0') == 1, log[-2000:]
+    assert log.count('the clock jumped back by 50.9') == 1, log[-2000:]
     assert controller.alive()
 
 
