@@ -203,6 +203,29 @@ def test_a_three_point_trajectory_is_followed_to_its_end(loop, ros_client):
     loop.settle(TRANSIENT)
 
 
+def test_a_stalled_reference_slows_the_run_and_changes_nothing(loop):
+    """The reference process stopped (SIGSTOP) for 0.5 s of wall time, five times the
+    watchdog's 0.1 s, as a busy machine may stall it: in lockstep the controller waits
+    for each stamp's setpoint while the reference is still on the graph, so every answer
+    of the window is computed on the setpoint of its own stamp and none is safe."""
+    marks = loop.marks()
+    loop.settle(0.2)
+    loop.reference.process.send_signal(signal.SIGSTOP)
+    try:
+        time.sleep(0.5)
+    finally:
+        loop.reference.process.send_signal(signal.SIGCONT)
+    loop.settle(0.3)
+    setpoints = {stamp_of(m): list(m.position) for m in loop.since(marks, '/scara/reference')}
+    answers = loop.since(marks, '/scara/controller_state')
+    assert not [m for m in answers if m.mode != ControllerState.MODE_TRACKING]
+    # the reference the controller reports is the setpoint of its stamp, to the bit
+    judged = [m for m in answers if stamp_of(m) in setpoints]
+    assert len(judged) > 0.5 * len(answers) > 200, (len(judged), len(answers))
+    wrong = [stamp_of(m) for m in judged if list(m.reference) != setpoints[stamp_of(m)]]
+    assert not wrong, f'{len(wrong)} answers on another setpoint, first at {wrong[0]} ns'
+
+
 def test_killing_the_reference_gives_the_safe_output_and_a_restart_tracks_again(loop):
     marks = loop.marks()
     loop.settle(0.2)

@@ -91,6 +91,6 @@ def test_identified_model_tracks_within_twice_the_perfect_model(loop, tmp_path):
     print(f'tracking RMS: default {default_rms}, identified {identified_rms}, '
           f'perfect {perfect_rms}')
     assert np.all(identified_rms <= 2.0 * perfect_rms + 2e-6), \
-        f'identified {identified_rms}, perfect {perfect_rms}'
+        f'identified {identified_rms}, perfect {perfect_rms}; identify.sh said:\n{run.stdout}'
     # the default model was worse: the quill's weight is 20 % off, the friction unknown
     assert default_rms[3] > 3.0 * identified_rms[3]

@@ -130,14 +130,16 @@ class ComputedTorqueController(Node):
         self.state_pub = self.create_publisher(ControllerState, 'controller_state', PUBLISH_QOS)
         # setpoints first: the StreamExecutor takes ready messages in this order
         self.create_subscription(JointTrajectory, 'trajectory', self.on_trajectory, STREAM_QOS)
-        self.create_subscription(JointSetpoint, 'reference', self.on_setpoint, STREAM_QOS)
+        self.reference_sub = self.create_subscription(JointSetpoint, 'reference',
+                                                      self.on_setpoint, STREAM_QOS)
         self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
         self.watchdog_timer = self.create_timer(settings.timeout / 2.0, self.on_watchdog)
         self.lockstep = declare_bool(
             self, 'lockstep', False, 'answer each joint state only once the setpoint of its '
             'stamp is in (with a simulator in lockstep, which waits for the answer, a late '
             'reference then cannot change the run); after watchdog.timeout of wall time '
-            'without it, answer anyway')
+            'without it and no reference publisher left (5 s with one: a stalled machine '
+            'only slows the run), answer anyway')
         self.pending = None  # lockstep: (stamp, q, qd, monotonic ns) waiting for its setpoint
         self.reference_due = True  # lockstep waits for setpoints (until one is overdue)
         if self.lockstep:
@@ -275,20 +277,28 @@ class ComputedTorqueController(Node):
         self.answer(*pending[:3])
 
     def on_pending(self) -> None:
-        """Lockstep, on the steady clock: a joint state held for its setpoint longer than
-        watchdog.timeout of wall time (LOCKSTEP_START_NS before the first setpoint: the
-        reference may still be starting) is answered without it (the reference is gone:
-        simulated time would stand still for it); so are the next ones, until a setpoint
-        comes again."""
+        """Lockstep, on the steady clock: a joint state held for its setpoint is answered
+        without it (and so are the next ones, until a setpoint comes again) once the
+        reference is gone: no publisher left on ``reference`` and watchdog.timeout of wall
+        time waited. While a publisher is there, the wait lasts LOCKSTEP_START_NS (as
+        before the first setpoint: the reference may still be starting), so that a
+        reference process stalled by a busy machine slows the run instead of changing it
+        (a wait beyond 1 s is said, throttled)."""
         if self.pending is None:
             return
         waited = time.monotonic_ns() - self.pending[3]
         started = self.supervisor.setpoints.newest_stamp() is not None
-        if waited > (self.supervisor.settings.timeout_ns if started else LOCKSTEP_START_NS):
+        publishers = self.reference_sub.get_publisher_count()
+        gone = started and publishers == 0
+        if waited > (self.supervisor.settings.timeout_ns if gone else LOCKSTEP_START_NS):
             self.reference_due = False
             self.log.warning('lockstep', f'lockstep: no setpoint for {waited * 1e-6:.0f} ms of '
                              'wall time: answering without one until the reference is back')
             self.answer_pending()
+        elif waited > 1_000_000_000:
+            self.log.warning('lockstep-wait', f'lockstep: waiting {waited * 1e-9:.1f} s of '
+                             f'wall time for the setpoint of t = {self.pending[0] * 1e-9:.3f} s '
+                             f'({publishers} reference publisher(s))')
 
     def on_clock_jump(self, jump) -> None:
         """Post-jump callback of the node's clock (rclpy's TimeJump, called where /clock is
