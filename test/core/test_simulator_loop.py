@@ -7,6 +7,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import CONFIG
+from scara_dynamics.core.profiles import make_profile
 from scara_dynamics.core.simulator import JointSimulator
 from scara_dynamics.core.simulator_loop import CATCH_UP_LIMIT, SimulatorLoop
 from scara_kinematics.core.checks import InputError
@@ -19,8 +20,8 @@ TIMEOUT = 100 * MS
 EFFORT = np.array([5.0, 1.0, -0.5, 2.0])
 
 
-def loop(mode='dynamic') -> SimulatorLoop:
-    return SimulatorLoop(JointSimulator(ROBOT), mode, MS, TIMEOUT)
+def loop(mode='dynamic', action='hold') -> SimulatorLoop:
+    return SimulatorLoop(JointSimulator(ROBOT), mode, MS, TIMEOUT, action)
 
 
 def stepped(effort, steps: int) -> JointSimulator:
@@ -42,12 +43,79 @@ def test_a_fresh_command_is_applied_for_one_period_per_tick():
     np.testing.assert_array_equal(tick.qd, expected.qd)
 
 
-def test_a_command_older_than_the_timeout_counts_as_zero():
-    sim = loop()
+def test_with_zero_a_command_older_than_the_timeout_counts_as_zero():
+    sim = loop(action='zero')
     sim.on_command(EFFORT.tolist(), monotonic_ns=0)
     tick = sim.tick(1, stamp_ns=MS, monotonic_ns=TIMEOUT + 1)
+    assert tick.stream == 'lost'
     np.testing.assert_array_equal(tick.effort, np.zeros(4))
     np.testing.assert_array_equal(tick.q, stepped(np.zeros(4), 1).q)
+
+
+def test_before_the_first_command_the_effort_is_zero_even_with_hold():
+    tick = loop().tick(1, stamp_ns=MS, monotonic_ns=TIMEOUT + 1)
+    assert tick.stream == ''
+    np.testing.assert_array_equal(tick.effort, np.zeros(4))
+
+
+def moving(action: str):
+    """A loop whose arm followed the suite's default sine for 0.4 s (computed torque on
+    Pinocchio's model: at speed then, qd is read off it), then lost its command stream."""
+    sim = loop(action=action)
+    model = build_pinocchio_model(ROBOT)
+    data = model.createData()
+    profile = make_profile('sine', ROBOT)
+    for k in range(1, 401):
+        q, qd = sim.simulator.q, sim.simulator.qd
+        q_ref, qd_ref, qdd_ref = profile.sample(k * 1e-3)
+        qdd = qdd_ref + 400.0 * (q_ref - q) + 40.0 * (qd_ref - qd)
+        sim.on_command(pin.rnea(model, data, q, qd, qdd).tolist(), monotonic_ns=(k - 1) * MS)
+        sim.tick(k, stamp_ns=k * MS, monotonic_ns=k * MS)
+    return sim
+
+
+def test_hold_brakes_the_arm_where_the_stream_was_lost_and_lets_go_when_it_is_back():
+    sim = moving('hold')
+    lost_at, speed = sim.simulator.q.copy(), sim.simulator.qd.copy()
+    assert np.abs(speed).max() > 0.3  # it was moving
+    ticks = [sim.tick(k, stamp_ns=k * MS, monotonic_ns=k * MS + TIMEOUT + 1)
+             for k in range(401, 3401)]  # 3 s without a command
+    assert [t.stream for t in ticks[:2]] == ['lost', '']
+    assert np.all(np.abs([t.effort for t in ticks]) <= ROBOT.effort_limit)
+    # it stops as fast as the effort limits let it: joint 2 (inertia M22 about its axis,
+    # Pinocchio's, at the cut) decelerates at most (limit / M22) from v, which takes
+    # v^2 / (2 a) of travel; the others, scaled alike, stop on the same path
+    model = build_pinocchio_model(ROBOT)
+    m22 = pin.crba(model, model.createData(), lost_at)[1, 1]
+    travel = speed[1] ** 2 / (2.0 * ROBOT.effort_limit[1] / m22)
+    excursion = np.abs(np.array([t.q for t in ticks]) - lost_at).max(axis=0)
+    assert excursion[1] <= 1.5 * travel, (excursion, travel)
+    assert np.all(excursion <= 0.05), excursion  # zero effort swings it by ~1 (below)
+    # then it holds: after 0.5 s within 5e-3 of where the stream was lost, and back on it
+    after = np.abs(np.array([t.q for t in ticks[500:]]) - lost_at).max()
+    assert after <= 5e-3
+    np.testing.assert_allclose(ticks[-1].q, lost_at, atol=1e-6)  # settled back on it
+    np.testing.assert_allclose(ticks[-1].qd, 0.0, atol=1e-6)
+    # at rest the brake's effort is the arm's gravity there (Pinocchio's)
+    np.testing.assert_allclose(ticks[-1].effort, pin.computeGeneralizedGravity(
+        model, model.createData(), ticks[-1].q), atol=1e-3)
+    sim.on_command(EFFORT.tolist(), monotonic_ns=3401 * MS)
+    back = sim.tick(3401, stamp_ns=3401 * MS, monotonic_ns=3401 * MS)
+    assert back.stream == 'back'
+    np.testing.assert_array_equal(back.effort, EFFORT)
+
+
+def test_zero_lets_the_quill_drop_onto_its_stop():
+    sim = moving('zero')
+    ticks = [sim.tick(k, stamp_ns=k * MS, monotonic_ns=k * MS + TIMEOUT + 1)
+             for k in range(401, 1401)]
+    assert ticks[-1].q[3] == pytest.approx(ROBOT.upper[3])  # d4 grows downwards: its stop
+    assert np.abs(ticks[-1].q[1:3] - ticks[0].q[1:3]).max() > 0.3  # the arm coasts on
+
+
+def test_an_unknown_timeout_action_is_refused():
+    with pytest.raises(ValueError, match=re.escape("'coast': expected hold | zero")):
+        loop(action='coast')
 
 
 def test_a_stall_is_integrated_period_by_period():

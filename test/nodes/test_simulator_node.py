@@ -105,7 +105,31 @@ def test_bad_commands_are_dropped_and_the_last_good_one_stays(patient_sim, bad):
     assert 'effort_command dropped' in sim.process.output()  # refused, not just lost
 
 
-def test_a_stale_command_counts_as_zero_effort(sim):
+def test_a_lost_command_stream_is_held_where_it_was_lost_and_said_once(sim):
+    """command_timeout_action hold (the default): the arm (the earlier tests left it
+    moving) is braked where the stream was lost and held there, gravity compensated:
+    the quill does not drop. The stream's loss and return are each said once."""
+    sim.command([0.0, 0.0, 0.0, HOLD], 100)
+    said = len(sim.process.output())  # (the pauses between earlier tests lost it too)
+    start = sim.rx.count(sim.topic)
+    time.sleep(0.2)  # command_timeout is 0.1 s
+    sim.rx.wait_for(sim.topic, start + 600)
+    states = sim.states(start)[300:]  # 0.2 s after the brake caught it (e^-30 later)
+    q = np.array([m.position for m in states])
+    assert np.abs(q - q[0]).max() <= 1e-6, 'the arm moved while held'
+    assert 0.0 < q[0][3] < 0.2  # the quill between its stops: held up, not on one
+    # at rest under the brake the effort is the quill's weight (b4 is vertical) and
+    # nothing on the other joints (no gravity about vertical axes)
+    np.testing.assert_allclose(states[-1].effort, [0.0, 0.0, 0.0, HOLD], atol=1e-6)
+    sim.command([0.0, 0.0, 0.0, HOLD], 100)
+    output = sim.process.output()[said:]
+    assert output.count('effort_command stream lost') == 1, output[-2000:]
+    assert output.count('effort_command stream back after') == 1, output[-2000:]
+
+
+def test_with_zero_a_lost_stream_gives_zero_effort(ros_client, start_node, capture):
+    sim = Sim(ros_client, start_node, capture, '/scara_zero', '-p',
+              'command_timeout_action:=zero')
     sim.command([0.0, 0.0, 0.0, HOLD], 100)
     start = sim.rx.count(sim.topic)
     time.sleep(0.2)  # command_timeout is 0.1 s: then the effort falls to zero

@@ -2,8 +2,13 @@
 
 ``SimulatorLoop`` drives a core.simulator.JointSimulator on a tick grid
 (tick k stands for stamp k; the ticks come from runtime.fixed_rate):
-- mode ``dynamic``: the newest effort command, or zero when it is older than
-  ``command_timeout``, integrated over every period since the last tick. After a
+- mode ``dynamic``: the newest effort command, integrated over every period since
+  the last tick. A command older than ``command_timeout`` is a lost stream, and
+  ``command_timeout_action`` says what the drive does then: ``hold`` (the default)
+  brakes the arm where the stream was lost, a stiff PD about that position with the
+  arm's own inverse dynamics (gravity and friction compensated, critically damped at
+  HOLD_OMEGA), like a drive's holding brake; ``zero`` applies zero effort (the quill
+  drops onto its stop). Before the first command the effort is zero. After a
   stall the schedule skips ahead and the periods it skipped are integrated too
   (at most CATCH_UP_LIMIT of them), under the effort of the tick that catches up:
   the state published is always the state at its stamp.
@@ -28,6 +33,11 @@ from .simulator import JointSimulator
 #: Periods integrated at most after a stall (10 s at 1 kHz, ~0.2 s of CPU).
 CATCH_UP_LIMIT = 10_000
 MODES = ('dynamic', 'kinematic')
+TIMEOUT_ACTIONS = ('hold', 'zero')
+#: The holding brake's natural frequency (rad/s), critically damped: an arm caught
+#: moving at v stops within v / (HOLD_OMEGA e) of where it was (2.5e-3 at 1 m/s | rad/s),
+#: and HOLD_OMEGA dt = 0.15 at 1 kHz keeps the sampled loop well inside stability.
+HOLD_OMEGA = 150.0
 
 
 class Tick(NamedTuple):
@@ -39,6 +49,8 @@ class Tick(NamedTuple):
     effort: np.ndarray  # applied (dynamic) or required (kinematic)
     skipped: int = 0  # periods beyond CATCH_UP_LIMIT that a stall cost (not simulated)
     diverged: bool = False  # a step went non-finite: the state before it was kept
+    stream: str = ''  # 'lost' at the tick the command stream is found lost, 'back' when
+    #                   a fresh command comes again ('' otherwise)
 
 
 class MeasurementNoise:
@@ -70,9 +82,15 @@ class SimulatorLoop:
     ``kinematic``."""
 
     def __init__(self, simulator: JointSimulator, mode: str, period_ns: int,
-                 command_timeout_ns: int) -> None:
+                 command_timeout_ns: int, timeout_action: str = 'hold') -> None:
         if mode not in MODES:
             raise ValueError(f'mode {mode!r}: expected {" | ".join(MODES)}')
+        if timeout_action not in TIMEOUT_ACTIONS:
+            raise ValueError(f'command_timeout_action {timeout_action!r}: expected '
+                             f'{" | ".join(TIMEOUT_ACTIONS)}')
+        self.timeout_action = timeout_action
+        self.held: np.ndarray | None = None  # hold: where the brake holds the arm
+        self.lost = False  # the command stream was there and is lost
         self.simulator = simulator
         self.mode = mode
         self.period_ns = period_ns
@@ -101,7 +119,17 @@ class SimulatorLoop:
         sim = self.simulator
         command = self.command
         fresh = command is not None and monotonic_ns - command[1] <= self.command_timeout_ns
-        effort = sim.set_effort(command[0] if fresh else np.zeros(4))
+        stream = ''
+        if fresh:
+            if self.lost:
+                self.lost, self.held, stream = False, None, 'back'
+            effort = sim.set_effort(command[0])
+        else:
+            if command is not None and not self.lost:
+                self.lost, stream = True, 'lost'
+                self.held = sim.q.copy()
+            effort = sim.set_effort(self._brake() if self.lost and self.timeout_action ==
+                                    'hold' else np.zeros(4))
         steps = k - self.integrated_k
         skipped = max(0, steps - CATCH_UP_LIMIT)
         diverged = False
@@ -110,7 +138,25 @@ class SimulatorLoop:
                 diverged = True
                 break
         self.integrated_k = k
-        return Tick(sim.q, sim.qd, effort, skipped, diverged)
+        return Tick(sim.q, sim.qd, effort, skipped, diverged, stream)
+
+    def _brake(self) -> np.ndarray:
+        """The holding brake's effort: the arm's inverse dynamics of the critically damped
+        pull back to the held position, its acceleration scaled down as one (every joint
+        alike, so the arm stops along its path) as far as the effort limits need: a
+        joint clamped alone would fling the others through the coupled inertia."""
+        sim = self.simulator
+        q, qd = sim.q, sim.qd
+        qdd = HOLD_OMEGA ** 2 * (self.held - q) - 2.0 * HOLD_OMEGA * qd
+        bias = sim.required_effort(q, qd, np.zeros(4))  # Coriolis, gravity, friction
+        inertial = sim.required_effort(q, qd, qdd) - bias  # M(q) qdd
+        limit = sim.effort_limit
+        scale = 1.0
+        for m, b, lim in zip(inertial, bias, limit):
+            if abs(m) > 1e-12 and abs(m + b) > lim:
+                room = (math.copysign(lim, m) - b) / m  # where this joint reaches its limit
+                scale = min(scale, max(0.0, room))
+        return bias + scale * inertial
 
     def _follow(self, stamp_ns: int) -> Tick:
         sim = self.simulator

@@ -8,11 +8,13 @@ effort; header.stamp on the wall clock's grid of 1 / rate_hz) at ``rate_hz``, on
 absolute deadlines run by its executor.
 - mode ``dynamic``: integrates the forward dynamics under the newest
   ``effort_command`` (std_msgs/Float64MultiArray, joint order; clamped to the
-  effort limits); a command older than ``command_timeout`` counts as zero.
-  ``effort`` reports the effort applied. After a stall of the process (its
-  schedule skips ahead, with a throttled warning) the periods skipped are
-  integrated too (up to 10 000 of them), under the effort of the tick that
-  catches up: a state is always the state at its stamp.
+  effort limits). A command older than ``command_timeout`` is a lost stream:
+  ``command_timeout_action`` ``hold`` (default) brakes the arm where it was lost,
+  gravity compensated, ``zero`` applies zero effort; each is said once, and once
+  again when the stream is back. ``effort`` reports the effort applied. After a
+  stall of the process (its schedule skips ahead, with a throttled warning) the
+  periods skipped are integrated too (up to 10 000 of them), under the effort of
+  the tick that catches up: a state is always the state at its stamp.
 - mode ``kinematic``: follows ``reference`` (scara_interfaces/JointSetpoint)
   exactly: each tick publishes the setpoint of its stamp (the reference ticks
   on the same grid, two periods ahead; one that came late is carried by its
@@ -48,6 +50,7 @@ that someone else publishes.
 """
 from __future__ import annotations
 
+import numpy as np
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from scara_interfaces.msg import JointSetpoint
@@ -71,7 +74,8 @@ from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool
 
 from ..core.simulator import INTEGRATORS, JointSimulator, SimulatorSettings
-from ..core.simulator_loop import CATCH_UP_LIMIT, MODES, MeasurementNoise, SimulatorLoop
+from ..core.simulator_loop import (CATCH_UP_LIMIT, MODES, TIMEOUT_ACTIONS, MeasurementNoise,
+                                   SimulatorLoop)
 
 
 class JointStateSimulator(Node):
@@ -85,7 +89,12 @@ class JointStateSimulator(Node):
         command_timeout = declare_float(
             self, 'command_timeout', 0.1,
             'an effort_command (or, kinematic mode, a reference) older than this (s) '
-            'counts as absent: zero effort (or rest)', 1e-3, 3600.0)
+            'counts as absent: the stream is lost (command_timeout_action; kinematic mode: '
+            'rest)', 1e-3, 3600.0)
+        timeout_action = declare_choice(
+            self, 'command_timeout_action', 'hold', TIMEOUT_ACTIONS,
+            'a lost effort_command stream: hold (brake the arm where it was lost, gravity '
+            'compensated) or zero (zero effort: the quill drops onto its stop)')
         try:
             settings = SimulatorSettings(
                 integrator=declare_choice(self, 'integrator', 'rk4', INTEGRATORS,
@@ -112,7 +121,9 @@ class JointStateSimulator(Node):
             raise StartupError(str(error)) from None
         self.simulator = JointSimulator(self.description, settings)
         period_ns = int(round(1e9 / rate))
-        self.loop = SimulatorLoop(self.simulator, mode, period_ns, int(command_timeout * 1e9))
+        self.loop = SimulatorLoop(self.simulator, mode, period_ns, int(command_timeout * 1e9),
+                                  timeout_action)
+        self.lost_at: int | None = None  # the stamp at which the command stream was lost
         own_clock = declare_bool(self, 'clock.publish', False,
                                  'publish /clock each tick: the simulator is the ROS clock')
         factor = declare_float(self, 'clock.real_time_factor', 1.0,
@@ -266,6 +277,8 @@ class JointStateSimulator(Node):
                              f' s: simulated {CATCH_UP_LIMIT * dt:.1f} s of it')
         if tick.diverged:
             self.log.error('step', 'simulation step went non-finite: state kept')
+        if tick.stream:
+            self.on_stream(tick, stamp)
         out = self.out
         set_stamp(out.header.stamp, stamp)
         q, qd, effort = self.noise.measure(tick) if self.noise.enabled else (
@@ -274,6 +287,20 @@ class JointStateSimulator(Node):
         out.velocity = qd.tolist()
         out.effort = effort.tolist()
         self.publisher.publish(out)
+
+    def on_stream(self, tick, stamp: int) -> None:
+        """Said once when the effort_command stream is lost, once when it is back."""
+        if tick.stream == 'lost':
+            self.lost_at = stamp
+            what = ('holding the arm where it is' if self.loop.timeout_action == 'hold'
+                    else 'zero effort')
+            self.get_logger().warning(
+                f'effort_command stream lost (none for {self.loop.command_timeout_ns * 1e-9:g}'
+                f' s): {what} at q = {np.round(tick.q, 4).tolist()}')
+        else:
+            gone = (stamp - self.lost_at) * 1e-9 if self.lost_at is not None else 0.0
+            self.get_logger().info(f'effort_command stream back after {gone:.3f} s: '
+                                   'applying the commands again')
 
 
 def main(args=None) -> int:
