@@ -32,6 +32,11 @@ DEFAULT_PARAMS = ROOT / 'config' / 'scara.yaml'
 _PR_SET_PDEATHSIG = 1
 
 
+#: Seconds after the start in which the nodes' "waiting for" lines are relayed (they
+#: come at scara_runtime.input_wait.WAIT_NOTICE_S).
+WAIT_NOTICES_S = 15.0
+
+
 def executable(package: str, name: str) -> str:
     return str(INSTALL / package / 'lib' / package / name)
 
@@ -80,6 +85,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
                         'before the next; implies --sim-time')
     parser.add_argument('--log-dir', metavar='DIR', help='where the logs go (default: '
                         'log/launch-<time>)')
+    parser.add_argument('--nodes', metavar='NAME[,NAME...]',
+                        help='start only these nodes of the suite on this host (of '
+                        f'{",".join(n.key for n in SUITE)}); the rest may run on another')
     parser.add_argument('--deployment', choices=['container', 'processes'],
                         default='container', help='one scara_container (default) or a '
                         'process per node')
@@ -96,12 +104,26 @@ def parse(argv: list[str]) -> argparse.Namespace:
         parser.error(f'--namespace {args.namespace!r}: expected an absolute name like /scara')
     if args.duration is not None and not args.duration > 0:
         parser.error(f'--duration {args.duration}: expected a positive number of seconds')
+    args.nodes = subset(parser, args.nodes)
     args.real_time_factor = real_time_factor(parser, args.real_time_factor)
     args.sim_time = args.sim_time or args.lockstep or args.real_time_factor is not None
     if args.record and pathlib.Path(args.record).exists() and any(
             pathlib.Path(args.record).iterdir()):
         parser.error(f'--record {args.record}: exists and is not empty')
     return args
+
+
+def subset(parser, given: str | None) -> tuple:
+    """``--nodes`` as the SUITE entries it names, in SUITE's order (all of SUITE without it)."""
+    if given is None:
+        return SUITE
+    names = [name.strip() for name in given.split(',') if name.strip()]
+    keys = [n.key for n in SUITE]
+    unknown = [name for name in names if name not in keys]
+    if unknown or not names or len(set(names)) != len(names):
+        what = f'unknown {", ".join(unknown)}' if unknown else 'expected'
+        parser.error(f'--nodes {given}: {what} (each of {", ".join(keys)} at most once)')
+    return tuple(n for n in SUITE if n.key in names)
 
 
 def real_time_factor(parser, given: str | None) -> float | None:
@@ -146,7 +168,7 @@ def print_params(args) -> int:
     from scara_runtime.startup import StartupError, parameters_of, report
 
     try:
-        found = parameters_of([n.node_class() for n in SUITE],
+        found = parameters_of([n.node_class() for n in args.nodes],
                               ['scripts/launch.sh', *ros_arguments(args)])
     except StartupError as error:
         return report(['launch.sh'], str(error))
@@ -167,7 +189,7 @@ def print_params(args) -> int:
 
 def suite(args) -> tuple:
     """The nodes this launch starts, in the container's order."""
-    return SUITE + ((VIEWER,) if args.view else ()) + ((BRIDGE,) if args.foxglove else ())
+    return args.nodes + ((VIEWER,) if args.view else ()) + ((BRIDGE,) if args.foxglove else ())
 
 
 def commands(args) -> list[tuple[str, list[str]]]:
@@ -215,6 +237,22 @@ class Launcher:
                     break
         return found
 
+    @staticmethod
+    def waiting(logs, relayed: set) -> list[str]:
+        """Each node's one "waiting for" line (scara_runtime.input_wait), once: a node
+        started without the nodes that feed it says which topic it waits for."""
+        found = []
+        for log in logs:
+            if log in relayed or not log.exists():
+                continue
+            line = next((x for x in log.read_text(errors='replace').splitlines()
+                         if ']: waiting for ' in x), None)
+            if line is not None:
+                relayed.add(log)
+                node = line.split(']: ', 1)[0].rsplit('[', 1)[-1]
+                found.append(f'{node}: {line.split("]: ", 1)[1]}')
+        return found
+
     def on_signal(self, signum, frame) -> None:
         if not self.stopping:
             print(f'[launch] {signal.Signals(signum).name}: stopping', flush=True)
@@ -241,7 +279,8 @@ class Launcher:
         signal.signal(signal.SIGINT, self.on_signal)
         signal.signal(signal.SIGTERM, self.on_signal)
         args = self.args
-        print(f'[launch] {args.deployment} deployment in {args.namespace}, simulator '
+        only = '' if args.nodes == SUITE else f' (here: {",".join(n.key for n in args.nodes)})'
+        print(f'[launch] {args.deployment} deployment in {args.namespace}{only}, simulator '
               f'{args.mode}, reference {args.profile}; logs in {self.log_dir}', flush=True)
         if args.record and args.deployment == 'processes':
             self.recorder = self.start('bag_recorder', [
@@ -259,9 +298,14 @@ class Launcher:
         logs = [self.log_dir / f'{name}.log' for name in self.nodes]
         urls = ({'[viewer] the arm live: '} if args.view else set()) | (
             {'[foxglove_bridge] Foxglove: '} if args.foxglove else set())
+        relayed: set = set()
+        notices_until = time.monotonic() + WAIT_NOTICES_S
         while not self.stopping:
             for line in self.said(logs, urls):
                 print(f'[launch] {line}', flush=True)
+            if time.monotonic() < notices_until:  # what a subset of the suite waits for
+                for line in self.waiting(logs, relayed):
+                    print(f'[launch] {line}', flush=True)
             for name, process in list(self.nodes.items()) + (
                     [('bag_recorder', self.recorder)] if self.recorder else []):
                 if process.poll() is not None:

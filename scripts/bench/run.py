@@ -174,7 +174,8 @@ def bench_dynamics() -> dict:
 #: with the environment variable of the seconds they run, if any.
 MODULES = {'services': None, 'loop': 'SCARA_BENCH_LOOP_SECONDS', 'record': None,
            'action': None, 'see': None, 'identify': None,
-           'stack': 'SCARA_BENCH_STACK_SECONDS', 'time': 'SCARA_BENCH_TIME_SECONDS'}
+           'stack': 'SCARA_BENCH_STACK_SECONDS', 'time': 'SCARA_BENCH_TIME_SECONDS',
+           'hosts': 'SCARA_BENCH_HOSTS_SECONDS'}
 #: A group whose module has another name (``time`` would shadow the standard library's).
 MODULE_OF = {'time': 'simulated_time'}
 

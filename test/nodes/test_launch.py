@@ -8,6 +8,7 @@ import subprocess
 import time
 
 import pytest
+import yaml
 from conftest import ROOT
 from ros_support import INSTALL, service_client
 from rosbags.rosbag2 import Reader
@@ -140,10 +141,38 @@ def test_duration_ends_the_run_cleanly(tmp_path, start_launch):
     (['--duration', '-1'], '--duration -1.0: expected a positive'),
     (['--params-file', '/nonexistent.yaml'], 'no such file'),
     (['--namespace', 'scara'], 'expected an absolute name'),
+    (['--nodes', 'simulator,teleport'], '--nodes simulator,teleport: unknown teleport'),
+    (['--nodes', 'state,state'], 'at most once'),
 ])
 def test_bad_arguments_are_refused(tmp_path, args, words):
     result = subprocess.run([str(LAUNCH), *args], capture_output=True, text=True, timeout=120)
     assert result.returncode == 2 and words in result.stderr, result.stderr
+
+
+@pytest.mark.parametrize('deployment', ['container', 'processes'])
+def test_a_subset_starts_alone_and_says_once_what_it_waits_for(start_launch, deployment):
+    """--nodes controller,kinematics: the controller has no simulator and no reference
+    anywhere (a namespace of its own): it lives, and its one line names both topics; the
+    kinematics server needs nothing and says nothing."""
+    launch = start_launch('--nodes', 'controller,kinematics', '--namespace', '/scara_alone',
+                          '--deployment', deployment, '--duration', '8')
+    assert launch.wait(90) == 0, launch.output()
+    out = launch.output()
+    assert '(here: controller,kinematics)' in out, out
+    assert len(launch.pids(1)) == (1 if deployment == 'container' else 2), out
+    lines = [x for x in out.splitlines() if 'waiting for' in x]
+    assert lines == ['[launch] scara_alone.computed_torque_controller: waiting for '
+                     '/scara_alone/joint_states, /scara_alone/reference: no publisher on the '
+                     'graph yet (start the node that publishes it, on this host or another '
+                     'on the same ROS_DOMAIN_ID)'], out
+
+
+def test_print_params_shows_the_subset():
+    result = subprocess.run([str(LAUNCH), '--nodes', 'state,simulator', '--print-params'],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stderr
+    document = yaml.safe_load(result.stdout)
+    assert sorted(document) == ['/scara/joint_state_simulator', '/scara/state_publisher']
 
 
 def test_the_launch_file_names_what_exists():

@@ -36,6 +36,7 @@ import traceback
 
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy
+from rclpy.subscription import Subscription
 
 from .cdr import encoder
 from .throttled_log import ThrottledLog
@@ -71,6 +72,19 @@ def _local_callback(node: Node, callback):
             if node.context.ok():
                 log.error('intra', f'intra-process callback failed:\n{traceback.format_exc()}')
     return deliver
+
+
+def _with_info(sub):
+    """The subscription's callback as one of the message alone: one that takes rmw's
+    message info too gets this instant as both timestamps (in-process: nothing late)."""
+    callback = sub.callback
+    if sub._callback_type is not Subscription.CallbackType.WithMessageInfo:
+        return callback
+
+    def with_info(msg) -> None:
+        now = time.time_ns()
+        callback(msg, {'source_timestamp': now, 'received_timestamp': now})
+    return with_info
 
 
 class Fanout:
@@ -142,7 +156,7 @@ def connect(nodes: list[Node], wire: bool = True) -> list[str]:
                 for sub in list(other.subscriptions):
                     if (sub.topic_name == publisher.topic_name
                             and sub.msg_type is publisher.msg_type and not sub.raw):
-                        local.append(_local_callback(other, sub.callback))
+                        local.append(_local_callback(other, _with_info(sub)))
                         other.destroy_subscription(sub)
             if local:
                 wired.append(publisher.topic_name)

@@ -18,8 +18,8 @@ last point after its end; an empty trajectory (no points) cancels it.
 
 Watchdog: a joint state or setpoint older than ``watchdog.timeout``, or a
 non-finite input, gives the safe output (``watchdog.safe_mode``: gravity = g(q),
-zero = no effort) with a throttled warning; tracking resumes by itself when
-good data returns. The decisions are core.supervisor's; this node converts messages.
+zero = no effort), said once when it starts, and once when tracking resumes by itself
+as good data returns. The decisions are core.supervisor's; this node converts messages.
 
 Action ``~/follow_joint_trajectory`` (control_msgs/action/FollowJointTrajectory,
 so /scara/computed_torque_controller/follow_joint_trajectory), as ros2_controllers'
@@ -55,6 +55,7 @@ from scara_kinematics.core.joint_state import (JointStateReader, read_setpoint,
                                                read_trajectory_point)
 from scara_kinematics.core.stamps import copy_stamp, set_stamp, stamp_ns
 from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.parameters import (LiveSettings, declare_bool, declare_choice, declare_float,
                                       declare_floats)
 from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
@@ -133,6 +134,7 @@ class ComputedTorqueController(Node):
         self.reference_sub = self.create_subscription(JointSetpoint, 'reference',
                                                       self.on_setpoint, STREAM_QOS)
         self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
+        say_what_is_missing(self, ['joint_states', 'reference'])
         self.watchdog_timer = self.create_timer(settings.timeout / 2.0, self.on_watchdog)
         self.lockstep = declare_bool(
             self, 'lockstep', False, 'answer each joint state only once the setpoint of its '
@@ -429,11 +431,9 @@ class ComputedTorqueController(Node):
             s.error = s.error_rate = s.feedback_effort = _ZEROS
             s.feedforward_effort = self.effort_msg.data
             s.saturated = _FALSES
-            text = f'safe output ({self.supervisor.settings.safe_mode}): {step.reason}'
-            if step.transition is not None:  # entering: always said, then throttled
-                self.log.logger.warning(text)
-            else:
-                self.log.warning('safe', text)
+            if step.transition is not None:  # said once on entering (and on leaving)
+                self.get_logger().warning(
+                    f'safe output ({self.supervisor.settings.safe_mode}): {step.reason}')
         self.state_pub.publish(s)
 
 

@@ -11,7 +11,10 @@ absolute deadlines run by its executor.
   effort limits). A command older than ``command_timeout`` is a lost stream:
   ``command_timeout_action`` ``hold`` (default) brakes the arm where it was lost,
   gravity compensated, ``zero`` applies zero effort; each is said once, and once
-  again when the stream is back. ``effort`` reports the effort applied. After a
+  again when the stream is back. A command written longer than ``command_timeout``
+  before it came (a cut link's backlog, judged by the middleware's source
+  timestamp: core.command_age) is ignored, with a throttled warning. ``effort``
+  reports the effort applied. After a
   stall of the process (its schedule skips ahead, with a throttled warning) the
   periods skipped are integrated too (up to 10 000 of them), under the effort of
   the tick that catches up: a state is always the state at its stamp.
@@ -59,6 +62,7 @@ from scara_kinematics.core.checks import InputError
 from scara_kinematics.core.joint_state import JointStateReader, read_setpoint
 from scara_kinematics.core.stamps import set_stamp, stamp_ns
 from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.intra_process import local_subscriptions
 from scara_runtime.parameters import (declare_bool, declare_choice, declare_float,
                                       declare_floats, declare_int)
@@ -73,6 +77,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool
 
+from ..core.command_age import CommandAge
 from ..core.simulator import INTEGRATORS, JointSimulator, SimulatorSettings
 from ..core.simulator_loop import (CATCH_UP_LIMIT, MODES, TIMEOUT_ACTIONS, MeasurementNoise,
                                    SimulatorLoop)
@@ -124,6 +129,7 @@ class JointStateSimulator(Node):
         self.loop = SimulatorLoop(self.simulator, mode, period_ns, int(command_timeout * 1e9),
                                   timeout_action)
         self.lost_at: int | None = None  # the stamp at which the command stream was lost
+        self.ages = CommandAge(int(command_timeout * 1e9))  # a partition's backlog refused
         own_clock = declare_bool(self, 'clock.publish', False,
                                  'publish /clock each tick: the simulator is the ROS clock')
         factor = declare_float(self, 'clock.real_time_factor', 1.0,
@@ -158,6 +164,7 @@ class JointStateSimulator(Node):
                                      STREAM_QOS)
         else:
             self.create_subscription(JointSetpoint, 'reference', self.on_setpoint, STREAM_QOS)
+        say_what_is_missing(self, ['effort_command' if mode == 'dynamic' else 'reference'])
         self.create_service(SetBool, '~/set_pause', self.on_set_pause)
         self.create_service(StepSimulation, '~/step_simulation', self.on_step)
         self.clock_msg = Clock()
@@ -248,7 +255,14 @@ class JointStateSimulator(Node):
         self.dropped += 1
         self.log.warning('drop', f'{text} ({self.dropped} dropped so far)')
 
-    def on_command(self, msg: Float64MultiArray) -> None:
+    def on_command(self, msg: Float64MultiArray, info: dict) -> None:
+        sent, received = info['source_timestamp'], info['received_timestamp']
+        if not self.ages.accept(sent, received):
+            self.log.warning('late', f'effort_command ignored: written '
+                             f'{self.ages.late_ns(sent, received) * 1e-9:.3f} s before it came '
+                             '(a cut link\'s backlog: computed for a state long gone; '
+                             f'{self.ages.refused} ignored so far)')
+            return
         try:
             self.loop.on_command(msg.data, self.received_ns())
         except InputError as error:

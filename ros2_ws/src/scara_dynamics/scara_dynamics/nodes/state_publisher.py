@@ -22,6 +22,7 @@ from scara_kinematics.core.checks import InputError
 from scara_kinematics.core.joint_state import JointStateReader
 from scara_kinematics.core.stamps import set_stamp, stamp_ns
 from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.parameters import declare_float, declare_string
 from scara_runtime.qos import STREAM_QOS
 from scara_runtime.startup import StartupError, run
@@ -83,6 +84,7 @@ class StatePublisher(Node):
         self.description_pub = self.create_publisher(String, 'robot_description', LATCHED_QOS)
         self.description_pub.publish(String(data=urdf))
         self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
+        say_what_is_missing(self, ['joint_states'])
         self.create_timer(1.0 / rate, self.on_timer)
         self.get_logger().info(f'/tf at {rate:g} Hz from joint_states; robot_description '
                                f'({len(urdf)} characters) and /tf_static latched')

@@ -10,6 +10,7 @@ from __future__ import annotations
 from rclpy.node import Node
 from scara_interfaces.msg import JacobianStamped
 from sensor_msgs.msg import JointState
+from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.parameters import LiveSettings, declare_float
 from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
 from scara_runtime.startup import run
@@ -38,6 +39,7 @@ class JacobianPublisher(Node):
         self.joint_names = list(self.description.joint_names)  # built once, not per message
         self.publisher = self.create_publisher(JacobianStamped, 'jacobian', PUBLISH_QOS)
         self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
+        say_what_is_missing(self, ['joint_states'])
         self.dropped = 0
         self.log = ThrottledLog(self.get_logger())
 

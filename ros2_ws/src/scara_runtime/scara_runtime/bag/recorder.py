@@ -7,11 +7,14 @@ rosbag2; on a full install ``ros2 bag record -s mcap`` does the same).
 Subscribes raw (bag.raw_topics: serialized bytes, the QoS the publishers offer) to
 every topic given, or by default to every topic under the node's namespace and
 ``/tf``, ``/tf_static`` (so that a bag with ``robot_description`` opens as a
-scene), as publishers are discovered. The bag is finished on SIGINT or SIGTERM. After a SIGKILL,
-``--recover`` rewrites it from the chunks that reached the disk.
+scene), as publishers are discovered. The bag is finished on SIGINT or SIGTERM. After a
+SIGKILL, ``--recover`` rewrites it from the chunks that reached the disk.
 Under ``use_sim_time`` (``-p use_sim_time:=true``) it records ``/clock`` too, and each
 message's log time is the ROS clock when it is taken, as ``ros2 bag record
 --use-sim-time`` does.
+A stream (a topic whose messages came less than STREAM_NS apart) that falls silent for
+more than GAP_NS and comes back is said once, with the gap's length (a cut link, a
+stalled publisher): the bag holds nothing of that time.
 Bag writing itself is bag.mcap_writer (no ROS).
 """
 from __future__ import annotations
@@ -24,6 +27,12 @@ from ..startup import StartupError, plain_arguments, report, run
 
 from .mcap_writer import BagError, BagWriter, recover
 from .raw_topics import RawTopic, RawTopics, default_topics
+
+
+#: A topic whose last two messages came less than this apart is a stream (ns).
+STREAM_NS = 100_000_000
+#: A stream silent for longer than this has a gap (ns).
+GAP_NS = 250_000_000
 
 
 class BagRecorder(Node):
@@ -52,9 +61,19 @@ class BagRecorder(Node):
         self.bag.add_topic(topic.name, topic.type_name, topic.definition, topic.offered,
                            topic.type_hash)
         write, name, log_time = self.bag.write, topic.name, self.log_time
+        last = [None, None]  # the log times of the last message, and of the one before
 
         def on_message(data: bytes, info: dict) -> None:
-            write(name, data, log_time(info), info['source_timestamp'],
+            now = log_time(info)
+            previous, before = last
+            if (previous is not None and before is not None and now - previous > GAP_NS
+                    and previous - before < STREAM_NS):
+                self.get_logger().warning(
+                    f'{name}: a gap of {(now - previous) * 1e-9:.3f} s (nothing recorded '
+                    'between two messages of a stream: a cut link, a stalled or paused '
+                    'publisher)')
+            last[0], last[1] = now, previous
+            write(name, data, now, info['source_timestamp'],
                   info['publication_sequence_number'])
         return on_message
 

@@ -1,0 +1,145 @@
+"""Across hosts: the suite split over two machines on DDS, a partition and its heal.
+
+Two test hosts (test/hosts.py: network namespaces joined by a veth pair, UDP only):
+the robot host runs ``launch.sh --nodes simulator,state --record``, the control host
+``launch.sh --nodes reference,controller,kinematics,dynamics --record``, each in one
+scara_container on the wall clock (partitions are about real time). One run, in
+order: 30 s of the loop over the link, then the link cut for 0.5 s, 3 s and 25 s
+(longer than Fast DDS's 20 s participant lease: the peers are forgotten and must
+find each other again), each followed by 10 s (15 s after the long one). Both bags
+are judged afterwards, by log time (each host's receive time; one kernel clock).
+"""
+from __future__ import annotations
+
+import dataclasses
+import signal
+import time
+
+import numpy as np
+import pytest
+from conftest import ROOT
+from hosts import MS, TwoHosts, in_window, read_bag, stamp_ns, tracking_rms
+
+pytestmark = pytest.mark.ros
+LAUNCH = ROOT / 'scripts' / 'launch.sh'
+ROBOT = ('--nodes', 'simulator,state')
+CONTROL = ('--nodes', 'reference,controller,kinematics,dynamics')
+WARM_UP = 10.0  # s: discovery and the first transient
+LOOP = 30.0  # s of the loop over the link
+CUTS = (0.5, 3.0, 25.0)  # s
+AFTER = {0.5: 10.0, 3.0: 10.0, 25.0: 15.0}  # s after each heal
+BACK_WITHIN = {0.5: 5.0, 3.0: 5.0, 25.0: 10.0}  # s: tracking back after the heal
+
+
+@dataclasses.dataclass
+class Run:
+    loop: tuple[int, int]  # wall ns: the 30 s of loop judged
+    cuts: list[tuple[float, int, int]]  # (length s, cut ns, heal ns)
+    robot: dict
+    control: dict
+    logs: dict  # 'robot' | 'control': the container's log
+    codes: dict  # the launchers' exit codes
+
+
+@pytest.fixture(scope='module')
+def run(tmp_path_factory) -> Run:
+    tmp = tmp_path_factory.mktemp('hosts')
+    hosts = TwoHosts()  # refuses, saying why, where it cannot make the hosts
+    try:
+        launchers = {}
+        for name, nodes in (('robot', ROBOT), ('control', CONTROL)):
+            launchers[name] = hosts.start(name, [LAUNCH, *nodes, '--record', tmp / f'{name}-bag',
+                                                 '--log-dir', tmp / f'{name}-logs'],
+                                          open(tmp / f'{name}.out', 'w'))
+        time.sleep(WARM_UP)
+        start = time.time_ns()
+        time.sleep(LOOP)
+        loop = (start, time.time_ns())
+        cuts = []
+        for length in CUTS:
+            for name, launcher in launchers.items():
+                assert launcher.poll() is None, (tmp / f'{name}.out').read_text()
+            cut = time.time_ns()
+            hosts.cut()
+            time.sleep(length)
+            hosts.heal()
+            cuts.append((length, cut, time.time_ns()))
+            time.sleep(AFTER[length])
+        for name, launcher in launchers.items():
+            assert launcher.poll() is None, (tmp / f'{name}.out').read_text()
+            launcher.send_signal(signal.SIGTERM)  # the launcher stops its container
+        codes = {name: launcher.wait(60) for name, launcher in launchers.items()}
+    finally:
+        hosts.close()
+    logs = {name: (tmp / f'{name}-logs' / 'scara_container.log').read_text(errors='replace')
+            for name in launchers}
+    return Run(loop, cuts, read_bag(tmp / 'robot-bag'), read_bag(tmp / 'control-bag'), logs,
+               codes)
+
+
+def missing_stamps(messages) -> np.ndarray:
+    """The 1 ms stamps absent between the first and the last of ``messages``."""
+    stamps = np.unique([stamp_ns(m) for m in messages])
+    expected = np.arange(stamps[0], stamps[-1] + 1, MS)
+    return np.setdiff1d(expected, stamps)
+
+
+def test_both_hosts_stop_cleanly_and_no_node_died(run):
+    # every launcher alive at each cut and at the end (the fixture asserts it), exit 0
+    assert run.codes == {'robot': 0, 'control': 0}, run.logs
+
+
+def test_the_loop_over_the_link_loses_nothing_and_tracks_within_1e_3(run):
+    start, end = run.loop
+    states = in_window(run.control['/scara/joint_states'], start, end)
+    answers = in_window(run.robot['/scara/controller_state'], start, end)
+    assert len(states) > 0.9 * (end - start) / MS
+    assert missing_stamps(states).size == 0  # every joint state crossed the link
+    # every one was answered, and every answer crossed back to the robot host
+    assert {stamp_ns(m) for m in states} <= {stamp_ns(m) for m in answers} | {
+        stamp_ns(m) for m in in_window(run.robot['/scara/controller_state'], end, end + 10**9)}
+    rms = tracking_rms(run.robot, start, end)
+    assert np.all(rms <= 1e-3), f'tracking RMS {rms} over the link'
+
+
+@pytest.mark.parametrize('index', range(len(CUTS)), ids=[f'{c:g}s' for c in CUTS])
+def test_a_cut_holds_the_arm_and_tracking_comes_back(run, index):
+    length, cut, heal = run.cuts[index]
+    # while cut: the simulator's command_timeout (0.1 s), then its brake stops the arm
+    # (at the sine's peak speed joint 2 needs ~0.03 rad within its effort limit) and
+    # holds it: from 0.4 s on, it moves by less than 5e-3
+    held = in_window(run.robot['/scara/joint_states'], cut + 400 * MS, heal)
+    q = np.array([m.position for m in held])
+    assert len(q) > 0.9 * (heal - cut - 400 * MS) / MS
+    spread = q.max(axis=0) - q.min(axis=0)
+    assert np.all(spread <= 5e-3), f'the arm moved by {spread} while the link was cut'
+    back = heal + int(BACK_WITHIN[length] * 1e9)
+    rms = tracking_rms(run.robot, back, back + 2 * 10**9)
+    assert np.all(rms <= 1e-3), f'RMS {rms} {BACK_WITHIN[length]} s after the heal'
+    # the control host's bag holds every joint state outside the cut: from the end of
+    # the previous cut's recovery (judged by its own case) to the end of this one's
+    previous = (run.cuts[index - 1][2] + int(BACK_WITHIN[run.cuts[index - 1][0]] * 1e9)
+                if index else run.loop[0])
+    states = [m for t, m in run.control['/scara/joint_states']
+              if previous <= t <= heal + int(AFTER[length] * 1e9) - 10**9]
+    missing = missing_stamps(states)
+    assert missing.size, 'nothing was lost while the link was cut?'
+    assert missing.min() >= cut - 200 * MS and missing.max() <= back, \
+        f'lost from {(missing.min() - cut) * 1e-9:+.3f} s to {(missing.max() - cut) * 1e-9:+.3f} s'
+
+
+def test_the_simulator_and_the_controller_say_each_loss_once_and_each_return(run):
+    robot, control = run.logs['robot'], run.logs['control']
+    assert robot.count('effort_command stream lost') == len(CUTS), robot[-3000:]
+    assert robot.count('effort_command stream back after') == len(CUTS), robot[-3000:]
+    assert control.count('safe output (gravity): no joint state for') == len(CUTS), \
+        control[-3000:]
+
+
+def test_the_control_hosts_recorder_says_each_gap_once_with_its_length(run):
+    lines = [x for x in run.logs['control'].splitlines()
+             if '/scara/joint_states: a gap of' in x]
+    assert len(lines) == len(CUTS), lines
+    for (length, _, _), line in zip(run.cuts, lines):
+        gap = float(line.split('a gap of ')[1].split(' s')[0])
+        assert length <= gap + 0.1 and gap <= length + BACK_WITHIN[length], (length, line)
