@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Record the suite's topics to a rosbag2-compatible MCAP bag (the pip runtime has no rosbag2).
 #   scripts/record.sh DIR [TOPIC ...]     default topics: everything under $SCARA_NAMESPACE (/scara)
+#                                         but hidden ones (--include-hidden-topics: those too)
 #   scripts/record.sh --recover DIR       after a SIGKILL: rewrite the bag from the chunks on disk
 # SIGINT or SIGTERM finishes the bag. Full ROS 2 installs can use `ros2 bag record -s mcap`.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 if [[ $# -ge 1 && ( "$1" == "-h" || "$1" == "--help" ) ]]; then
-    sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'
+    sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//'
     exit 0
 fi
 if [[ $# -lt 1 ]]; then

@@ -130,6 +130,48 @@ def test_a_three_point_goal_succeeds_with_feedback(arm):
                                    atol=1e-12)
 
 
+def test_the_actions_hidden_topics_are_recorded_when_asked_and_read_back(arm, tmp_path):
+    """bag_recorder --include-hidden-topics records the action's feedback: its type,
+    control_msgs/action/FollowJointTrajectory_FeedbackMessage, has no .msg file; its
+    schema is built from the .action file. A second reader, rosbags, parses that schema
+    and decodes every recorded feedback to the values rclpy's own type support reads
+    from the same bytes."""
+    from rclpy.serialization import deserialize_message
+    from rosbags.rosbag2 import Reader
+    from rosbags.typesys import Stores, get_typestore, get_types_from_msg
+    from ros_support import NodeProcess
+
+    bag = tmp_path / 'bag'
+    recorder = NodeProcess('scara_runtime', 'bag_recorder', params_file=None,
+                           log_dir=tmp_path, arguments=[str(bag), '--include-hidden-topics'])
+    topic = f'{ACTION}/_action/feedback'
+    try:
+        deadline = time.monotonic() + 20.0
+        while f'recording {topic}' not in recorder.output():
+            assert time.monotonic() < deadline, recorder.output()
+            time.sleep(0.1)
+        goal = goal_of([point(t, q) for t, q in WAYPOINTS[:1]],
+                       goal_time_tolerance=Duration(sec=2))
+        assert arm.run(goal).status == SUCCEEDED
+    finally:
+        assert recorder.stop() == 0, recorder.output()
+    store = get_typestore(Stores.EMPTY)
+    with Reader(bag) as reader:
+        [connection] = [c for c in reader.connections if c.topic == topic]
+        assert connection.msgtype == 'control_msgs/action/FollowJointTrajectory_FeedbackMessage'
+        store.register(get_types_from_msg(connection.msgdef.data, connection.msgtype))
+        raws = [raw for _, _, raw in reader.messages([connection])]
+    assert len(raws) >= 15, len(raws)  # 20 Hz over the 1 s goal
+    for raw in raws:
+        theirs = store.deserialize_cdr(raw, connection.msgtype)
+        ours = deserialize_message(raw, FollowJointTrajectory.Impl.FeedbackMessage)
+        assert bytes(theirs.goal_id.uuid) == bytes(ours.goal_id.uuid)
+        assert list(theirs.feedback.joint_names) == list(ours.feedback.joint_names) == NAMES
+        for field in ('desired', 'actual', 'error'):
+            assert list(getattr(theirs.feedback, field).positions) == list(
+                getattr(ours.feedback, field).positions)
+
+
 def _shifted(names):
     return goal_of([point(1.0, [0.1, 0.2, 0.0, 0.05])], names=names)
 

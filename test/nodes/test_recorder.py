@@ -97,3 +97,43 @@ def test_an_existing_bag_is_refused(tmp_path):
     recorder = NodeProcess('scara_runtime', 'bag_recorder', params_file=None,
                            log_dir=tmp_path, arguments=[str(tmp_path / 'full')])
     assert recorder.process.wait(30) == 2 and 'not empty' in recorder.output()
+
+
+@pytest.mark.parametrize('hidden', [False, True])
+def test_hidden_topics_only_when_asked_and_what_cannot_be_recorded_is_named_once(
+        ros_client, tmp_path, hidden):
+    """Beside a controller (its follow_joint_trajectory action has the hidden topics
+    _action/status and _action/feedback): left out by default, as ros2 bag record does;
+    with --include-hidden-topics the status is recorded. The feedback's type comes from
+    control_msgs' .action file (test_follow_joint_trajectory reads such a bag back):
+    with that package's prefix taken out of AMENT_PREFIX_PATH it cannot be recorded,
+    and it is named once over 3 s of discovery polls (every 0.2 s), not each time."""
+    import os
+    namespace = f'/hidden_{int(hidden)}'
+    controller = NodeProcess('scara_dynamics', 'computed_torque_controller',
+                             namespace=namespace, log_dir=tmp_path)
+    bag = tmp_path / 'bag'
+    prefixes = [p for p in os.environ['AMENT_PREFIX_PATH'].split(':')
+                if not p.rstrip('/').endswith('/control_msgs')]
+    recorder = NodeProcess('scara_runtime', 'bag_recorder', namespace=namespace,
+                           params_file=None, log_dir=tmp_path,
+                           arguments=[str(bag)] + (['--include-hidden-topics'] if hidden else []),
+                           env={'AMENT_PREFIX_PATH': ':'.join(prefixes)})
+    try:
+        deadline = time.monotonic() + 20.0
+        while f'recording {namespace}/controller_state' not in recorder.output():
+            assert time.monotonic() < deadline, recorder.output()
+            time.sleep(0.1)
+        time.sleep(3.0)
+    finally:
+        assert recorder.stop() == 0, recorder.output()
+        controller.stop()
+    out = recorder.output()
+    status = f'{namespace}/computed_torque_controller/follow_joint_trajectory/_action/status'
+    feedback = status.replace('/status', '/feedback')
+    with Reader(bag) as reader:
+        topics = {c.topic for c in reader.connections}
+    assert (status in topics) == hidden, (topics, out)
+    assert f'{namespace}/controller_state' in topics and feedback not in topics
+    assert out.count(f'{feedback} not recorded: no definition of control_msgs/action/'
+                     'FollowJointTrajectory') == (1 if hidden else 0), out

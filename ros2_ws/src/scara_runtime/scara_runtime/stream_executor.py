@@ -65,6 +65,8 @@ from .sim_time import ClockedSchedule
 from .throttled_log import ThrottledLog
 
 _PR_SET_TIMERSLACK = 29
+#: How long an error is given to turn out a shutdown's (s).
+SHUTDOWN_RACE_S = 1.0
 #: How often (ns) the parameter services of the nodes are waited on.
 PARAMETER_POLL_NS = 50_000_000
 #: The longest wait while a task is pending (ns).
@@ -84,6 +86,19 @@ def reduce_timer_slack(nanoseconds: int = 1000) -> None:
         ctypes.CDLL(None).prctl(_PR_SET_TIMERSLACK, nanoseconds, 0, 0, 0)
     except (OSError, AttributeError):
         pass
+
+
+def _shutting_down(context) -> bool:
+    """Whether an error the executor met is a shutdown's: rclpy's signal handler shuts the
+    context down from a thread of its own, so a take or a wait in flight can fail
+    (\"Unable to convert call argument\") a moment before ``context.ok()`` turns false.
+    Waits up to SHUTDOWN_RACE_S for it to."""
+    deadline = time.monotonic() + SHUTDOWN_RACE_S
+    while context.ok():
+        if time.monotonic() >= deadline:
+            return False
+        time.sleep(0.01)
+    return True
 
 
 class StreamExecutor:
@@ -172,7 +187,7 @@ class StreamExecutor:
         try:
             self._run_schedules(context, schedules)
         except Exception:
-            if context.ok():
+            if not _shutting_down(context):
                 raise
         finally:
             server.join(2 * self.poll_ns * 1e-9 + 1.0)
@@ -207,7 +222,7 @@ class StreamExecutor:
             while context.ok():  # again whenever a node adds or removes an entity
                 self._spin_entities(context)
         except Exception:
-            if context.ok():
+            if not _shutting_down(context):
                 raise
             # shut down by SIGINT/SIGTERM in the middle of a wait or a take: done
 

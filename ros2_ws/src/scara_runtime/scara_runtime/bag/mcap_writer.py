@@ -81,15 +81,68 @@ def message_definition(type_name: str, read_msg: Callable[[str, str], str]) -> s
     return '\n'.join(parts) + '\n'
 
 
+#: The messages rosidl generates for an action X (pkg/action/X_<part>), and their fields
+#: beyond the .action file's three sections (Goal, Result, Feedback).
+_ACTION_MESSAGES = {
+    'FeedbackMessage': ('unique_identifier_msgs/UUID goal_id\n'
+                        '{package}/{action}_Feedback feedback\n'),
+    'SendGoal_Request': 'unique_identifier_msgs/UUID goal_id\n{package}/{action}_Goal goal\n',
+    'SendGoal_Response': 'bool accepted\nbuiltin_interfaces/Time stamp\n',
+    'GetResult_Request': 'unique_identifier_msgs/UUID goal_id\n',
+    'GetResult_Response': 'int8 status\n{package}/{action}_Result result\n',
+}
+_ACTION_SECTIONS = ('Goal', 'Result', 'Feedback')  # the .action file's, in its order
+
+
+def action_message(package: str, name: str, read_action: Callable[[str, str], str]) -> str:
+    """The .msg text of a message rosidl generates for an action (``X_Goal``, ``X_Feedback``,
+    ``X_FeedbackMessage``, ``X_SendGoal_Request`` ...), from the action's .action file
+    (``read_action(package, X)``); its own types named pkg/X_Part, as its fields are."""
+    for part in sorted((*_ACTION_MESSAGES, *_ACTION_SECTIONS), key=len, reverse=True):
+        if name.endswith('_' + part) and len(name) > len(part) + 1:
+            action = name[:-len(part) - 1]
+            break
+    else:
+        raise BagError(f'{package}/{name}: not a message of an action')
+    if part in _ACTION_MESSAGES:
+        read_action(package, action)  # the action must exist
+        return _ACTION_MESSAGES[part].format(package=package, action=action)
+    sections = re.split(r'^---[ \t]*$', read_action(package, action), flags=re.M)
+    if len(sections) != 3:
+        raise BagError(f'{package}/action/{action}.action: expected three sections '
+                       f'separated by ---, found {len(sections)}')
+    return sections[_ACTION_SECTIONS.index(part)].strip('\n') + '\n'
+
+
 def share_msg_reader(prefixes: Iterable[str]) -> Callable[[str, str], str]:
-    """read_msg over ament prefixes (e.g. $AMENT_PREFIX_PATH): <prefix>/share/<pkg>/msg/<T>.msg."""
+    """read_msg over ament prefixes (e.g. $AMENT_PREFIX_PATH): <prefix>/share/<pkg>/msg/<T>.msg,
+    or for the messages of an action, its <prefix>/share/<pkg>/action/<X>.action
+    (action_message)."""
     prefixes = [pathlib.Path(p) for p in prefixes if p]
 
-    def read_msg(package: str, name: str) -> str:
+    def find(package: str, kind: str, name: str) -> str | None:
         for prefix in prefixes:
-            path = prefix / 'share' / package / 'msg' / f'{name}.msg'
+            path = prefix / 'share' / package / kind / f'{name}.{kind}'
             if path.exists():
                 return path.read_text()
+        return None
+
+    def read_action(package: str, action: str) -> str:
+        text = find(package, 'action', action)
+        if text is None:
+            raise BagError(f'no definition of {package}/action/{action} under the ament '
+                           'prefixes')
+        return text
+
+    def read_msg(package: str, name: str) -> str:
+        text = find(package, 'msg', name)
+        if text is not None:
+            return text
+        try:
+            return action_message(package, name, read_action)
+        except BagError as error:
+            if 'not a message of an action' not in str(error):
+                raise
         raise BagError(f'no definition of {package}/msg/{name} under the ament prefixes')
     return read_msg
 

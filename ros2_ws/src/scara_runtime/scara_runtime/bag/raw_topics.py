@@ -5,7 +5,11 @@ are, transient-local when they all are) and a 1000-message queue; each topic's t
 ros2msg definition (bag.mcap_writer) and type hash come with it.
 
 By default a node takes every topic under its namespace and ``/tf``, ``/tf_static``
-(with robot_description they make a scene: Foxglove draws the arm moving).
+(with robot_description they make a scene: Foxglove draws the arm moving), except the
+hidden ones (a name token starting with ``_``: an action's ``_action/status`` and
+``_action/feedback``), as ``ros2 bag record`` does unless ``--include-hidden-topics``.
+A topic that cannot be taken (no definition of its type here) is named once, and not
+looked at again.
 Hosted in the scara_container beside the publishers of a topic, a node gets its
 bytes in-process instead (runtime.intra_process.attach_raw): serialized once, no
 DDS write or take.
@@ -19,7 +23,6 @@ from typing import Callable
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from ..intra_process import attach_raw
-from ..throttled_log import ThrottledLog
 
 from .mcap_writer import INFINITE, BagError, message_definition, share_msg_reader
 
@@ -60,14 +63,20 @@ class RawTopic:
     type_hash: str
 
 
-def default_topics(node: Node) -> Callable[[str], bool]:
+def hidden(topic: str) -> bool:
+    """A hidden topic, as ROS 2 names it: one of its tokens starts with ``_``."""
+    return any(token.startswith('_') for token in topic.split('/'))
+
+
+def default_topics(node: Node, include_hidden: bool = False) -> Callable[[str], bool]:
     """Every topic under ``node``'s namespace, and /tf and /tf_static (and /clock when the
-    node runs on simulated time)."""
+    node runs on simulated time); hidden topics only with ``include_hidden``."""
     namespace = node.get_namespace()
     prefix = namespace if namespace.endswith('/') else namespace + '/'
     wide = _TF + (('/clock',) if node.get_parameter('use_sim_time').value else ())
     return lambda topic: ((topic in wide or topic.startswith(prefix))
-                          and not topic.endswith(_NEVER))
+                          and not topic.endswith(_NEVER)
+                          and (include_hidden or not hidden(topic)))
 
 
 class RawTopics:
@@ -79,7 +88,7 @@ class RawTopics:
                  on_topic: Callable[[RawTopic], Callable[[bytes, dict], None]],
                  doing: str = 'recording') -> None:
         self.node, self.wants, self.on_topic, self.doing = node, wants, on_topic, doing
-        self.log = ThrottledLog(node.get_logger())
+        self.refused: set[str] = set()  # named once, never looked at again
         self.read_msg = share_msg_reader(os.environ.get('AMENT_PREFIX_PATH', '').split(':'))
         self.subscriptions: dict[str, object] = {}
         node.create_timer(0.2, self.discover)
@@ -87,7 +96,7 @@ class RawTopics:
     def discover(self) -> None:
         node = self.node
         for topic, types in node.get_topic_names_and_types():
-            if topic in self.subscriptions or not self.wants(topic):
+            if topic in self.subscriptions or topic in self.refused or not self.wants(topic):
                 continue
             publishers = node.get_publishers_info_by_topic(topic)
             if not publishers:
@@ -97,8 +106,9 @@ class RawTopics:
                 definition = message_definition(type_name, self.read_msg)
                 message_type = _import_type(type_name)
             except (BagError, ImportError, AttributeError, ValueError) as error:
-                self.log.warning(topic, f'{topic} not {self.doing.replace("ing", "ed")}: '
-                                 f'{error}')
+                self.refused.add(topic)
+                node.get_logger().warning(f'{topic} not {self.doing.replace("ing", "ed")}: '
+                                          f'{error}')
                 continue
             reliable = all(p.qos_profile.reliability == ReliabilityPolicy.RELIABLE
                            for p in publishers)
@@ -123,7 +133,23 @@ class RawTopics:
             node.get_logger().info(f'{self.doing} {topic} ({type_name})')
 
 
+#: An action X's generated messages (pkg/action/X_<part>) as rclpy reaches them from X.
+_ACTION_PARTS = {'Goal': ('Goal',), 'Result': ('Result',), 'Feedback': ('Feedback',),
+                 'FeedbackMessage': ('Impl', 'FeedbackMessage'),
+                 'SendGoal_Request': ('Impl', 'SendGoalService', 'Request'),
+                 'SendGoal_Response': ('Impl', 'SendGoalService', 'Response'),
+                 'GetResult_Request': ('Impl', 'GetResultService', 'Request'),
+                 'GetResult_Response': ('Impl', 'GetResultService', 'Response')}
+
+
 def _import_type(type_name: str):
     package, kind, name = type_name.split('/')
     module = __import__(f'{package}.{kind}', fromlist=[name])
+    if kind == 'action' and not hasattr(module, name):
+        for part in sorted(_ACTION_PARTS, key=len, reverse=True):
+            if name.endswith('_' + part):
+                found = getattr(module, name[:-len(part) - 1])
+                for attribute in _ACTION_PARTS[part]:
+                    found = getattr(found, attribute)
+                return found
     return getattr(module, name)

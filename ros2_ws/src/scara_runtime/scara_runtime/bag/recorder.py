@@ -1,14 +1,16 @@
 """bag_recorder: record topics to a rosbag2-compatible MCAP bag (the pip runtime has no
 rosbag2; on a full install ``ros2 bag record -s mcap`` does the same).
 
-    bag_recorder OUTPUT_DIR [TOPIC ...] --ros-args -r __ns:=/scara
+    bag_recorder OUTPUT_DIR [TOPIC ...] [--include-hidden-topics] --ros-args -r __ns:=/scara
     bag_recorder --recover OUTPUT_DIR
 
 Subscribes raw (bag.raw_topics: serialized bytes, the QoS the publishers offer) to
 every topic given, or by default to every topic under the node's namespace and
 ``/tf``, ``/tf_static`` (so that a bag with ``robot_description`` opens as a
-scene), as publishers are discovered. The bag is finished on SIGINT or SIGTERM. After a
-SIGKILL, ``--recover`` rewrites it from the chunks that reached the disk.
+scene), as publishers are discovered; hidden topics (an action's ``_action/...``)
+only with ``--include-hidden-topics``, as ``ros2 bag record`` does. The bag is
+finished on SIGINT or SIGTERM. After a SIGKILL, ``--recover`` rewrites it from the
+chunks that reached the disk.
 Under ``use_sim_time`` (``-p use_sim_time:=true``) it records ``/clock`` too, and each
 message's log time is the ROS clock when it is taken, as ``ros2 bag record
 --use-sim-time`` does.
@@ -38,7 +40,7 @@ GAP_NS = 250_000_000
 class BagRecorder(Node):
     """Thin adapter: raw subscriptions in, scara_runtime.bag.mcap_writer out."""
 
-    def __init__(self, output: str, topics: list[str]) -> None:
+    def __init__(self, output: str, topics: list[str], include_hidden: bool = False) -> None:
         super().__init__('bag_recorder')
         wanted = [self.resolve_topic_name(t) for t in topics]
         try:
@@ -51,10 +53,11 @@ class BagRecorder(Node):
         else:  # rmw's receive time
             self.log_time = operator.itemgetter('received_timestamp')
         self.topics = RawTopics(self, (lambda t: t in wanted) if wanted else
-                                default_topics(self), self._writer_of)
+                                default_topics(self, include_hidden), self._writer_of)
         namespace = self.get_namespace().rstrip('/') + '/'
         what = (', '.join(wanted) if wanted else
-                f'every topic under {namespace}, /tf and /tf_static')
+                f'every topic under {namespace}, /tf and /tf_static'
+                + (', hidden ones too' if include_hidden else ''))
         self.get_logger().info(f'recording {what} to {self.bag.directory}')
 
     def _writer_of(self, topic: RawTopic):
@@ -86,7 +89,8 @@ class BagRecorder(Node):
         super().destroy_node()
 
 
-USAGE = 'usage: bag_recorder OUTPUT_DIR [TOPIC ...] [--ros-args ...] | --recover OUTPUT_DIR'
+USAGE = ('usage: bag_recorder OUTPUT_DIR [TOPIC ...] [--include-hidden-topics] '
+         '[--ros-args ...] | --recover OUTPUT_DIR')
 
 
 def main(args=None) -> int:
@@ -104,10 +108,13 @@ def main(args=None) -> int:
             return report(argv, str(error))
         print(f'[bag_recorder] recovered {plain[1]}: {metadata["message_count"]} messages')
         return 0
+    include_hidden = '--include-hidden-topics' in plain
+    plain = [a for a in plain if a != '--include-hidden-topics']
     if not plain or plain[0].startswith('-') or any(t.startswith('-') for t in plain[1:]):
         return report(argv, USAGE)
     # batched: one wake per 10 ms takes every message that came (not a wake a message)
-    return run(lambda: BagRecorder(plain[0], plain[1:]), argv, executor='batched')
+    return run(lambda: BagRecorder(plain[0], plain[1:], include_hidden), argv,
+               executor='batched')
 
 
 if __name__ == '__main__':
