@@ -2,7 +2,7 @@
 
 The robot host runs scara_container with the simulator and the state publisher and
 records its namespace; the control host runs scara_container with the reference and
-the controller and records too (test/hosts.py's two network namespaces joined by a
+the controller and records too (test/two_hosts.py's two network namespaces joined by a
 veth pair, UDP only; needs root). The baseline, in the same run: the same two
 containers, each recording, side by side on this host (loopback, shared memory).
 Each case runs ``seconds`` (60) on the wall clock after a 10 s warm-up. Read from the
@@ -52,7 +52,7 @@ def _stamp(msg) -> int:
 
 def run_case(where: str, seconds: float, workdir: pathlib.Path) -> dict:
     sys.path.insert(0, str(ROOT / 'test'))
-    from hosts import TwoHosts  # test/hosts.py
+    from two_hosts import TwoHosts  # test/two_hosts.py
 
     hosts = TwoHosts() if where == 'two hosts' else None
     bags = {name: workdir / f'{where.replace(" ", "-")}-{name}' for name in NODES}
@@ -84,7 +84,7 @@ def run_case(where: str, seconds: float, workdir: pathlib.Path) -> dict:
             for process in processes.values():
                 if process.poll() is None:
                     process.kill()
-    from hosts import read_bag, tracking_rms
+    from two_hosts import read_bag, tracking_rms
 
     robot, control = read_bag(bags['robot']), read_bag(bags['control'])
     sent = [m for t, m in robot['/scara/joint_states'] if start <= t <= end]

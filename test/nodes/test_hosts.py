@@ -1,6 +1,6 @@
 """Across hosts: the suite split over two machines on DDS, a partition and its heal.
 
-Two test hosts (test/hosts.py: network namespaces joined by a veth pair, UDP only):
+Two test hosts (test/two_hosts.py: network namespaces joined by a veth pair, UDP only):
 the robot host runs ``launch.sh --nodes simulator,state --record``, the control host
 ``launch.sh --nodes reference,controller,kinematics,dynamics --record``, each in one
 scara_container on the wall clock (partitions are about real time). One run, in
@@ -18,7 +18,7 @@ import time
 import numpy as np
 import pytest
 from conftest import ROOT
-from hosts import MS, TwoHosts, in_window, read_bag, stamp_ns, tracking_rms
+from two_hosts import MS, TwoHosts, in_window, read_bag, stamp_ns, tracking_rms
 
 pytestmark = pytest.mark.ros
 LAUNCH = ROOT / 'scripts' / 'launch.sh'
