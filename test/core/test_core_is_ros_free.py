@@ -1,6 +1,7 @@
-"""The rooms keep their promise: nothing under ``core/`` (nor the bag writer) imports rclpy,
+"""The rooms keep their promise: nothing under ``core/`` (nor the bag writer, reader and
+playback schedule) imports rclpy,
 and every executable's module lives under ``nodes/`` (or scara_runtime's ``bag/`` for the
-recorder).
+recorder and the player).
 
 The modules are discovered from the tree, so a new core module is checked without
 being listed here.
@@ -24,9 +25,11 @@ def ros_free_modules() -> list[str]:
     paths = []
     for package in PACKAGES:
         paths += sorted((SRC / package / package / 'core').glob('*.py'))
-    # scara_runtime's ROS-free modules: the schedule arithmetic, parameter files, bag writer
+    # scara_runtime's ROS-free modules: the schedule arithmetic, parameter files, the bag
+    # writer, reader and playback schedule
     paths += [SRC / 'scara_runtime/scara_runtime' / name for name in (
-        'fixed_rate.py', 'parameter_files.py', 'bag/mcap_writer.py')]
+        'fixed_rate.py', 'parameter_files.py', 'sim_time.py', 'bag/mcap_writer.py',
+        'bag/reader.py', 'bag/playback.py')]
     return [_module(p) for p in paths if p.name != '__init__.py']
 
 
@@ -58,6 +61,7 @@ def test_every_entry_point_is_a_nodes_module_with_main():
             name, target = script.split(' = ')
             module, function = target.split(':')
             room = module.split('.')[1]
-            assert room == 'nodes' or module == 'scara_runtime.bag.recorder', script
+            assert room == 'nodes' or module in ('scara_runtime.bag.recorder',
+                                                 'scara_runtime.bag.player'), script
             path = SRC / package / (module.replace('.', '/') + '.py')
             assert f'def {function}(' in path.read_text(), script

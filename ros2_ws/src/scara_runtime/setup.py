@@ -21,6 +21,7 @@ setup(
     entry_points={
         'console_scripts': [
             'bag_recorder = scara_runtime.bag.recorder:main',
+            'bag_player = scara_runtime.bag.player:main',
         ],
     },
 )

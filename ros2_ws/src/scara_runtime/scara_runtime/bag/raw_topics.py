@@ -104,7 +104,7 @@ class RawTopics:
             type_name = types[0]
             try:
                 definition = message_definition(type_name, self.read_msg)
-                message_type = _import_type(type_name)
+                message_type = import_type(type_name)
             except (BagError, ImportError, AttributeError, ValueError) as error:
                 self.refused.add(topic)
                 node.get_logger().warning(f'{topic} not {self.doing.replace("ing", "ed")}: '
@@ -142,7 +142,7 @@ _ACTION_PARTS = {'Goal': ('Goal',), 'Result': ('Result',), 'Feedback': ('Feedbac
                  'GetResult_Response': ('Impl', 'GetResultService', 'Response')}
 
 
-def _import_type(type_name: str):
+def import_type(type_name: str):
     package, kind, name = type_name.split('/')
     module = __import__(f'{package}.{kind}', fromlist=[name])
     if kind == 'action' and not hasattr(module, name):

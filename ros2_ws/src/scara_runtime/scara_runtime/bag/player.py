@@ -1,0 +1,307 @@
+"""bag_player: put a recorded bag back on the graph, as ``ros2 bag play`` does (the pip
+runtime has no rosbag2).
+
+    bag_player BAG [--rate R] [--loop] [--delay S] [--clock [HZ]] [--topics T ...]
+               [--exclude-topics T ...] [--regex RE] [--exclude-regex RE]
+               [--start-offset S] [--playback-duration S] [--start-paused]
+               [--remap FROM:=TO ...] [--qos-profile-overrides-path FILE]
+               [--read-ahead-queue-size N] [--wait-for-subscribers S]
+               [--disable-keyboard-controls] [--ros-args ...]
+
+Messages are published at their log time (the recorder's receive time) mapped onto
+the monotonic clock at ``--rate`` (bag.playback), as the bytes recorded: a raw
+publish, never decoded. Each topic is offered the QoS its publishers offered when
+it was recorded (reliable and transient-local only where all were, with a warning
+where they differed), so a latched topic stays latched; ``--qos-profile-overrides-path``
+(rosbag2's YAML: topic: {reliability, durability, history, depth}) overrides it.
+Beyond rosbag2 (its issues #1049 and #1159): at the start, after ``--start-offset``
+and at each loop, the last message before that point of each latched topic is
+published first, so ``/tf_static`` and ``robot_description`` are never lost. Before
+the first message it waits for a subscriber of each topic, then SETTLE_NS for their
+readers to match it, ``--wait-for-subscribers`` seconds at most (2). ``--clock [HZ]``:
+/clock at HZ (40 without a value) from the bag's time. Bad arguments, a missing or
+foreign bag, a SQLite3 bag or one cut by SIGKILL: one line on stderr, exit 2. Reading
+is bag.reader's.
+"""
+from __future__ import annotations
+
+import argparse
+import re
+import sys
+import time
+
+import yaml
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosgraph_msgs.msg import Clock
+
+from ..cli import ArgumentParser
+from ..startup import StartupError, plain_arguments, report, run
+from ..stream_executor import attach_schedule
+from .playback import Playback, playback_qos, selected
+from .raw_topics import import_type
+from .reader import BagReader, BagReadError
+
+#: /clock's rate with --clock and no value (rosbag2's).
+CLOCK_HZ = 40.0
+#: After every topic has a subscriber, the time their readers get to match the player.
+SETTLE_NS = 500_000_000
+
+
+def parse(argv: list[str]) -> argparse.Namespace:
+    parser = ArgumentParser(prog='scripts/play.sh', description='Play a bag back on the graph.')
+    parser.add_argument('bag', help='a bag directory or a .mcap file')
+    parser.add_argument('--rate', type=float, default=1.0, help='playback rate (1)')
+    parser.add_argument('--loop', action='store_true', help='play again from the start')
+    parser.add_argument('--delay', type=float, default=0.0, metavar='S',
+                        help='wait S seconds before playing')
+    parser.add_argument('--clock', nargs='?', type=float, const=CLOCK_HZ, metavar='HZ',
+                        help=f'publish /clock from the bag time at HZ ({CLOCK_HZ:g})')
+    parser.add_argument('--topics', nargs='+', default=[], metavar='TOPIC')
+    parser.add_argument('--exclude-topics', nargs='+', default=[], metavar='TOPIC')
+    parser.add_argument('--regex', metavar='RE')
+    parser.add_argument('--exclude-regex', metavar='RE')
+    parser.add_argument('--start-offset', type=float, default=0.0, metavar='S')
+    parser.add_argument('--playback-duration', type=float, metavar='S')
+    parser.add_argument('--start-paused', action='store_true')
+    parser.add_argument('--remap', nargs='+', default=[], metavar='FROM:=TO')
+    parser.add_argument('--qos-profile-overrides-path', metavar='FILE')
+    parser.add_argument('--read-ahead-queue-size', type=int, default=1000, metavar='N')
+    parser.add_argument('--wait-for-subscribers', type=float, default=2.0, metavar='S')
+    parser.add_argument('--disable-keyboard-controls', action='store_true')
+    args = parser.parse_args(argv)
+    for name in ('rate', 'clock'):
+        value = getattr(args, name)
+        if value is not None and not value > 0.0:
+            parser.error(f'--{name} {value:g}: expected a positive number')
+    for name in ('delay', 'start_offset', 'wait_for_subscribers'):
+        if not getattr(args, name) >= 0.0:
+            parser.error(f'--{name.replace("_", "-")} {getattr(args, name):g}: expected a '
+                         'number of seconds >= 0')
+    if args.playback_duration is not None and not args.playback_duration > 0.0:
+        parser.error(f'--playback-duration {args.playback_duration:g}: expected a positive '
+                     'number of seconds')
+    if args.read_ahead_queue_size < 1:
+        parser.error(f'--read-ahead-queue-size {args.read_ahead_queue_size}: expected >= 1')
+    for pattern in (args.regex, args.exclude_regex):
+        if pattern is not None:
+            try:
+                re.compile(pattern)
+            except re.error as error:
+                parser.error(f'regex {pattern!r}: {error}')
+    remaps = {}
+    for item in args.remap:
+        source, sep, target = item.partition(':=')
+        if not sep or not source.startswith('/') or not target.startswith('/'):
+            parser.error(f'--remap {item}: expected /FROM:=/TO')
+        remaps[source] = target
+    args.remap = remaps
+    return args
+
+
+def _qos(settings: dict) -> QoSProfile:
+    return QoSProfile(
+        history=(HistoryPolicy.KEEP_ALL if settings.get('history') == 'keep_all'
+                 else HistoryPolicy.KEEP_LAST),
+        depth=int(settings.get('depth', 10)),
+        reliability=(ReliabilityPolicy.BEST_EFFORT if settings['reliability'] == 'best_effort'
+                     else ReliabilityPolicy.RELIABLE),
+        durability=(DurabilityPolicy.TRANSIENT_LOCAL
+                    if settings['durability'] == 'transient_local'
+                    else DurabilityPolicy.VOLATILE))
+
+
+def overrides(path: str | None) -> dict:
+    """rosbag2's QoS override file: topic: {reliability, durability, history, depth}."""
+    if path is None:
+        return {}
+    try:
+        document = yaml.safe_load(open(path, encoding='utf-8')) or {}
+    except (OSError, yaml.YAMLError) as error:
+        raise StartupError(f'--qos-profile-overrides-path {path}: {error}') from None
+    if not isinstance(document, dict) or not all(isinstance(v, dict)
+                                                 for v in document.values()):
+        raise StartupError(f'--qos-profile-overrides-path {path}: expected topic: '
+                           '{reliability, durability, history, depth} entries')
+    return {topic: {k: str(v).lower() if k != 'depth' else int(v) for k, v in value.items()}
+            for topic, value in document.items()}
+
+
+class BagPlayer(Node):
+    """Thin adapter: bag.reader's messages, bag.playback's schedule, raw publishers."""
+
+    event_driven = False
+
+    def __init__(self, args: argparse.Namespace) -> None:
+        super().__init__('bag_player')
+        try:
+            self.bag = BagReader(args.bag)
+        except BagReadError as error:
+            raise StartupError(str(error)) from None
+        unknown = [t for t in args.topics + args.exclude_topics if t not in self.bag.topics]
+        if unknown:
+            raise StartupError(f'{", ".join(unknown)}: not in {args.bag} (its topics: '
+                               f'{", ".join(sorted(self.bag.topics))})')
+        self.args = args
+        self.topics = selected(list(self.bag.topics), args.topics, args.exclude_topics,
+                               args.regex, args.exclude_regex)
+        forced = overrides(args.qos_profile_overrides_path)
+        self.publishers_of: dict[str, object] = {}
+        self.write: dict[str, object] = {}
+        self.latched: set[str] = set()
+        for name in self.topics:
+            topic = self.bag.topics[name]
+            qos, warning = playback_qos(topic.offered)
+            qos.update(forced.get(name, {}))
+            if warning:
+                self.get_logger().warning(f'{name}: {warning}')
+            try:
+                msg_type = import_type(topic.type_name)
+            except (ImportError, AttributeError, ValueError):
+                self.get_logger().warning(f'{name} not played: its type {topic.type_name} is '
+                                          'not installed here')
+                continue
+            publisher = self.create_publisher(msg_type, args.remap.get(name, name), _qos(qos))
+            self.publishers_of[name] = publisher
+            self.write[name] = publisher.handle.publish_raw  # the bytes as recorded
+            if qos['durability'] == 'transient_local':
+                self.latched.add(name)
+        self.clock_pub = (self.create_publisher(Clock, '/clock', 10)
+                          if args.clock is not None else None)
+        self.clock_msg = Clock()
+        self.first_ns = self.bag.start_ns + int(args.start_offset * 1e9)
+        self.last_ns = (self.bag.end_ns if args.playback_duration is None
+                        else min(self.bag.end_ns,
+                                 self.first_ns + int(args.playback_duration * 1e9)))
+        self.playback: Playback | None = None
+        self.messages = None
+        self.pending = None  # the next message, read ahead
+        self.next_clock_ns = None
+        self.started = time.monotonic_ns() + int(args.delay * 1e9)
+        self.played = 0
+        self.matched_at = None  # when every topic had a subscriber
+        attach_schedule(self, self)
+        what = ', '.join(f'{t} -> {args.remap[t]}' if t in args.remap else t
+                         for t in self.publishers_of)
+        self.get_logger().info(
+            f'playing {args.bag} ({(self.last_ns - self.first_ns) * 1e-9:.3f} s from '
+            f'{args.start_offset:g} s, rate {args.rate:g}{", loop" if args.loop else ""}'
+            f'{", /clock at %g Hz" % args.clock if args.clock else ""}): {what}')
+
+    # -- the schedule the StreamExecutor runs ----------------------------------------------
+
+    def start(self) -> None:
+        pass
+
+    def next_deadline(self) -> int | None:
+        if self.playback is None:  # before the start: the delay, then subscribers
+            return max(self.started, time.monotonic_ns() + 10_000_000)
+        deadlines = [self.playback.due_ns(self.pending[0])] if self.pending else []
+        if self.next_clock_ns is not None and not self.playback.paused:
+            deadlines.append(self.next_clock_ns)
+        deadlines = [d for d in deadlines if d is not None]
+        return min(deadlines) if deadlines else time.monotonic_ns() + 100_000_000
+
+    def run_due(self, now_ns: int) -> int:
+        if self.playback is None:
+            if now_ns < self.started or not self._subscribers_or_waited(now_ns):
+                return 0
+            self._begin(now_ns)
+        ran = 0
+        while self.pending is not None:
+            due = self.playback.due_ns(self.pending[0])
+            if due is None or due > now_ns:
+                break
+            self._publish(*self.pending)
+            ran += 1
+            self.pending = next(self.messages, None)
+        if self.clock_pub is not None and self.next_clock_ns is not None \
+                and now_ns >= self.next_clock_ns and not self.playback.paused:
+            self._publish_clock(self.playback.bag_ns(now_ns))
+            self.next_clock_ns += int(1e9 / self.args.clock)
+            if self.next_clock_ns < now_ns:
+                self.next_clock_ns = now_ns + int(1e9 / self.args.clock)
+        if self.pending is None:
+            if self.args.loop:
+                self._begin(now_ns)
+            else:
+                self.get_logger().info(f'played {self.played} messages: done')
+                self.context.try_shutdown()
+        return ran
+
+    # -- playing ---------------------------------------------------------------------------
+
+    def _subscribers_or_waited(self, now_ns: int) -> bool:
+        """Every topic has a subscriber, and SETTLE_NS has passed since (a publisher sees
+        its reader matched before the reader has matched it, and a volatile reader drops
+        what comes before: the first messages would be lost), or the wait is over."""
+        limit = self.started + int(self.args.wait_for_subscribers * 1e9)
+        if now_ns >= limit:
+            return True
+        if self.matched_at is None and all(p.get_subscription_count() > 0
+                                           for p in self.publishers_of.values()):
+            self.matched_at = now_ns
+        return self.matched_at is not None and now_ns >= self.matched_at + SETTLE_NS
+
+    def _begin(self, now_ns: int) -> None:
+        """From the first message (again, on a loop): the latched topics' last message
+        before that point first, then the messages in order."""
+        self._publish_latched_before(self.first_ns)
+        if self.playback is None:
+            self.playback = Playback(self.first_ns, now_ns, self.args.rate,
+                                     self.args.start_paused)
+        else:
+            self.playback.seek(self.first_ns, now_ns)
+        self.messages = self.bag.messages(list(self.publishers_of), self.first_ns,
+                                          self.last_ns)
+        self.pending = next(self.messages, None)
+        if self.clock_pub is not None:
+            self.next_clock_ns = now_ns
+
+    def _publish_latched_before(self, point_ns: int) -> None:
+        if point_ns <= self.bag.start_ns or not self.latched:
+            return
+        last = {}
+        for log_time, topic, data in self.bag.messages(sorted(self.latched), None,
+                                                       point_ns - 1):
+            last[topic] = (log_time, topic, data)
+        for message in last.values():
+            self._publish(*message)
+
+    def _publish(self, log_time: int, topic: str, data: bytes) -> None:
+        self.write[topic](data)
+        self.played += 1
+
+    def _publish_clock(self, bag_ns: int) -> None:
+        self.clock_msg.clock.sec, self.clock_msg.clock.nanosec = divmod(bag_ns, 1_000_000_000)
+        self.clock_pub.publish(self.clock_msg)
+
+
+def split_arguments(argv: list[str]) -> tuple[list[str], list[str]]:
+    """(the player's own arguments, the ROS ones from ``--ros-args`` to ``--`` or the end).
+    Split here, not by rcl: outside ``--ros-args`` rcl takes every ``FROM:=TO`` for a
+    remapping of its own (deprecated syntax), which would eat ``--remap``'s values."""
+    own, ros, inside = [], [], False
+    for arg in argv[1:]:
+        if arg == '--ros-args':
+            inside = True
+        elif inside and arg == '--':
+            inside = False
+            continue
+        (ros if inside else own).append(arg)
+    return own, ros
+
+
+def main(args=None) -> int:
+    argv = sys.argv if args is None else args
+    own, ros = split_arguments(argv)
+    try:
+        plain_arguments([argv[0], *ros])  # the ROS arguments, checked by rcl
+        options = parse(own)
+    except StartupError as error:
+        return report(argv, str(error))
+    return run(lambda: BagPlayer(options), [argv[0], *ros], intra_process=False)
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())
