@@ -5,7 +5,8 @@
 #                   [--exclude-topics T ...] [--regex RE] [--exclude-regex RE]
 #                   [--start-offset S] [--playback-duration S] [--start-paused]
 #                   [--remap FROM:=TO ...] [--qos-profile-overrides-path FILE]
-#                   [--wait-for-subscribers S]
+#                   [--wait-for-subscribers S] [--disable-keyboard-controls]
+# Keys in a terminal: space pause/resume, right arrow next message, up/down rate +/-10 %.
 # BAG: a bag directory (the suite's, ros2 bag record -s mcap's, rosbags') or a .mcap file.
 # Ends when the bag has played (never with --loop); SIGINT or SIGTERM stops it.
 set -euo pipefail

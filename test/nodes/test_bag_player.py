@@ -213,3 +213,46 @@ def test_loop_plays_the_window_again_until_stopped(suite_bag, capture):
     stamps = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec - T0
               for _, m in rx.messages('/p8/joint_states')]
     assert stamps[:202] == [k * MS for k in range(101)] * 2
+
+
+def test_keyboard_controls_on_a_terminal_and_the_terminal_restored(suite_bag, capture):
+    """Standard input a terminal (a pty): --start-paused holds every message until space;
+    space again pauses (nothing comes for 0.5 s), the right arrow plays exactly one
+    message, up raises the rate by 10 %; space finishes the bag. The terminal's modes are
+    as they were once the player exits."""
+    import pty
+    import termios
+
+    controller, terminal = pty.openpty()
+    before = termios.tcgetattr(terminal)
+    rx = capture({'/p9/joint_states': JointState}, 'play9')
+    process = subprocess.Popen([str(PLAY), str(suite_bag), '--start-paused',
+                                '--topics', '/play/joint_states', '--wait-for-subscribers',
+                                '10', '--remap', '/play/joint_states:=/p9/joint_states'],
+                               stdin=terminal, stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True)
+
+    def key(data: bytes, settle: float = 0.5) -> int:
+        os.write(controller, data)
+        time.sleep(settle)
+        return rx.count('/p9/joint_states')
+
+    try:
+        time.sleep(4.0)  # start-up and discovery: paused, nothing is played
+        assert rx.count('/p9/joint_states') == 0
+        assert key(b' ', 0.3) > 0  # playing
+        held = key(b' ')  # paused again
+        assert key(b'', 0.5) == held
+        assert key(b'\x1b[C') == held + 1  # the next message, and only it
+        key(b'\x1b[A', 0.2)  # rate 1.1
+        key(b' ', 0.0)  # and on to the end
+        out, _ = process.communicate(timeout=30)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    assert process.returncode == 0, out
+    assert 'rate 1.1' in out and out.count('paused at') == 1, out
+    assert rx.count('/p9/joint_states') == COUNT
+    assert termios.tcgetattr(terminal) == before  # cbreak undone
+    os.close(terminal)
+    os.close(controller)

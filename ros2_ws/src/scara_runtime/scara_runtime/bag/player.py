@@ -21,7 +21,9 @@ the first message it waits for a subscriber of each topic, then SETTLE_NS for th
 readers to match it, ``--wait-for-subscribers`` seconds at most (2). ``--clock [HZ]``:
 /clock at HZ (40 without a value) from the bag's time. Bad arguments, a missing or
 foreign bag, a SQLite3 bag or one cut by SIGKILL: one line on stderr, exit 2. Reading
-is bag.reader's.
+is bag.reader's. Keyboard controls (bag.keyboard) when standard input is a terminal:
+space pauses and resumes, the right arrow plays the next message, up and down change
+the rate by 10 %; ``--disable-keyboard-controls`` turns them off.
 """
 from __future__ import annotations
 
@@ -38,6 +40,8 @@ from rosgraph_msgs.msg import Clock
 from ..cli import ArgumentParser
 from ..startup import StartupError, plain_arguments, report, run
 from ..stream_executor import attach_schedule
+from .keyboard import HELP as KEYS_HELP
+from .keyboard import Keyboard
 from .playback import Playback, playback_qos, selected
 from .raw_topics import import_type
 from .reader import BagReader, BagReadError
@@ -180,13 +184,18 @@ class BagPlayer(Node):
         self.started = time.monotonic_ns() + int(args.delay * 1e9)
         self.played = 0
         self.matched_at = None  # when every topic had a subscriber
+        self.commands: list[str] = []  # the keyboard's, applied between ticks
+        self.keyboard = (Keyboard(self.commands.append)
+                         if Keyboard.wanted(args.disable_keyboard_controls) else None)
         attach_schedule(self, self)
         what = ', '.join(f'{t} -> {args.remap[t]}' if t in args.remap else t
                          for t in self.publishers_of)
         self.get_logger().info(
             f'playing {args.bag} ({(self.last_ns - self.first_ns) * 1e-9:.3f} s from '
             f'{args.start_offset:g} s, rate {args.rate:g}{", loop" if args.loop else ""}'
-            f'{", /clock at %g Hz" % args.clock if args.clock else ""}): {what}')
+            f'{", /clock at %g Hz" % args.clock if args.clock else ""}'
+            f'{", paused" if args.start_paused else ""}): {what}'
+            + (f'; {KEYS_HELP}' if self.keyboard else ''))
 
     # -- the schedule the StreamExecutor runs ----------------------------------------------
 
@@ -203,6 +212,8 @@ class BagPlayer(Node):
         return min(deadlines) if deadlines else time.monotonic_ns() + 100_000_000
 
     def run_due(self, now_ns: int) -> int:
+        while self.commands:
+            self._command(self.commands.pop(0), now_ns)
         if self.playback is None:
             if now_ns < self.started or not self._subscribers_or_waited(now_ns):
                 return 0
@@ -228,6 +239,30 @@ class BagPlayer(Node):
                 self.get_logger().info(f'played {self.played} messages: done')
                 self.context.try_shutdown()
         return ran
+
+    # -- keyboard ----------------------------------------------------------------------------
+
+    def _command(self, command: str, now_ns: int) -> None:
+        """A key's command (bag.keyboard), between ticks."""
+        clock = self.playback
+        if clock is None:  # before the start: only pausing makes sense
+            if command == 'toggle':
+                self.args.start_paused = not self.args.start_paused
+                start = 'paused' if self.args.start_paused else 'playing'
+                self.get_logger().info(f'will start {start}')
+            return
+        at = f'{(clock.bag_ns(now_ns) - self.bag.start_ns) * 1e-9:.3f} s'
+        if command == 'toggle':
+            (clock.resume if clock.paused else clock.pause)(now_ns)
+            self.get_logger().info(f'{"paused" if clock.paused else "resumed"} at {at}')
+        elif command == 'next':
+            if clock.paused and self.pending is not None:
+                clock.seek(self.pending[0], now_ns)
+                self._publish(*self.pending)
+                self.pending = next(self.messages, None)
+        elif command in ('faster', 'slower'):
+            clock.set_rate(clock.rate * (1.1 if command == 'faster' else 1 / 1.1), now_ns)
+            self.get_logger().info(f'rate {clock.rate:.3g}')
 
     # -- playing ---------------------------------------------------------------------------
 
@@ -271,6 +306,11 @@ class BagPlayer(Node):
     def _publish(self, log_time: int, topic: str, data: bytes) -> None:
         self.write[topic](data)
         self.played += 1
+
+    def destroy_node(self) -> None:
+        if self.keyboard is not None:
+            self.keyboard.close()  # the terminal as it was
+        super().destroy_node()
 
     def _publish_clock(self, bag_ns: int) -> None:
         self.clock_msg.clock.sec, self.clock_msg.clock.nanosec = divmod(bag_ns, 1_000_000_000)
