@@ -75,3 +75,56 @@ def test_nothing_runs_before_start():
 def test_a_non_positive_period_is_refused():
     with pytest.raises(ValueError):
         FixedRate(0, lambda k: None)
+
+
+class SlewedClock:
+    """A wall clock running ``rate`` times as fast as the monotonic one (a slewing NTP),
+    plus any step set in ``step``."""
+
+    def __init__(self, rate: float) -> None:
+        self.rate, self.step, self.mono = rate, 0, 0
+        self.origin = 1_800_000_000 * 10**9
+
+    def __call__(self) -> int:
+        return self.origin + int(self.mono * self.rate) + self.step
+
+
+def test_on_the_wall_grid_ticks_follow_a_slewed_wall_clock():
+    """The wall clock 0.5 % fast (5 ms a second): over 20 s of monotonic time the ticks
+    come as the wall clock reaches each stamp, 20.1 s of stamps, never more than a period
+    behind it; a plain monotonic schedule would be 100 ms behind by then."""
+    import time as clock
+    wall = SlewedClock(1.005)
+    ran = []
+    rate = FixedRate(MS, ran.append, wall_clock=wall)
+    real = clock.monotonic_ns
+    try:
+        clock.monotonic_ns = lambda: wall.mono  # start() reads the monotonic clock
+        rate.start()
+    finally:
+        clock.monotonic_ns = real
+    for now in range(0, 20_000 * MS, MS // 4):
+        wall.mono = now
+        rate.run_due(now)
+        assert 0 <= wall() - rate.stamp_ns(rate.k) + MS <= MS + MS // 4 + 10, now
+    assert rate.k == pytest.approx(20_100, abs=2)
+    assert ran == list(range(rate.k))  # every stamp, none skipped
+
+
+def test_a_step_of_the_wall_clock_moves_the_stamps_not_the_deadlines():
+    import time as clock
+    wall = SlewedClock(1.0)
+    rate = FixedRate(MS, lambda k: None, wall_clock=wall)
+    real = clock.monotonic_ns
+    try:
+        clock.monotonic_ns = lambda: 0
+        rate.start()
+    finally:
+        clock.monotonic_ns = real
+    wall.mono = 10 * MS
+    rate.run_due(10 * MS)
+    before = rate.stamp_ns(rate.k)
+    wall.step = -3600 * 10**9  # set back an hour
+    wall.mono = 11 * MS
+    assert rate.run_due(11 * MS) == 1  # still due by the monotonic clock: no hour's wait
+    assert rate.stamp_ns(rate.k) == before + MS - 3600 * 10**9  # the stamps went with it
