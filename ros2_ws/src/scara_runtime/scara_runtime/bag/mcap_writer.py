@@ -94,16 +94,27 @@ _ACTION_MESSAGES = {
 _ACTION_SECTIONS = ('Goal', 'Result', 'Feedback')  # the .action file's, in its order
 
 
+#: Every message rosidl generates for an action X is named X_<one of these>.
+ACTION_PARTS = (*_ACTION_SECTIONS, *_ACTION_MESSAGES)
+
+
+def split_action_type(name: str) -> tuple[str, str] | None:
+    """(X, part) of a message name an action X generates (``X_FeedbackMessage`` ->
+    (X, 'FeedbackMessage')); None for any other name."""
+    for part in sorted(ACTION_PARTS, key=len, reverse=True):
+        if name.endswith('_' + part) and len(name) > len(part) + 1:
+            return name[:-len(part) - 1], part
+    return None
+
+
 def action_message(package: str, name: str, read_action: Callable[[str, str], str]) -> str:
     """The .msg text of a message rosidl generates for an action (``X_Goal``, ``X_Feedback``,
     ``X_FeedbackMessage``, ``X_SendGoal_Request`` ...), from the action's .action file
     (``read_action(package, X)``); its own types named pkg/X_Part, as its fields are."""
-    for part in sorted((*_ACTION_MESSAGES, *_ACTION_SECTIONS), key=len, reverse=True):
-        if name.endswith('_' + part) and len(name) > len(part) + 1:
-            action = name[:-len(part) - 1]
-            break
-    else:
+    split = split_action_type(name)
+    if split is None:
         raise BagError(f'{package}/{name}: not a message of an action')
+    action, part = split
     if part in _ACTION_MESSAGES:
         read_action(package, action)  # the action must exist
         return _ACTION_MESSAGES[part].format(package=package, action=action)
@@ -138,11 +149,8 @@ def share_msg_reader(prefixes: Iterable[str]) -> Callable[[str, str], str]:
         text = find(package, 'msg', name)
         if text is not None:
             return text
-        try:
+        if split_action_type(name) is not None:
             return action_message(package, name, read_action)
-        except BagError as error:
-            if 'not a message of an action' not in str(error):
-                raise
         raise BagError(f'no definition of {package}/msg/{name} under the ament prefixes')
     return read_msg
 

@@ -24,7 +24,8 @@ from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from ..intra_process import attach_raw
 
-from .mcap_writer import INFINITE, BagError, message_definition, share_msg_reader
+from .mcap_writer import (INFINITE, BagError, message_definition, share_msg_reader,
+                          split_action_type)
 
 _NEVER = ('/rosout', '/parameter_events')
 #: Recorded by default beside the namespace's topics: with robot_description they make a
@@ -145,11 +146,10 @@ _ACTION_PARTS = {'Goal': ('Goal',), 'Result': ('Result',), 'Feedback': ('Feedbac
 def import_type(type_name: str):
     package, kind, name = type_name.split('/')
     module = __import__(f'{package}.{kind}', fromlist=[name])
-    if kind == 'action' and not hasattr(module, name):
-        for part in sorted(_ACTION_PARTS, key=len, reverse=True):
-            if name.endswith('_' + part):
-                found = getattr(module, name[:-len(part) - 1])
-                for attribute in _ACTION_PARTS[part]:
-                    found = getattr(found, attribute)
-                return found
+    split = split_action_type(name) if kind == 'action' else None
+    if split is not None and not hasattr(module, name):
+        found = getattr(module, split[0])
+        for attribute in _ACTION_PARTS[split[1]]:
+            found = getattr(found, attribute)
+        return found
     return getattr(module, name)

@@ -64,6 +64,7 @@ class BagReader:
 
     def __init__(self, path) -> None:
         path = pathlib.Path(path)
+        self._metadata: dict[str, dict] = {}  # metadata.yaml's topics, when there is one
         if not path.exists():
             raise BagReadError(f'{path}: no such bag (a bag directory or a .mcap file)')
         if path.is_dir():
@@ -98,7 +99,6 @@ class BagReader:
             if list(directory.glob('*.db3')):
                 raise BagReadError(_DB3.format(path=directory))
             files = sorted(directory.glob('*.mcap'))
-            self._metadata = {}
         missing = [str(f) for f in files if not f.exists()]
         if missing or not files:
             raise BagReadError(f'{directory}: not a bag: '
@@ -120,7 +120,7 @@ class BagReader:
             raise BagReadError(f'{file}: not an MCAP file ({error})') from None
         if summary is None or summary.statistics is None:
             raise cut
-        metadata = getattr(self, '_metadata', {})
+        metadata = self._metadata
         channels = {}
         for channel_id, channel in summary.channels.items():
             schema = summary.schemas.get(channel.schema_id)
