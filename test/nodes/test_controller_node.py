@@ -1,6 +1,7 @@
 """computed_torque_controller alone, fed by the test over DDS: the law, the stamp
 alignment, the name mapping, the trajectory input and every watchdog case."""
 import math
+import signal
 import time
 
 import numpy as np
@@ -92,8 +93,10 @@ class Link:
 
 @pytest.fixture(scope='module')
 def link(ros_client, start_node, capture):
-    start_node('scara_dynamics', 'computed_torque_controller')
-    return Link(ros_client, capture)
+    controller = start_node('scara_dynamics', 'computed_torque_controller')
+    link = Link(ros_client, capture)
+    link.controller = controller
+    return link
 
 
 def test_effort_is_the_computed_torque_law(link):
@@ -184,6 +187,27 @@ def test_old_joint_state_gives_gravity_hold(link):
     state, effort = link.state(now - 1_000_000_000, q)  # stamped a second ago
     assert state.mode == ControllerState.MODE_SAFE
     np.testing.assert_allclose(effort, gravity(q), atol=1e-12)
+
+
+def test_joint_states_of_a_stall_shorter_than_0_1_s_are_all_answered(link):
+    """The controller stopped (SIGSTOP) while 50 joint states (50 ms at 1 kHz) arrive, as
+    a busy machine may stall it: once it runs again it answers each one, on its own stamp
+    (a subscription that kept the last 10 would answer only 10)."""
+    q = [0.1, 0.0, 0.0, 0.1]
+    start = time.time_ns()
+    link.setpoint(start, q)
+    before = link.out.count('/scara/controller_state')
+    stamps = [start + k * 1_000_000 for k in range(1, 51)]
+    link.controller.process.send_signal(signal.SIGSTOP)
+    try:
+        for stamp in stamps:
+            link.state(stamp, q, wait=False)
+        time.sleep(0.05)  # the DDS thread takes them in; the executor does not run
+    finally:
+        link.controller.process.send_signal(signal.SIGCONT)
+    link.out.wait_for('/scara/controller_state', before + len(stamps), timeout=5.0)
+    answered = {stamp_of(m) for _, m in link.out.messages('/scara/controller_state', before)}
+    assert set(stamps) <= answered, f'{len(set(stamps) - answered)} of 50 never answered'
 
 
 def test_without_joint_states_the_watchdog_publishes_the_safe_output(link):

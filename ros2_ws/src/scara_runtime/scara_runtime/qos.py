@@ -13,3 +13,8 @@ STREAM_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
 PUBLISH_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=100,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
+#: The controller's joint states, every one of which it answers: keep last 100 like their
+#: publisher, so that a controller stalled for less than 0.1 s (a busy machine, a
+#: scheduler's hiccup) answers the states of the stall late instead of never seeing
+#: them (with 10, a stall of 13 ms lost 3 across hosts).
+ANSWERED_QOS = PUBLISH_QOS

@@ -58,7 +58,7 @@ from scara_kinematics.robot_parameters import declare_robot
 from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.parameters import (LiveSettings, declare_bool, declare_choice, declare_float,
                                       declare_floats)
-from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
+from scara_runtime.qos import ANSWERED_QOS, PUBLISH_QOS, STREAM_QOS
 from scara_runtime.startup import run
 from scara_runtime.stream_executor import steady_clock_ns
 from scara_runtime.throttled_log import ThrottledLog
@@ -133,7 +133,7 @@ class ComputedTorqueController(Node):
         self.create_subscription(JointTrajectory, 'trajectory', self.on_trajectory, STREAM_QOS)
         self.reference_sub = self.create_subscription(JointSetpoint, 'reference',
                                                       self.on_setpoint, STREAM_QOS)
-        self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
+        self.create_subscription(JointState, 'joint_states', self.on_state, ANSWERED_QOS)
         say_what_is_missing(self, ['joint_states', 'reference'])
         self.watchdog_timer = self.create_timer(settings.timeout / 2.0, self.on_watchdog)
         self.lockstep = declare_bool(
