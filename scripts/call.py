@@ -16,6 +16,13 @@ from scara_runtime.cli import ArgumentParser
 from scara_runtime.services import ServiceTimeout, call, wait_for_service
 
 
+#: call.sh player ACTION: (the service's name under the player, its rosbag2_interfaces type)
+PLAYER = {'pause': ('pause', 'Pause'), 'resume': ('resume', 'Resume'),
+          'toggle': ('toggle_paused', 'TogglePaused'), 'is-paused': ('is_paused', 'IsPaused'),
+          'next': ('play_next', 'PlayNext'), 'get-rate': ('get_rate', 'GetRate'),
+          'rate': ('set_rate', 'SetRate'), 'seek': ('seek', 'Seek')}
+
+
 def _joints(text: list[str]) -> list[float]:
     return [float(v) for v in text]
 
@@ -46,7 +53,20 @@ def parse(argv: list[str]) -> argparse.Namespace:
                       'controller\'s)')
     goal.add_argument('--goal-time', type=float, default=0.0, metavar='S',
                       help='seconds after the end to reach it (default: the controller\'s)')
+    player = commands.add_parser(
+        'player', help="a bag_player's controls (rosbag2's services): pause, resume, toggle, "
+        'is-paused, next, get-rate, rate R, seek T (a bag time, s)')
+    player.add_argument('action', choices=sorted(PLAYER))
+    player.add_argument('value', nargs='?', type=float, help='the rate, or the bag time (s)')
+    player.add_argument('--node', default='bag_player', help='the player (default bag_player)')
     args = parser.parse_args(argv)
+    if args.command == 'player':
+        wants = args.action in ('rate', 'seek')
+        if wants != (args.value is not None):
+            parser.error(f'player {args.action}: ' + (
+                'expected a value' if wants else 'takes no value'))
+        if wants and not math.isfinite(args.value):
+            parser.error(f'player {args.action} {args.value}: expected a finite number')
     if not args.timeout > 0:
         parser.error(f'--timeout {args.timeout:g}: expected a positive number of seconds')
     if not args.namespace.startswith('/') or '//' in args.namespace:
@@ -65,6 +85,18 @@ def _fmt(values) -> str:
 
 
 def request_for(args: argparse.Namespace):
+    if args.command == 'player':
+        import rosbag2_interfaces.srv
+
+        name, type_name = PLAYER[args.action]
+        service_type = getattr(rosbag2_interfaces.srv, type_name)
+        request = service_type.Request()
+        if args.action == 'rate':
+            request.rate = args.value
+        elif args.action == 'seek':
+            ns = round(args.value * 1e9)
+            request.time.sec, request.time.nanosec = divmod(ns, 1_000_000_000)
+        return service_type, f'{args.node}/{name}', request
     if args.command == 'fk':
         return ComputeFK, 'compute_fk', ComputeFK.Request(positions=args.q)
     if args.command == 'jacobian':
@@ -80,6 +112,10 @@ def request_for(args: argparse.Namespace):
 
 
 def show(command: str, response) -> None:
+    if command == 'player':  # the answer's fields, as they are (none for pause, resume)
+        for field in response.get_fields_and_field_types():
+            print(f'{field}: {getattr(response, field)}')
+        return
     print(f'success: {response.success}')
     if response.message:
         print(f'message: {response.message}')
@@ -232,7 +268,7 @@ def main(argv: list[str]) -> int:
         node.destroy_node()
         rclpy.try_shutdown()
     show(args.command, response)
-    return 0 if response.success else 1
+    return 0 if getattr(response, 'success', True) else 1
 
 
 if __name__ == '__main__':

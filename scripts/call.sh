@@ -5,6 +5,8 @@
 #   scripts/call.sh jacobian 0.08 0.3 0.2 0.05
 #   scripts/call.sh trajectory --point 1 0.1 0.3 -0.2 0.05 --point 2 0.2 0.5 -0.5 0.1
 #       (a follow_joint_trajectory goal; prints its feedback; Ctrl-C cancels it)
+#   scripts/call.sh player pause|resume|toggle|is-paused|next|get-rate|rate R|seek T
+#       (a bag_player's controls, rosbag2's services; --node NAME for another player)
 # Exits 0 on success (a goal: SUCCESSFUL), 1 when the service answers success = false
 # (a goal ends otherwise), 2 on bad usage, 3 when the service or action is not there.
 # scripts/call.sh --help for the options.

@@ -91,6 +91,10 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--deployment', choices=['container', 'processes'],
                         default='container', help='one scara_container (default) or a '
                         'process per node')
+    parser.add_argument('--replay', metavar='BAG', help='play BAG (scripts/play.sh, with '
+                        '--clock) instead of simulating: the display nodes on its time')
+    parser.add_argument('--rate', type=float, help='with --replay: the playback rate (1)')
+    parser.add_argument('--loop', action='store_true', help='with --replay: play it again')
     args = parser.parse_args(argv)
     args.params_files = [str(pathlib.Path(f).resolve()) for f in layered_parameter_files(
         str(DEFAULT_PARAMS), args.params_file, not args.no_default_params)]
@@ -107,10 +111,41 @@ def parse(argv: list[str]) -> argparse.Namespace:
     args.nodes = subset(parser, args.nodes)
     args.real_time_factor = real_time_factor(parser, args.real_time_factor)
     args.sim_time = args.sim_time or args.lockstep or args.real_time_factor is not None
+    replay(parser, args, argv)
     if args.record and pathlib.Path(args.record).exists() and any(
             pathlib.Path(args.record).iterdir()):
         parser.error(f'--record {args.record}: exists and is not empty')
     return args
+
+
+#: What --replay runs beside the player: the display nodes, state_publisher only where
+#: the bag has no /tf of its own; never these options, which simulate or record.
+REPLAY_REFUSES = ('--nodes', '--record', '--lockstep', '--real-time-factor', '--sim-time',
+                  '--mode', '--profile', '--print-params')
+
+
+def replay(parser, args, argv: list[str]) -> None:
+    """Check --replay and its options; with it, ``args.bag_topics`` are the bag's topics
+    and ``args.nodes`` the display nodes that derive what the bag lacks."""
+    args.bag_topics = None
+    if args.replay is None:
+        if args.rate is not None or args.loop:
+            parser.error('--rate and --loop go with --replay BAG')
+        return
+    given = [option for option in REPLAY_REFUSES
+             if any(a == option or a.startswith(option + '=') for a in argv)]
+    if given:
+        parser.error(f'--replay plays a recorded run: not with {", ".join(given)}')
+    if args.rate is not None and not (args.rate > 0.0 and args.rate < float('inf')):
+        parser.error(f'--rate {args.rate:g}: expected a positive number')
+    from scara_runtime.bag.reader import BagReader, BagReadError
+
+    try:
+        args.bag_topics = set(BagReader(args.replay).topics)
+    except BagReadError as error:
+        parser.error(f'--replay {error}')
+    args.nodes = () if '/tf' in args.bag_topics else tuple(n for n in SUITE
+                                                           if n.key == 'state')
 
 
 def subset(parser, given: str | None) -> tuple:
@@ -192,16 +227,37 @@ def suite(args) -> tuple:
     return args.nodes + ((VIEWER,) if args.view else ()) + ((BRIDGE,) if args.foxglove else ())
 
 
+def player_command(args) -> list[str]:
+    """The bag player of --replay: /clock from the bag's time, every topic of the bag but
+    those state_publisher owns when it runs (one source of each)."""
+    owned = {'/tf_static', f'{args.namespace.rstrip("/")}/robot_description'}
+    excluded = sorted(owned & args.bag_topics) if args.nodes else []
+    return [executable('scara_runtime', 'bag_player'), str(pathlib.Path(args.replay).resolve()),
+            '--clock', '--disable-keyboard-controls',
+            # the display nodes' subscriptions, before the first message (5 s at most)
+            *(['--wait-for-subscribers', '5'] if suite(args) else []),
+            *(['--rate', repr(args.rate)] if args.rate is not None else []),
+            *(['--loop'] if args.loop else []),
+            *(['--exclude-topics', *excluded] if excluded else []),
+            '--ros-args', '-r', f'__ns:={args.namespace}']
+
+
 def commands(args) -> list[tuple[str, list[str]]]:
     ros = ros_arguments(args)
+    if args.replay is not None:  # the display nodes on the bag's time, not simulating
+        ros = ['--ros-args', *[a for path in args.params_files for a in ('--params-file', path)],
+               '-r', f'__ns:={args.namespace}', '-p', 'use_sim_time:=true']
+        if not suite(args):
+            return [('bag_player', player_command(args))]
+    started = [('bag_player', player_command(args))] if args.replay is not None else []
     if args.deployment == 'container':  # the recorder is hosted too
         record = ['--record', str(pathlib.Path(args.record).resolve())] if args.record else []
-        started = [('scara_container', [executable('scara_dynamics', 'scara_container'),
-                                        '--nodes', ','.join(n.key for n in suite(args)),
-                                        *record, *ros])]
+        started += [('scara_container', [executable('scara_dynamics', 'scara_container'),
+                                         '--nodes', ','.join(n.key for n in suite(args)),
+                                         *record, *ros])]
     else:
-        started = [(n.executable, [executable(n.package, n.executable), *ros])
-                   for n in suite(args)]
+        started += [(n.executable, [executable(n.package, n.executable), *ros])
+                    for n in suite(args)]
     return started
 
 
@@ -280,8 +336,15 @@ class Launcher:
         signal.signal(signal.SIGTERM, self.on_signal)
         args = self.args
         only = '' if args.nodes == SUITE else f' (here: {",".join(n.key for n in args.nodes)})'
-        print(f'[launch] {args.deployment} deployment in {args.namespace}{only}, simulator '
-              f'{args.mode}, reference {args.profile}; logs in {self.log_dir}', flush=True)
+        if args.replay is not None:
+            shown = ', '.join(n.key for n in suite(args)) or 'no display node'
+            tf = ('its own /tf' if '/tf' in args.bag_topics
+                  else '/tf from its joint states (state_publisher)')
+            print(f'[launch] replay of {args.replay} in {args.namespace} on its time (/clock), '
+                  f'{tf}; {shown}; logs in {self.log_dir}', flush=True)
+        else:
+            print(f'[launch] {args.deployment} deployment in {args.namespace}{only}, simulator '
+                  f'{args.mode}, reference {args.profile}; logs in {self.log_dir}', flush=True)
         if args.record and args.deployment == 'processes':
             self.recorder = self.start('bag_recorder', [
                 executable('scara_runtime', 'bag_recorder'), str(pathlib.Path(
@@ -311,6 +374,11 @@ class Launcher:
                 if process.poll() is not None:
                     died = (name, process.returncode)
                     break
+            if died == ('bag_player', 0):  # the bag played to its end
+                print('[launch] the bag has been played: stopping', flush=True)
+                del self.nodes['bag_player']
+                died = None
+                break
             if died or (clock is None and end is not None and time.monotonic() >= end):
                 break
             if clock is not None and clock.seconds() >= args.duration:

@@ -3,8 +3,9 @@
 # generator (sine), computed-torque controller, Jacobian publisher, kinematics and
 # dynamics servers. Sets up what is missing first. `scripts/launch.sh --help` for options
 # (--params-file, --namespace, --mode, --profile, --record, --duration, --log-dir,
-# --deployment). Ctrl-C or SIGTERM stops everything it started; exit 0 when all stopped
-# cleanly, 1 if a node died (it says which). On a full ROS 2 install:
+# --deployment, --nodes, --view, --foxglove; --replay BAG [--rate R] [--loop] plays a bag
+# instead of simulating). Ctrl-C or SIGTERM stops everything it started; exit 0 when all
+# stopped cleanly, 1 if a node died (it says which). On a full ROS 2 install:
 #   ros2 launch scara_dynamics scara.launch.py
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -59,10 +59,11 @@ fi
 # shellcheck disable=SC1091
 . scripts/env.sh
 # interface packages the workspace carries for the pip runtime (ros2_ws/src/control_msgs,
+# ros2_ws/src/rosbag2_interfaces,
 # ros2_ws/src/tf2_msgs):
 # built only when the ROS environment has none of its own (a full install has them)
 skip=()
-for pkg in control_msgs tf2_msgs; do
+for pkg in control_msgs rosbag2_interfaces tf2_msgs; do
   IFS=: read -r -a prefixes <<< "${AMENT_PREFIX_PATH:-}"
   for prefix in "${prefixes[@]}"; do
     case "$prefix" in "$root/ros2_ws/install"*) continue ;; esac

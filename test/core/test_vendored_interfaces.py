@@ -1,7 +1,8 @@
 """The interface packages the workspace carries for the pip runtime have upstream's type
 hashes: each RIHS01 hash that rosidl wrote for the built package equals the one rosbags
-computes, by its own implementation, from the field definitions of control_msgs' Jazzy
-release (ros-controls/control_msgs, branch jazzy, 5.x), written out here."""
+computes, by its own implementation, from the field definitions of the Jazzy releases
+written out here: control_msgs' (ros-controls/control_msgs, branch jazzy, 5.x) and
+rosbag2_interfaces' (ros2/rosbag2, branch jazzy, 0.26.x)."""
 import json
 import pathlib
 
@@ -66,3 +67,75 @@ def test_tf_message_has_the_type_hash_of_the_jazzy_type_store():
     assert built['type_name'] == 'tf2_msgs/msg/TFMessage'
     assert built['hash_string'] == get_typestore(Stores.ROS2_JAZZY).hash_rihs01(
         'tf2_msgs/msg/TFMessage')
+
+
+#: rosbag2_interfaces' services (request, response), Jazzy; the player serves eight
+ROSBAG2_SERVICES = {
+    'Burst': ('uint64 num_messages\n', 'uint64 actually_burst\n'),
+    'GetRate': ('', 'float64 rate\n'),
+    'IsPaused': ('', 'bool paused\n'),
+    'Pause': ('', ''),
+    'Play': ('builtin_interfaces/Time start_offset\n'
+             'builtin_interfaces/Duration playback_duration\n'
+             'builtin_interfaces/Time playback_until_timestamp\n', 'bool success\n'),
+    'PlayNext': ('', 'bool success\n'),
+    'Resume': ('', ''),
+    'Seek': ('builtin_interfaces/Time time\n', 'bool success\n'),
+    'SetRate': ('float64 rate\n', 'bool success\n'),
+    'Snapshot': ('', 'bool success\n'),
+    'SplitBagfile': ('', ''),
+    'Stop': ('', ''),
+    'TogglePaused': ('', ''),
+}
+#: service_msgs' (Jazzy). A .msg ``char`` is rosidl's uint8 (ROS 2's msg-to-IDL mapping),
+#: which rosbags' store keeps as char (another hash): written here as rosidl reads it.
+SERVICE_EVENT_INFO = ('uint8 REQUEST_SENT = 0\nuint8 REQUEST_RECEIVED = 1\n'
+                      'uint8 RESPONSE_SENT = 2\nuint8 RESPONSE_RECEIVED = 3\n'
+                      'uint8 event_type\nbuiltin_interfaces/Time stamp\n'
+                      'uint8[16] client_gid\nint64 sequence_number\n')
+
+
+def _service_types(name: str, request: str, response: str) -> dict:
+    """rosbags' definitions of a service as REP 2011 describes it: the type holds its
+    request, response and event messages; the event, the info and at most one of each."""
+    base = f'rosbag2_interfaces/srv/{name}'
+    types = {}
+    for text, type_name in (
+            (request, f'{base}_Request'), (response, f'{base}_Response'),
+            (f'service_msgs/ServiceEventInfo info\n{base}_Request[<=1] request\n'
+             f'{base}_Response[<=1] response\n', f'{base}_Event'),
+            (f'{base}_Request request_message\n{base}_Response response_message\n'
+             f'{base}_Event event_message\n', base)):
+        types.update(get_types_from_msg(text, type_name))
+
+    def named(value):  # rosbags files "pkg/srv/X" under pkg/srv/msg/X: put it back
+        if isinstance(value, str):
+            return value.replace('/srv/msg/', '/srv/')
+        if isinstance(value, (list, tuple)):
+            return type(value)(named(v) for v in value)
+        return value
+    return {named(key): named(value) for key, value in types.items()}
+
+
+@pytest.mark.parametrize('name', list(ROSBAG2_SERVICES))
+def test_rosbag2_interfaces_services_have_upstreams_type_hashes(name):
+    share = pathlib.Path(get_package_share_directory('rosbag2_interfaces'))
+    built = {entry['type_name']: entry['hash_string'] for entry in
+             json.loads((share / 'srv' / f'{name}.json').read_text())['type_hashes']}
+    jazzy = get_typestore(Stores.ROS2_JAZZY)
+    store = get_typestore(Stores.EMPTY)  # Jazzy's builtin_interfaces, the info as above
+    store.register({name: definition for name, definition in jazzy.fielddefs.items()
+                    if name.startswith('builtin_interfaces/')})
+    store.register(get_types_from_msg(SERVICE_EVENT_INFO, 'service_msgs/msg/ServiceEventInfo'))
+    store.register(_service_types(name, *ROSBAG2_SERVICES[name]))
+    base = f'rosbag2_interfaces/srv/{name}'
+    for type_name in (base, f'{base}_Request', f'{base}_Response', f'{base}_Event'):
+        assert built[type_name] == store.hash_rihs01(type_name), type_name
+
+
+@pytest.mark.parametrize('name', ['ReadSplitEvent', 'WriteSplitEvent'])
+def test_rosbag2_interfaces_messages_have_the_type_hash_of_the_jazzy_type_store(name):
+    share = pathlib.Path(get_package_share_directory('rosbag2_interfaces'))
+    built = json.loads((share / 'msg' / f'{name}.json').read_text())['type_hashes'][0]
+    assert built['hash_string'] == get_typestore(Stores.ROS2_JAZZY).hash_rihs01(
+        f'rosbag2_interfaces/msg/{name}')

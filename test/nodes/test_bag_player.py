@@ -256,3 +256,97 @@ def test_keyboard_controls_on_a_terminal_and_the_terminal_restored(suite_bag, ca
     assert termios.tcgetattr(terminal) == before  # cbreak undone
     os.close(terminal)
     os.close(controller)
+
+
+def test_the_services_pause_step_set_the_rate_and_seek_as_rosbag2s(suite_bag, ros_client,
+                                                                   capture):
+    """rosbag2's control services, by their names, on rosbag2_interfaces' types. The
+    clients are made in an order where the probe each one sends first (service_client:
+    the type's default request, maybe more than once) leaves nothing to guess: pause
+    while paused, a seek to time 0 (the start) at the start, a play_next counted from,
+    resume last (idempotent), toggle judged against is_paused read around it."""
+    import math
+
+    from builtin_interfaces.msg import Time
+    from ros_support import service_client
+    from rosbag2_interfaces.srv import (GetRate, IsPaused, Pause, PlayNext, Resume, Seek,
+                                        SetRate, TogglePaused)
+    from scara_runtime.services import call
+
+    node, executor = ros_client
+    rx = capture({'/p10/joint_states': JointState, '/p10/robot_description': String},
+                 'play10')
+    process = play(suite_bag, '/p10', '--start-paused', '--rate', '2',
+                   '--ros-args', '-r', '__node:=player10', '--')
+
+    def client(srv_type, name):  # the player's services are under play.sh's /scara
+        if name not in clients:
+            clients[name] = service_client(ros_client, srv_type, f'/scara/player10/{name}')
+        return clients[name]
+
+    def ask(srv_type, name, **fields):
+        return call(executor, client(srv_type, name), srv_type.Request(**fields))
+
+    def stamps(start):
+        return [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec - T0
+                for _, m in rx.messages('/p10/joint_states', start)]
+
+    def settled(topic):  # what was published has arrived (nothing more comes while paused)
+        time.sleep(0.3)
+        return rx.count(topic)
+
+    clients = {}
+    try:
+        assert ask(IsPaused, 'is_paused').paused
+        assert ask(GetRate, 'get_rate').rate == 2.0
+        for bad in (0.0, -1.0, math.nan, math.inf):
+            assert not ask(SetRate, 'set_rate', rate=bad).success, bad
+        assert ask(GetRate, 'get_rate').rate == 2.0
+        ask(Pause, 'pause')  # paused already: nothing changes
+        assert ask(Seek, 'seek', time=Time()).success  # before the bag: to its start
+        assert settled('/p10/joint_states') == 0
+        assert ask(PlayNext, 'play_next').success  # the client's probe played some too
+        played = settled('/p10/joint_states')
+        assert played >= 1 and stamps(0) == [k * MS for k in range(played)]
+        assert ask(PlayNext, 'play_next').success
+        assert settled('/p10/joint_states') == played + 1
+        assert stamps(played) == [played * MS]  # the next one, exactly one
+        # a seek to 1.5 s: the latched robot_description (logged at T0) comes first
+        described = rx.count('/p10/robot_description')
+        sec, nanosec = divmod(T0 + 1500 * MS, 10**9)
+        assert ask(Seek, 'seek', time=Time(sec=sec, nanosec=nanosec)).success
+        assert settled('/p10/robot_description') == described + 1
+        assert ask(PlayNext, 'play_next').success
+        settled('/p10/joint_states')
+        assert stamps(played + 1) == [1500 * MS]
+        end_sec = (T0 + COUNT * MS) // 10**9 + 1  # after the last message
+        assert not ask(Seek, 'seek', time=Time(sec=end_sec)).success  # refused, in place
+        assert ask(PlayNext, 'play_next').success
+        settled('/p10/joint_states')
+        assert stamps(played + 2) == [1501 * MS]
+        assert ask(SetRate, 'set_rate', rate=4.0).success
+        assert ask(GetRate, 'get_rate').rate == 4.0
+        # the same from the shell: call.sh player
+        shell = [str(ROOT / 'scripts' / 'call.sh'), 'player', '--node', 'player10']
+        asked = subprocess.run(shell + ['get-rate'], capture_output=True, text=True,
+                               timeout=60)
+        assert asked.returncode == 0 and asked.stdout.strip() == 'rate: 4.0', asked
+        refused = subprocess.run(shell + ['rate', '0'], capture_output=True, text=True,
+                                 timeout=60)
+        assert refused.returncode == 1 and 'success: False' in refused.stdout, refused
+        ask(Resume, 'resume')
+        assert not ask(IsPaused, 'is_paused').paused
+        assert not ask(PlayNext, 'play_next').success  # only while paused
+        client(TogglePaused, 'toggle_paused')  # its probe toggled: read the state after it
+        before = ask(IsPaused, 'is_paused').paused
+        ask(TogglePaused, 'toggle_paused')
+        assert ask(IsPaused, 'is_paused').paused != before
+        ask(Resume, 'resume')
+        out = finish(process)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    # the rest of the bag, in order, after 1501 ms
+    rest = stamps(played + 3)
+    assert rest == sorted(rest) and rest[-1] == (COUNT - 1) * MS, rest[-5:]
+    assert 'seek to' in out and 'refused' in out, out

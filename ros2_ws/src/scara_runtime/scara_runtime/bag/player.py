@@ -23,11 +23,17 @@ readers to match it, ``--wait-for-subscribers`` seconds at most (2). ``--clock [
 foreign bag, a SQLite3 bag or one cut by SIGKILL: one line on stderr, exit 2. Reading
 is bag.reader's. Keyboard controls (bag.keyboard) when standard input is a terminal:
 space pauses and resumes, the right arrow plays the next message, up and down change
-the rate by 10 %; ``--disable-keyboard-controls`` turns them off.
+the rate by 10 %; ``--disable-keyboard-controls`` turns them off. rosbag2's services,
+its names and rosbag2_interfaces' types: ``~/pause``, ``~/resume``, ``~/toggle_paused``,
+``~/is_paused``, ``~/play_next`` (only while paused), ``~/set_rate`` (> 0),
+``~/get_rate``, ``~/seek`` (a bag time; the start where earlier, refused after the end;
+the latched topics' last message before it first); ``play_next`` and ``seek`` asked
+before the first message are answered once playing begins, as rosbag2's are.
 """
 from __future__ import annotations
 
 import argparse
+import math
 import re
 import sys
 import time
@@ -35,9 +41,12 @@ import time
 import yaml
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rosbag2_interfaces.srv import (GetRate, IsPaused, Pause, PlayNext, Resume, Seek, SetRate,
+                                    TogglePaused)
 from rosgraph_msgs.msg import Clock
 
 from ..cli import ArgumentParser
+from ..services import Deferred, serve
 from ..startup import StartupError, plain_arguments, report, run
 from ..stream_executor import attach_schedule
 from .keyboard import HELP as KEYS_HELP
@@ -185,8 +194,10 @@ class BagPlayer(Node):
         self.played = 0
         self.matched_at = None  # when every topic had a subscriber
         self.commands: list[str] = []  # the keyboard's, applied between ticks
+        self.held_answers: list = []  # service answers held until playing begins
         self.keyboard = (Keyboard(self.commands.append)
                          if Keyboard.wanted(args.disable_keyboard_controls) else None)
+        self._create_services()
         attach_schedule(self, self)
         what = ', '.join(f'{t} -> {args.remap[t]}' if t in args.remap else t
                          for t in self.publishers_of)
@@ -240,29 +251,141 @@ class BagPlayer(Node):
                 self.context.try_shutdown()
         return ran
 
-    # -- keyboard ----------------------------------------------------------------------------
+    # -- controls: the keyboard's and the services' (between ticks, on the executor) ------
 
     def _command(self, command: str, now_ns: int) -> None:
-        """A key's command (bag.keyboard), between ticks."""
-        clock = self.playback
-        if clock is None:  # before the start: only pausing makes sense
-            if command == 'toggle':
-                self.args.start_paused = not self.args.start_paused
-                start = 'paused' if self.args.start_paused else 'playing'
-                self.get_logger().info(f'will start {start}')
-            return
-        at = f'{(clock.bag_ns(now_ns) - self.bag.start_ns) * 1e-9:.3f} s'
+        """A key's command (bag.keyboard)."""
         if command == 'toggle':
-            (clock.resume if clock.paused else clock.pause)(now_ns)
-            self.get_logger().info(f'{"paused" if clock.paused else "resumed"} at {at}')
+            self.toggle_paused(now_ns)
         elif command == 'next':
-            if clock.paused and self.pending is not None:
-                clock.seek(self.pending[0], now_ns)
-                self._publish(*self.pending)
-                self.pending = next(self.messages, None)
+            self.play_next(now_ns)
         elif command in ('faster', 'slower'):
-            clock.set_rate(clock.rate * (1.1 if command == 'faster' else 1 / 1.1), now_ns)
-            self.get_logger().info(f'rate {clock.rate:.3g}')
+            rate = self.playback.rate if self.playback else self.args.rate
+            self.set_rate(rate * (1.1 if command == 'faster' else 1 / 1.1), now_ns)
+
+    def _at(self, now_ns: int) -> str:
+        return f'{(self.playback.bag_ns(now_ns) - self.bag.start_ns) * 1e-9:.3f} s'
+
+    def is_paused(self) -> bool:
+        return self.playback.paused if self.playback else self.args.start_paused
+
+    def pause(self, now_ns: int) -> None:
+        if self.playback is None:  # before the start (delay, subscribers): start paused
+            self.args.start_paused = True
+            self.get_logger().info('will start paused')
+        elif not self.playback.paused:
+            self.playback.pause(now_ns)
+            self.get_logger().info(f'paused at {self._at(now_ns)}')
+
+    def resume(self, now_ns: int) -> None:
+        if self.playback is None:
+            self.args.start_paused = False
+            self.get_logger().info('will start playing')
+        elif self.playback.paused:
+            self.playback.resume(now_ns)
+            self.get_logger().info(f'resumed at {self._at(now_ns)}')
+
+    def toggle_paused(self, now_ns: int) -> None:
+        (self.resume if self.is_paused() else self.pause)(now_ns)
+
+    def set_rate(self, rate: float, now_ns: int) -> bool:
+        if not (rate > 0.0 and math.isfinite(rate)):
+            self.get_logger().warning(f'rate {rate:g} refused: expected a positive number')
+            return False
+        if self.playback is None:
+            self.args.rate = rate
+        else:
+            self.playback.set_rate(rate, now_ns)
+        self.get_logger().info(f'rate {rate:.3g}')
+        return True
+
+    def play_next(self, now_ns: int) -> bool:
+        """The next message, now, its log time the bag's time: only while paused."""
+        if not self.is_paused():
+            self.get_logger().warning('play next refused: not paused')
+            return False
+        if self.playback is None or self.pending is None:
+            self.get_logger().warning('play next refused: ' + (
+                'not started yet' if self.playback is None else 'no message left'))
+            return False
+        self.playback.seek(self.pending[0], now_ns)
+        self._publish(*self.pending)
+        self.pending = next(self.messages, None)
+        return True
+
+    def seek(self, bag_ns: int, now_ns: int) -> bool:
+        """To bag time ``bag_ns`` (the start where earlier, as rosbag2): the latched topics'
+        last message before it first, paused or playing as before. Refused beyond the
+        played part's end."""
+        if self.playback is None:
+            self.get_logger().warning('seek refused: not started yet')
+            return False
+        if bag_ns > self.last_ns:
+            self.get_logger().warning(
+                f'seek to {bag_ns * 1e-9:.9f} s refused: after the end of what plays '
+                f'({self.last_ns * 1e-9:.9f} s)')
+            return False
+        bag_ns = max(bag_ns, self.first_ns)
+        self._publish_latched_before(bag_ns)
+        self.playback.seek(bag_ns, now_ns)
+        self.messages = self.bag.messages(list(self.publishers_of), bag_ns, self.last_ns)
+        self.pending = next(self.messages, None)
+        if self.clock_pub is not None:
+            self.next_clock_ns = now_ns
+        self.get_logger().info(f'seek to {self._at(now_ns)}')
+        return True
+
+    def _create_services(self) -> None:
+        """rosbag2's control services, with its names and rosbag2_interfaces' types."""
+        def now():
+            return time.monotonic_ns()
+
+        def empty(action):
+            def answer(request, response):
+                action(now())
+                return response
+            return answer
+
+        def is_paused(request, response):
+            response.paused = self.is_paused()
+            return response
+
+        def get_rate(request, response):
+            response.rate = self.playback.rate if self.playback else self.args.rate
+            return response
+
+        def set_rate(request, response):
+            response.success = self.set_rate(request.rate, now())
+            return response
+
+        def once_started(compute):  # as rosbag2's, answered once playing has begun
+            def answer(request, response):
+                if self.playback is not None:
+                    return compute(request, response)
+                deferred = Deferred()
+                self.held_answers.append(lambda: deferred.answer(compute(request, response)))
+                return deferred
+            return answer
+
+        @once_started
+        def play_next(request, response):
+            response.success = self.play_next(now())
+            return response
+
+        @once_started
+        def seek(request, response):
+            response.success = self.seek(
+                request.time.sec * 1_000_000_000 + request.time.nanosec, now())
+            return response
+
+        for srv_type, name, callback in (
+                (Pause, '~/pause', empty(self.pause)),
+                (Resume, '~/resume', empty(self.resume)),
+                (TogglePaused, '~/toggle_paused', empty(self.toggle_paused)),
+                (IsPaused, '~/is_paused', is_paused), (GetRate, '~/get_rate', get_rate),
+                (SetRate, '~/set_rate', set_rate), (PlayNext, '~/play_next', play_next),
+                (Seek, '~/seek', seek)):
+            serve(self, srv_type, name, callback)
 
     # -- playing ---------------------------------------------------------------------------
 
@@ -292,6 +415,8 @@ class BagPlayer(Node):
         self.pending = next(self.messages, None)
         if self.clock_pub is not None:
             self.next_clock_ns = now_ns
+        while self.held_answers:
+            self.held_answers.pop(0)()
 
     def _publish_latched_before(self, point_ns: int) -> None:
         if point_ns <= self.bag.start_ns or not self.latched:

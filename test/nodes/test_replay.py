@@ -1,0 +1,133 @@
+"""scripts/launch.sh --replay BAG: the player instead of the simulation, with /clock from
+the bag's time and the display nodes on it (use_sim_time). state_publisher derives /tf
+from the replayed joint states when the bag has no /tf, and is not started when it has;
+the launcher stops everything and exits 0 once the bag has been played. The bags are
+written here by the suite's writer, with bytes from runtime.cdr (rmw's exact CDR)."""
+import os
+import subprocess
+
+import pytest
+from conftest import ROOT
+from geometry_msgs.msg import TransformStamped
+from rosgraph_msgs.msg import Clock
+from scara_runtime.bag.mcap_writer import BagWriter, message_definition, share_msg_reader
+from scara_runtime.cdr import encoder
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
+
+pytestmark = pytest.mark.ros
+LAUNCH = ROOT / 'scripts' / 'launch.sh'
+MS = 1_000_000
+T0 = 1_700_000_000 * 10**9  # the bags' first log time
+STATES = 300  # joint states 10 ms apart: a 3 s bag
+NAMES = ['joint1', 'joint2', 'joint3', 'joint4']
+STREAM = [{'history': 'keep_last', 'depth': 100, 'reliability': 'reliable',
+           'durability': 'volatile'}]
+LATCHED = [{'history': 'keep_last', 'depth': 1, 'reliability': 'reliable',
+            'durability': 'transient_local'}]
+
+
+def state_bytes(k: int) -> bytes:
+    msg = JointState(name=NAMES, position=[0.08, 0.3 + 0.001 * k, 0.2, 0.05],
+                     velocity=[0.0, 0.1, 0.0, 0.0])
+    msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(T0 + 10 * k * MS, 10**9)
+    return encoder(JointState)(msg)
+
+
+def tf_bytes(k: int) -> bytes:
+    transform = TransformStamped(child_frame_id='recorded_link')
+    transform.header.frame_id = 'world'
+    transform.header.stamp.sec, transform.header.stamp.nanosec = divmod(T0 + 50 * k * MS,
+                                                                        10**9)
+    transform.transform.translation.x = 0.001 * k
+    transform.transform.rotation.w = 1.0
+    return encoder(TFMessage)(TFMessage(transforms=[transform]))
+
+
+def write_bag(path, namespace: str, with_tf: bool):
+    """``namespace``/joint_states at 100 Hz for 3 s and a latched robot_description; with
+    ``with_tf``, /tf at 20 Hz of a frame of its own."""
+    read = share_msg_reader(os.environ['AMENT_PREFIX_PATH'].split(':'))
+    bag = BagWriter(path)
+    topics = [(f'{namespace}/joint_states', 'sensor_msgs/msg/JointState', STREAM),
+              (f'{namespace}/robot_description', 'std_msgs/msg/String', LATCHED)]
+    if with_tf:
+        topics.append(('/tf', 'tf2_msgs/msg/TFMessage', STREAM))
+    for topic, type_name, offered in topics:
+        bag.add_topic(topic, type_name, message_definition(type_name, read), offered, '')
+    bag.write(f'{namespace}/robot_description', encoder(String)(String(data='<robot/>   ')),
+              T0)
+    for k in range(STATES):
+        bag.write(f'{namespace}/joint_states', state_bytes(k), T0 + 10 * k * MS)
+        if with_tf and k % 5 == 0:
+            bag.write('/tf', tf_bytes(k // 5), T0 + 10 * k * MS)
+    bag.close()
+    return path
+
+
+def replay(tmp_path, namespace, bag, *args, timeout=90):
+    return subprocess.run([str(LAUNCH), '--replay', str(bag), '--namespace', namespace,
+                           '--log-dir', str(tmp_path / 'logs'), *map(str, args)],
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def stamp(header) -> int:
+    return header.stamp.sec * 10**9 + header.stamp.nanosec
+
+
+def test_a_bag_without_tf_gets_it_from_its_joint_states_on_its_time(tmp_path, capture):
+    bag = write_bag(tmp_path / 'bag', '/replay_a', with_tf=False)
+    rx = capture({'/tf': TFMessage, '/clock': Clock,
+                  '/replay_a/robot_description': String}, 'replay_a')
+    result = replay(tmp_path, '/replay_a', bag, '--rate', '2')
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert '/tf from its joint states (state_publisher)' in result.stdout, result.stdout
+    assert 'the bag has been played: stopping' in result.stdout, result.stdout
+    # /clock: the bag's time, rising, within it
+    clocks = [m.clock.sec * 10**9 + m.clock.nanosec for _, m in rx.messages('/clock')]
+    assert len(clocks) > 10 and clocks == sorted(clocks)
+    assert T0 <= clocks[0] and clocks[-1] <= T0 + STATES * 10 * MS
+    # /tf from state_publisher on that time: each stamped with a replayed joint state's
+    # stamp (one every 10 ms from T0), never the wall clock's
+    stamps = {stamp(t.header) for _, m in rx.messages('/tf') for t in m.transforms}
+    replayed = {T0 + 10 * k * MS for k in range(STATES)}
+    assert len(stamps) >= 10 and stamps <= replayed, sorted(stamps - replayed)[:3]
+    # robot_description from state_publisher only: the bag's was left out (one source)
+    descriptions = [m.data for _, m in rx.messages('/replay_a/robot_description')]
+    assert descriptions and all(d.startswith('<?xml') or '<robot' in d for d in descriptions)
+    assert '<robot/>   ' not in descriptions
+
+
+def test_a_bag_with_its_own_tf_is_played_as_it_is_and_state_publisher_stays_out(
+        tmp_path, capture):
+    bag = write_bag(tmp_path / 'bag', '/replay_b', with_tf=True)
+    rx = capture({'/tf': TFMessage, '/replay_b/robot_description': String}, 'replay_b')
+    result = replay(tmp_path, '/replay_b', bag, '--rate', '2')
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert 'its own /tf; no display node' in result.stdout, result.stdout
+    assert 'started bag_player' in result.stdout and 'scara_container' not in result.stdout
+    # the bag's /tf, byte for byte and only it; its robot_description too
+    assert [data for _, data in rx.raw['/tf']] == [tf_bytes(k) for k in range(STATES // 5)]
+    assert [m.data for _, m in rx.messages('/replay_b/robot_description')] == ['<robot/>   ']
+
+
+@pytest.mark.parametrize('args, words', [
+    (['--record', '/tmp/never'], '--replay plays a recorded run: not with --record'),
+    (['--lockstep'], 'not with --lockstep'),
+    (['--rate', '0'], '--rate 0: expected a positive number'),
+])
+def test_replay_refuses_what_simulates_or_records_in_one_line(tmp_path, args, words):
+    bag = write_bag(tmp_path / 'bag', '/replay_c', with_tf=True)
+    result = replay(tmp_path, '/replay_c', bag, *args)
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert result.returncode == 2 and len(lines) == 1 and words in lines[0], result.stderr
+
+
+def test_replay_of_what_is_not_a_bag_and_rate_without_replay_get_one_line(tmp_path):
+    result = replay(tmp_path, '/replay_d', tmp_path / 'absent')
+    lines = [line for line in result.stderr.splitlines() if line.strip()]
+    assert result.returncode == 2 and len(lines) == 1 and '--replay' in lines[0], result.stderr
+    result = subprocess.run([str(LAUNCH), '--rate', '2'], capture_output=True, text=True,
+                            timeout=60)
+    assert result.returncode == 2 and '--rate and --loop go with --replay BAG' in result.stderr
