@@ -1,14 +1,22 @@
 """The viewer in a real browser (headless Chromium): the page on 127.0.0.1 draws the arm,
-and two screenshots 0.5 s apart while the sine runs show it moving. The screenshots stay
-in log/ as test output."""
+and two screenshots 0.5 s apart while the sine runs show it moving; the page's own
+camera frames the workspace (its reachable tool positions, by Pinocchio here, projected
+with the camera and scene matrices three.js renders with). The screenshots stay in
+log/ as test output."""
 import os
 import subprocess
 import time
 
+import itertools
+import json
+
 import numpy as np
+import pinocchio as pin
 import pytest
 from browser import Browser, chromium
-from conftest import ROOT
+from conftest import CONFIG, ROOT
+from scara_kinematics.core.description import load_description
+from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 
 pytestmark = pytest.mark.ros
 PORT = 7123
@@ -32,6 +40,44 @@ def orange(image) -> np.ndarray:
     """Pixels of the upper arm's material (rgba 0.95 0.55 0.1, shaded)."""
     r, g, b = image[:, :, 0], image[:, :, 1], image[:, :, 2]
     return (r - b > 0.35) & (r > g) & (g > b)
+
+
+#: The page's camera and the arm's root in three.js's world (column-major 4x4 matrices).
+CAMERA_JS = """(() => {
+  const root = viewer.scene_tree.find(['meshcat', 'scara']).object;
+  root.updateMatrixWorld(true);
+  viewer.camera.updateMatrixWorld(true);
+  return JSON.stringify({root: root.matrixWorld.elements,
+                         camera: viewer.camera.matrixWorld.elements,
+                         projection: viewer.camera.projectionMatrix.elements});
+})()"""
+
+
+def workspace_points() -> np.ndarray:
+    """The base's origin and the tool's positions (base frame, m) over a grid of the joint
+    limits (b1 and b4 at their limits, 41 values of theta2 and theta3), by Pinocchio."""
+    robot = load_description(str(CONFIG))
+    model = build_pinocchio_model(robot)
+    data = model.createData()
+    tool = model.getFrameId(robot.tool_frame)
+    lower, upper = model.lowerPositionLimit, model.upperPositionLimit
+    axes = [np.linspace(lower[k], upper[k], 2 if k in (0, 3) else 41) for k in range(4)]
+    points = [np.zeros(3)]
+    for q in itertools.product(*axes):
+        pin.framesForwardKinematics(model, data, np.array(q))
+        points.append(data.oMf[tool].translation.copy())
+    return np.array(points)
+
+
+def in_view(matrices: dict, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(normalized device coordinates (N, 2), depths (N,)) of base-frame ``points`` as the
+    page renders them: its root's world matrix, the camera's view and projection."""
+    root, camera, projection = (np.array(matrices[k]).reshape(4, 4).T
+                                for k in ('root', 'camera', 'projection'))
+    homogeneous = np.column_stack([points, np.ones(len(points))])
+    seen = homogeneous @ (np.linalg.inv(camera) @ root).T
+    clip = seen @ projection.T
+    return clip[:, :2] / clip[:, 3:4], -seen[:, 2]
 
 
 def test_the_page_draws_the_arm_moving(start_node):
@@ -61,8 +107,20 @@ def test_the_page_draws_the_arm_moving(start_node):
             time.sleep(0.5)
         time.sleep(0.5)
         second = browser.screenshot(out / 'viewer-2.png')
+        matrices = json.loads(browser.call('Runtime.evaluate', expression=CAMERA_JS,
+                                           returnByValue=True)['result']['value'])
     finally:
         browser.close()
+    # framed: the whole workspace in view, most of it filled, its centre in the middle
+    points = workspace_points()
+    ndc, depth = in_view(matrices, points)
+    assert np.all(depth > 0) and np.all(np.abs(ndc) <= 1.0), np.abs(ndc).max(axis=0)
+    # of 2 across the view: more than half its width and height (the framing fits a
+    # window as narrow as 5:4 to 90 %: this one, 900 x 700 less the bars, is wider)
+    extent = ndc.max(axis=0) - ndc.min(axis=0)
+    assert np.all(extent >= 1.1), f'the workspace spans {extent / 2} of the view'
+    middle = (ndc.max(axis=0) + ndc.min(axis=0)) / 2
+    assert np.all(np.abs(middle) < 0.1), f'the workspace is off the middle by {middle}'
     drawn = foreground(first)
     assert drawn.sum() > 500, f'{drawn.sum()} pixels off the background: the arm is not drawn'
     assert orange(first).sum() > 30, 'the upper arm\'s orange is not on the page'

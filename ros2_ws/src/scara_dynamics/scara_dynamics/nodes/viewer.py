@@ -36,15 +36,13 @@ from scara_runtime.startup import StartupError, run
 from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 
+from ..core.camera import framing
 from ..core.urdf import urdf_text
 
 GHOST_RGBA = [0.35, 0.6, 1.0, 0.35]
 #: The base frame has +y0 up (gravity along -y0): the scene turns it into Meshcat's z-up.
 Y_UP = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [0.0, 1.0, 0.0, 0.0],
                  [0.0, 0.0, 0.0, 1.0]])
-#: Where the camera looks (world, m) and from how far (Meshcat's y-up camera frame, m).
-CAMERA_TARGET = (0.3, -0.25, -0.25)
-CAMERA_OFFSET = (0.9, 0.7, 1.1)
 
 
 def serve_meshcat(host: str, port: int) -> None:
@@ -127,12 +125,18 @@ class Viewer(Node):
         self.ghost.initViewer(viewer=window)
         self.ghost.loadViewerModel(rootNodeName='reference', color=GHOST_RGBA)
         self.window = window
+        # framed (core.camera): Meshcat's orbit controls always look at the world's
+        # origin, so the world is moved instead (the arm, its ghost and trail, the grid and
+        # the axes) to put the workspace's centre there; the camera's offset is given in
+        # Meshcat's y-up camera frame, where world (x, y, z) is (x, z, -y)
+        centre, (x, y, z) = framing(self.model, Y_UP)
+        shift = np.eye(4)
+        shift[:3, 3] = -centre
         for root in ('scara', 'reference', 'trail'):
-            window[root].set_transform(Y_UP)
-        target = np.eye(4)
-        target[:3, 3] = CAMERA_TARGET
-        window['/Cameras/default'].set_transform(target)
-        window['/Cameras/default/rotated/<object>'].set_property('position', list(CAMERA_OFFSET))
+            window[root].set_transform(shift @ Y_UP)
+        for root in ('/Grid', '/Axes'):
+            window[root].set_transform(shift)
+        window['/Cameras/default/rotated/<object>'].set_property('position', [x, z, -y])
         window['/Background'].set_property('top_color', [0.95, 0.95, 0.97])
         window['/Background'].set_property('bottom_color', [0.75, 0.77, 0.8])
         q0 = self.description.initial_positions

@@ -1,0 +1,81 @@
+"""Where the viewer's camera looks, and from where: at the centre of the arm's workspace
+(the box of the tool's reachable positions and the base), from a fixed direction, at
+the nearest distance where every one of those positions is inside FILL of the view
+(vertically, and horizontally for a window at least MIN_ASPECT wide), so the
+workspace fills most of the view whatever the arm's size. Positions in m, in the
+frame ``to_world`` maps the base frame into (the viewer's z-up world). No rclpy
+import here.
+"""
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from scara_kinematics.core.batch import forward_batch
+from scara_kinematics.core.model import KinematicModel
+
+#: Meshcat's default camera: a vertical field of view of 75 degrees.
+FOV_DEG = 75.0
+#: The part of the view (of its half-height and half-width) the workspace may take.
+FILL = 0.9
+#: The narrowest window (width / height) the framing is for: 5:4.
+MIN_ASPECT = 1.25
+#: Where the camera looks from, seen from the target (world, z up): in front of the arm,
+#: to its right, and above it.
+VIEW_FROM = np.array([1.0, -0.4, 0.75])
+
+
+def workspace_points(model: KinematicModel, steps: int = 33) -> np.ndarray:
+    """The base's origin and the tool positions (base frame, m, (N, 3)) of a grid over
+    the joint limits: both limits of b1 and b4 (the tool moves linearly with them),
+    ``steps`` values of theta2 and theta3 (x0 and z0 are sums of cosines and sines of
+    them: 33 steps over at most 2 pi are 0.2 rad apart, so a missed extreme is short by
+    under 1 - cos(0.1) = 0.5 % of the arm's reach)."""
+    lower, upper = np.asarray(model.limits.lower), np.asarray(model.limits.upper)
+    axes = [np.linspace(lower[k], upper[k], 2 if k in (0, 3) else steps) for k in range(4)]
+    q = np.array(list(itertools.product(*axes)))
+    position, _ = forward_batch(model, q)
+    return np.vstack([position, np.zeros((1, 3))])
+
+
+def framing(model: KinematicModel, to_world: np.ndarray,
+            fov_deg: float = FOV_DEG) -> tuple[np.ndarray, np.ndarray]:
+    """(target, offset) in the world: the point the camera looks at, and the camera's
+    place relative to it, along VIEW_FROM (z up). The distance is the nearest that keeps
+    every workspace point inside FILL of the view (by bisection: a point's place in the
+    view shrinks toward the centre as the camera backs away); the target starts at the
+    centre of the workspace's box and is moved, a few times, across the view by the
+    offset of the workspace's projection, so that the picture is centred on it
+    (perspective makes the near side look larger)."""
+    points = workspace_points(model)
+    world = points @ np.asarray(to_world)[:3, :3].T + np.asarray(to_world)[:3, 3]
+    back = VIEW_FROM / np.linalg.norm(VIEW_FROM)
+    forward = -back
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    half = np.tan(np.radians(fov_deg) / 2.0)
+    scale = np.array([half * MIN_ASPECT, half])
+
+    def in_view(target, distance):  # (x, y) of every point, 1 at the view's edge
+        seen = world - (target + distance * back)
+        depth = seen @ forward
+        return np.column_stack([seen @ right, seen @ up]) / (depth[:, None] * scale), depth
+
+    def fitted(target) -> float:
+        near, far = 0.0, 10.0 * float(np.linalg.norm(world - target, axis=1).max()) / half
+        for _ in range(60):
+            middle = (near + far) / 2.0
+            place, depth = in_view(target, middle)
+            fits = np.all(depth > 0.0) and np.all(np.abs(place) <= FILL)
+            near, far = (near, middle) if fits else (middle, far)
+        return far
+
+    target = (world.min(axis=0) + world.max(axis=0)) / 2.0
+    for _ in range(8):
+        distance = fitted(target)
+        place, _ = in_view(target, distance)
+        middle = (place.max(axis=0) + place.min(axis=0)) / 2.0 * scale * distance
+        target = target + middle[0] * right + middle[1] * up
+    return target, fitted(target) * back
