@@ -95,6 +95,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
                         '--clock) instead of simulating: the display nodes on its time')
     parser.add_argument('--rate', type=float, help='with --replay: the playback rate (1)')
     parser.add_argument('--loop', action='store_true', help='with --replay: play it again')
+    parser.add_argument('--remap', nargs='+', default=[], metavar='FROM:=TO',
+                        help="with --replay: play the bag's topic FROM as TO (another "
+                        "robot's /arm/joint_states as /scara/joint_states)")
     args = parser.parse_args(argv)
     args.params_files = [str(pathlib.Path(f).resolve()) for f in layered_parameter_files(
         str(DEFAULT_PARAMS), args.params_file, not args.no_default_params)]
@@ -129,9 +132,13 @@ def replay(parser, args, argv: list[str]) -> None:
     and ``args.nodes`` the display nodes that derive what the bag lacks."""
     args.bag_topics = None
     if args.replay is None:
-        if args.rate is not None or args.loop:
-            parser.error('--rate and --loop go with --replay BAG')
+        if args.rate is not None or args.loop or args.remap:
+            parser.error('--rate, --loop and --remap go with --replay BAG')
         return
+    for item in args.remap:
+        source, sep, target = item.partition(':=')
+        if not sep or not source.startswith('/') or not target.startswith('/'):
+            parser.error(f'--remap {item}: expected /FROM:=/TO')
     given = [option for option in REPLAY_REFUSES
              if any(a == option or a.startswith(option + '=') for a in argv)]
     if given:
@@ -238,6 +245,7 @@ def player_command(args) -> list[str]:
             *(['--wait-for-subscribers', '5'] if suite(args) else []),
             *(['--rate', repr(args.rate)] if args.rate is not None else []),
             *(['--loop'] if args.loop else []),
+            *(['--remap', *args.remap] if args.remap else []),
             *(['--exclude-topics', *excluded] if excluded else []),
             '--ros-args', '-r', f'__ns:={args.namespace}']
 

@@ -130,4 +130,64 @@ def test_replay_of_what_is_not_a_bag_and_rate_without_replay_get_one_line(tmp_pa
     assert result.returncode == 2 and len(lines) == 1 and '--replay' in lines[0], result.stderr
     result = subprocess.run([str(LAUNCH), '--rate', '2'], capture_output=True, text=True,
                             timeout=60)
-    assert result.returncode == 2 and '--rate and --loop go with --replay BAG' in result.stderr
+    assert result.returncode == 2 and '--rate, --loop and --remap go with --replay BAG' in result.stderr
+
+
+ARM_NAMES = ['lift', 'shoulder', 'elbow', 'quill']
+
+
+def test_another_arms_bag_is_seen_through_remap_and_identified(tmp_path, capture):
+    """A bag "from a real arm": its joint states on /arm/joint_states under names of its
+    own (a closed loop run offline on the config's arm, so that what identification
+    learns can be checked), and a parameter file naming those joints. The README's two
+    commands: launch.sh --replay with --remap and --params-file shows it (state_publisher
+    turns it into /tf on its time), identify.sh --namespace /arm --prior learns it."""
+    import sys
+
+    from conftest import CONFIG
+    from offline_run import closed_loop
+    from scara_dynamics.core.profiles import checked_profile
+    from scara_kinematics.core.description import load_description
+
+    prior = load_description(str(CONFIG))
+    arm = tmp_path / 'arm.yaml'
+    text = CONFIG.read_text()
+    assert 'joint_names: [joint1, joint2, joint3, joint4]' in text
+    arm.write_text(text.replace('joint_names: [joint1, joint2, joint3, joint4]',
+                                f'joint_names: [{", ".join(ARM_NAMES)}]'))
+    profile = checked_profile('excitation', prior, 1e-3, base_frequency=0.25)
+    stamps, position, velocity, effort = closed_loop(prior, prior, profile, 9.0)
+    read = share_msg_reader(os.environ['AMENT_PREFIX_PATH'].split(':'))
+    bag = BagWriter(tmp_path / 'arm_bag')
+    forever = {'sec': 9223372036, 'nsec': 854775807}  # every key: rosbags reads them all
+    offered = [{**STREAM[0], 'deadline': forever, 'lifespan': forever,
+                'liveliness': 'automatic', 'liveliness_lease_duration': forever,
+                'avoid_ros_namespace_conventions': False}]
+    bag.add_topic('/arm/joint_states', 'sensor_msgs/msg/JointState',
+                  message_definition('sensor_msgs/msg/JointState', read), offered, '')
+    encode = encoder(JointState)
+    for k, t in enumerate(stamps):
+        msg = JointState(name=ARM_NAMES, position=list(map(float, position[k])),
+                         velocity=list(map(float, velocity[k])),
+                         effort=list(map(float, effort[k])))
+        msg.header.stamp.sec, msg.header.stamp.nanosec = divmod(T0 + int(t), 10**9)
+        bag.write('/arm/joint_states', encode(msg), T0 + int(t))
+    bag.close()
+    bag = tmp_path / 'arm_bag'
+
+    rx = capture({'/tf': TFMessage}, 'replay_e')
+    result = replay(tmp_path, '/replay_e', bag, '--params-file', arm, '--rate', '3',
+                    '--remap', '/arm/joint_states:=/replay_e/joint_states')
+    assert result.returncode == 0, result.stdout + result.stderr
+    stamps_in_tf = {stamp(t.header) for _, m in rx.messages('/tf') for t in m.transforms}
+    recorded = {T0 + int(s) for s in stamps}
+    assert len(stamps_in_tf) >= 10 and stamps_in_tf <= recorded
+
+    out = tmp_path / 'identified.yaml'
+    run = subprocess.run([sys.executable, str(ROOT / 'scripts' / 'identify.py'), str(bag),
+                          '--namespace', '/arm', '--prior', str(arm), '--out', str(out)],
+                         capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    learned = load_description(str(out))
+    assert list(learned.joint_names) == ARM_NAMES
+    assert learned.mass.sum() == pytest.approx(prior.mass.sum(), rel=1e-4)
