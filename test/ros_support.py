@@ -172,13 +172,15 @@ class Capture:
 
     Keeps (receive time ns, serialized bytes) per topic without deserializing, so
     the test process keeps up with 1 kHz streams; ``messages`` decodes on demand.
+    The topics of ``latched`` are subscribed transient-local (a latched message published
+    before this capture matched its publisher still comes).
     """
 
-    def __init__(self, topics: dict, name: str = 'capture'):
+    def __init__(self, topics: dict, name: str = 'capture', latched=()):
         import threading
 
         import rclpy
-        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
         from scara_runtime.stream_executor import StreamExecutor
 
         self.context = rclpy.Context()
@@ -190,7 +192,9 @@ class Capture:
             store = self.raw[topic]
             self.node.create_subscription(
                 msg_type, topic, lambda data, store=store: store.append((time.time_ns(), data)),
-                QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE), raw=True)
+                QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+                           durability=(DurabilityPolicy.TRANSIENT_LOCAL if topic in latched
+                                       else DurabilityPolicy.VOLATILE)), raw=True)
         executor = StreamExecutor(poll=0.05)
         executor.add_node(self.node)
         self.thread = threading.Thread(target=executor.spin, daemon=True)
@@ -233,8 +237,8 @@ def capture():
     """Capture(topics) factory; every capture is closed at the end of the module."""
     made: list[Capture] = []
 
-    def make(topics: dict, name: str = 'capture') -> Capture:
-        made.append(Capture(topics, name))
+    def make(topics: dict, name: str = 'capture', latched=()) -> Capture:
+        made.append(Capture(topics, name, latched))
         return made[-1]
 
     yield make

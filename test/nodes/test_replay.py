@@ -4,7 +4,9 @@ from the replayed joint states when the bag has no /tf, and is not started when 
 the launcher stops everything and exits 0 once the bag has been played. The bags are
 written here by the suite's writer, with bytes from runtime.cdr (rmw's exact CDR)."""
 import os
+import signal
 import subprocess
+import time
 
 import pytest
 from conftest import ROOT
@@ -76,40 +78,72 @@ def stamp(header) -> int:
     return header.stamp.sec * 10**9 + header.stamp.nanosec
 
 
+def looping(tmp_path, namespace, bag, done, *args, timeout=60.0, rx=None):
+    """launch.sh --replay BAG --loop until ``done()`` (a capture in this busy test process
+    can take a Fast DDS announcement period, 3 s, to find the player: the first round
+    may be missed, a later one is judged), then SIGINT: it must stop cleanly."""
+    process = subprocess.Popen([str(LAUNCH), '--replay', str(bag), '--loop', '--namespace',
+                                namespace, '--log-dir', str(tmp_path / 'logs'),
+                                *map(str, args)], stdout=subprocess.PIPE,
+                               stderr=subprocess.STDOUT, text=True)
+    deadline = time.monotonic() + timeout
+
+    def rx_counts():
+        return {topic: len(raw) for topic, raw in rx.raw.items()} if rx else ''
+    try:
+        while not done():
+            assert process.poll() is None, process.communicate()[0]
+            assert time.monotonic() < deadline, f'not seen in time: {rx_counts()}'
+            time.sleep(0.2)
+    finally:
+        process.send_signal(signal.SIGINT)
+        out, _ = process.communicate(timeout=60)
+    assert process.returncode == 0, out
+    return out
+
+
 def test_a_bag_without_tf_gets_it_from_its_joint_states_on_its_time(tmp_path, capture):
     bag = write_bag(tmp_path / 'bag', '/replay_a', with_tf=False)
     rx = capture({'/tf': TFMessage, '/clock': Clock,
-                  '/replay_a/robot_description': String}, 'replay_a')
-    result = replay(tmp_path, '/replay_a', bag, '--rate', '2')
-    assert result.returncode == 0, result.stdout + result.stderr
-    assert '/tf from its joint states (state_publisher)' in result.stdout, result.stdout
-    assert 'the bag has been played: stopping' in result.stdout, result.stdout
-    # /clock: the bag's time, rising, within it
+                  '/replay_a/robot_description': String}, 'replay_a',
+                 latched=['/replay_a/robot_description'])
+
+    def tf_stamps():
+        return {stamp(t.header) for _, m in rx.messages('/tf') for t in m.transforms}
+    out = looping(tmp_path, '/replay_a', bag, lambda: rx.count('/clock') > 40
+                  and len(tf_stamps()) > 20 and rx.count('/replay_a/robot_description'),
+                  '--rate', '2', rx=rx)
+    assert '/tf from its joint states (state_publisher)' in out, out
+    # /clock: the bag's time, within it, rising but where a round starts again
     clocks = [m.clock.sec * 10**9 + m.clock.nanosec for _, m in rx.messages('/clock')]
-    assert len(clocks) > 10 and clocks == sorted(clocks)
-    assert T0 <= clocks[0] and clocks[-1] <= T0 + STATES * 10 * MS
+    assert all(T0 <= c <= T0 + STATES * 10 * MS for c in clocks)
+    assert sum(b < a for a, b in zip(clocks, clocks[1:])) <= len(clocks) // 40
     # /tf from state_publisher on that time: each stamped with a replayed joint state's
     # stamp (one every 10 ms from T0), never the wall clock's
-    stamps = {stamp(t.header) for _, m in rx.messages('/tf') for t in m.transforms}
     replayed = {T0 + 10 * k * MS for k in range(STATES)}
-    assert len(stamps) >= 10 and stamps <= replayed, sorted(stamps - replayed)[:3]
+    assert tf_stamps() <= replayed, sorted(tf_stamps() - replayed)[:3]
     # robot_description from state_publisher only: the bag's was left out (one source)
     descriptions = [m.data for _, m in rx.messages('/replay_a/robot_description')]
-    assert descriptions and all(d.startswith('<?xml') or '<robot' in d for d in descriptions)
+    assert descriptions and all('<robot' in d for d in descriptions)
     assert '<robot/>   ' not in descriptions
 
 
 def test_a_bag_with_its_own_tf_is_played_as_it_is_and_state_publisher_stays_out(
         tmp_path, capture):
     bag = write_bag(tmp_path / 'bag', '/replay_b', with_tf=True)
-    rx = capture({'/tf': TFMessage, '/replay_b/robot_description': String}, 'replay_b')
-    result = replay(tmp_path, '/replay_b', bag, '--rate', '2')
-    assert result.returncode == 0, result.stdout + result.stderr
-    assert 'its own /tf; no display node' in result.stdout, result.stdout
-    assert 'started bag_player' in result.stdout and 'scara_container' not in result.stdout
-    # the bag's /tf, byte for byte and only it; its robot_description too
-    assert [data for _, data in rx.raw['/tf']] == [tf_bytes(k) for k in range(STATES // 5)]
-    assert [m.data for _, m in rx.messages('/replay_b/robot_description')] == ['<robot/>   ']
+    rx = capture({'/tf': TFMessage, '/replay_b/robot_description': String}, 'replay_b',
+                 latched=['/replay_b/robot_description'])
+    recorded = [tf_bytes(k) for k in range(STATES // 5)]
+
+    def a_whole_round() -> bool:  # the bag's /tf, byte for byte, from its first on
+        received = [data for _, data in rx.raw['/tf']]
+        starts = [i for i, data in enumerate(received) if data == recorded[0]]
+        return any(received[i:i + len(recorded)] == recorded for i in starts)
+    out = looping(tmp_path, '/replay_b', bag, a_whole_round, '--rate', '2', rx=rx)
+    assert 'its own /tf; no display node' in out, out
+    assert 'started bag_player' in out and 'scara_container' not in out
+    assert set(data for _, data in rx.raw['/tf']) <= set(recorded)  # only the bag's
+    assert {m.data for _, m in rx.messages('/replay_b/robot_description')} == {'<robot/>   '}
 
 
 @pytest.mark.parametrize('args, words', [
@@ -176,9 +210,11 @@ def test_another_arms_bag_is_seen_through_remap_and_identified(tmp_path, capture
     bag = tmp_path / 'arm_bag'
 
     rx = capture({'/tf': TFMessage}, 'replay_e')
-    result = replay(tmp_path, '/replay_e', bag, '--params-file', arm, '--rate', '3',
+    # rate 1: 9 s of playing, of which a capture found late still sees most
+    result = replay(tmp_path, '/replay_e', bag, '--params-file', arm,
                     '--remap', '/arm/joint_states:=/replay_e/joint_states')
     assert result.returncode == 0, result.stdout + result.stderr
+    assert 'the bag has been played: stopping' in result.stdout, result.stdout
     stamps_in_tf = {stamp(t.header) for _, m in rx.messages('/tf') for t in m.transforms}
     recorded = {T0 + int(s) for s in stamps}
     assert len(stamps_in_tf) >= 10 and stamps_in_tf <= recorded
