@@ -173,10 +173,11 @@ class Capture:
     Keeps (receive time ns, serialized bytes) per topic without deserializing, so
     the test process keeps up with 1 kHz streams; ``messages`` decodes on demand.
     The topics of ``latched`` are subscribed transient-local (a latched message published
-    before this capture matched its publisher still comes).
+    before this capture matched its publisher still comes). With ``source_time`` the time
+    kept is the writer's: the DDS source timestamp, when it was published.
     """
 
-    def __init__(self, topics: dict, name: str = 'capture', latched=()):
+    def __init__(self, topics: dict, name: str = 'capture', latched=(), source_time=False):
         import threading
 
         import rclpy
@@ -190,8 +191,14 @@ class Capture:
         self.raw = {topic: [] for topic in topics}
         for topic, msg_type in topics.items():
             store = self.raw[topic]
+            if source_time:
+                def keep(data, info, store=store):
+                    store.append((info['source_timestamp'], data))
+            else:
+                def keep(data, store=store):
+                    store.append((time.time_ns(), data))
             self.node.create_subscription(
-                msg_type, topic, lambda data, store=store: store.append((time.time_ns(), data)),
+                msg_type, topic, keep,
                 QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                            durability=(DurabilityPolicy.TRANSIENT_LOCAL if topic in latched
                                        else DurabilityPolicy.VOLATILE)), raw=True)

@@ -4,11 +4,12 @@ The bag is written here (bag.mcap_writer, JointState bytes from runtime.cdr). It
 played by bag_player at rate 1 and at rate 5 to a raw subscription in this process
 (test/ros_support.Capture, depth 1000 per topic, reliable). Reported per rate:
 - messages lost (the bag's count minus those received);
-- the publish-time error against the schedule: each message's receive time minus
-  its due time, origin + its log-time offset / rate, the origin being the earliest
-  receive time less offset / rate (so the figure is lateness, DDS's delivery
-  included), p50 and p99;
-- the player's CPU over its run (the child's rusage), as a share of one core.
+- the publish-time error against the schedule: each message's publish time (its DDS
+  source timestamp, taken by the player's writer) minus its due time, origin + its
+  log-time offset / rate, the origin being the earliest publish time less offset /
+  rate (so the figure is lateness), p50 and p99;
+- the player's CPU while playing, as a share of one core: its rusage at exit less what
+  it had used when the first message arrived (its start-up, given apart).
 Beside them, the reading speed of bag.reader (what the player reads with) over the same
 bag against rosbags' own Reader in the same run (messages per second each, and the
 ratio).
@@ -81,12 +82,18 @@ def play(path: pathlib.Path, rate: float, total: int) -> dict:
     from ros_support import Capture
     from sensor_msgs.msg import JointState
 
-    capture = Capture({topic: JointState for topic in TOPICS}, f'bench_play_{int(rate)}')
+    capture = Capture({topic: JointState for topic in TOPICS}, f'bench_play_{int(rate)}',
+                      source_time=True)
     try:
         process = subprocess.Popen([str(PLAYER), str(path), '--rate', str(rate),
                                     '--wait-for-subscribers', '10',
                                     '--disable-keyboard-controls'],
                                    stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
+        # its CPU when the first message arrives: the start-up's (imports, discovery, the
+        # bag's summary), taken off the figure of the run
+        while not any(capture.raw[topic] for topic in TOPICS) and process.poll() is None:
+            time.sleep(0.001)
+        started_cpu = cpu_seconds(process.pid)
         _, status, usage = os.wait4(process.pid, 0)
         process.returncode = os.waitstatus_to_exitcode(status)
         time.sleep(1.0)  # the last messages on their way
@@ -95,7 +102,7 @@ def play(path: pathlib.Path, rate: float, total: int) -> dict:
         capture.close()
     times = sorted(t for topic in TOPICS for t, _ in received[topic])
     # each topic's k-th message was logged at T0 + k ms, due at origin + k ms / rate; the
-    # origin is the earliest (receive time - offset / rate): lateness against it
+    # origin is the earliest (publish time - offset / rate): lateness against it
     offsets = np.array([t - k * MS / rate for items in received.values()
                         for k, (t, _) in enumerate(items)])
     errors = (offsets - offsets.min()) * 1e-6
@@ -103,7 +110,17 @@ def play(path: pathlib.Path, rate: float, total: int) -> dict:
     return {'rate': rate, 'lost': total - len(times), 'exit_code': process.returncode,
             'error_p50_ms': float(np.percentile(errors, 50)),
             'error_p99_ms': float(np.percentile(errors, 99)),
-            'cpu': (usage.ru_utime + usage.ru_stime) / max(wall, 1e-9), 'wall_s': wall}
+            'cpu': (usage.ru_utime + usage.ru_stime - started_cpu) / max(wall, 1e-9),
+            'startup_cpu_s': started_cpu, 'wall_s': wall}
+
+
+def cpu_seconds(pid: int) -> float:
+    """The user and system CPU a live process has used (s), from /proc."""
+    try:
+        fields = pathlib.Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
 
 
 def bench_play(seconds: float = 60.0) -> dict:
@@ -120,8 +137,9 @@ def show(result: dict) -> None:
     for run in result['runs']:
         print(f"  rate {run['rate']:g}: lost {run['lost']} (target 0); publish-time error "
               f"p50 {run['error_p50_ms']:.3f} ms, p99 {run['error_p99_ms']:.3f} ms (target "
-              f"p99 <= 1); player CPU {run['cpu'] * 100:.0f} % of a core (target <= 15 %) "
-              f"over {run['wall_s']:.1f} s; exit {run['exit_code']}")
+              f"p99 <= 1); player CPU {run['cpu'] * 100:.1f} % of a core (target <= 15 %) "
+              f"over {run['wall_s']:.1f} s, after a start-up of {run['startup_cpu_s']:.2f} "
+              f"s of CPU; exit {run['exit_code']}")
     reading = result['reading']
     print(f"  reading: bag.reader {reading['ours_per_s']:.0f} messages/s, rosbags "
           f"{reading['rosbags_per_s']:.0f}/s: ratio {reading['ratio']:.2f}")

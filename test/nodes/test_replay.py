@@ -164,7 +164,8 @@ def test_replay_of_what_is_not_a_bag_and_rate_without_replay_get_one_line(tmp_pa
     assert result.returncode == 2 and len(lines) == 1 and '--replay' in lines[0], result.stderr
     result = subprocess.run([str(LAUNCH), '--rate', '2'], capture_output=True, text=True,
                             timeout=60)
-    assert result.returncode == 2 and '--rate, --loop and --remap go with --replay BAG' in result.stderr
+    assert result.returncode == 2, result.stderr
+    assert '--rate, --loop and --remap go with --replay BAG' in result.stderr
 
 
 ARM_NAMES = ['lift', 'shoulder', 'elbow', 'quill']

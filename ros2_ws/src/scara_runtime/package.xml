@@ -13,6 +13,8 @@
   <exec_depend>rosbag2_interfaces</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-mcap</exec_depend>
+  <exec_depend>python3-zstandard</exec_depend>
+  <exec_depend>python3-lz4</exec_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -230,13 +230,15 @@ class BagPlayer(Node):
                 return 0
             self._begin(now_ns)
         ran = 0
-        while self.pending is not None:
-            due = self.playback.due_ns(self.pending[0])
-            if due is None or due > now_ns:
-                break
-            self._publish(*self.pending)
-            ran += 1
-            self.pending = next(self.messages, None)
+        if not self.playback.paused:  # every message up to the bag's time now, as recorded
+            horizon, write, messages = self.playback.bag_ns(now_ns), self.write, self.messages
+            pending = self.pending
+            while pending is not None and pending[0] <= horizon:
+                write[pending[1]](pending[2])
+                ran += 1
+                pending = next(messages, None)
+            self.pending = pending
+            self.played += ran
         if self.clock_pub is not None and self.next_clock_ns is not None \
                 and now_ns >= self.next_clock_ns and not self.playback.paused:
             self._publish_clock(self.playback.bag_ns(now_ns))

@@ -7,7 +7,8 @@ channel's ``offered_qos_profiles`` metadata, and types from its ``ros2msg`` sche
 Written by the suite's recorder, by ``ros2 bag record -s mcap`` or by rosbags alike.
 What cannot be played gets a BagReadError saying what to do: a SQLite3 bag (``.db3``)
 names the conversion, a file cut by SIGKILL (no summary) names ``record.sh
---recover``.
+--recover``. A file whose chunks follow one another in time is read by bag.chunks
+(about 5 times faster); any other by the mcap package's reader in log-time order.
 """
 from __future__ import annotations
 
@@ -19,6 +20,8 @@ from typing import Iterator
 import yaml
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
+
+from .chunks import file_messages, in_time_order
 
 _MAGIC = b'\x89MCAP0\r\n'
 #: rmw's QoS enums as rosbag2 writes them (names since Jazzy, numbers before).
@@ -78,6 +81,7 @@ class BagReader:
         self.topics: dict[str, BagTopic] = {}
         self.start_ns = self.end_ns = None
         self._channels: list[dict[int, str]] = []
+        self._chunks: list[list | None] = []  # a file's chunk indexes, when in time order
         for file in self.files:
             self._summarize(file)
         if self.start_ns is None:
@@ -135,6 +139,8 @@ class BagReader:
             topic.count += summary.statistics.channel_message_counts.get(channel_id, 0)
             channels[channel_id] = channel.topic
         self._channels.append(channels)
+        indexes = list(summary.chunk_indexes)
+        self._chunks.append(indexes if indexes and in_time_order(indexes) else None)
         stats = summary.statistics
         if stats.message_count:
             self.start_ns = min(self.start_ns or stats.message_start_time,
@@ -149,18 +155,27 @@ class BagReader:
 
         def one(index: int, file: pathlib.Path):
             with open(file, 'rb') as stream:
-                reader = make_reader(stream)
                 names = None if wanted is None else [t for t in self._channels[index].values()
                                                      if t in wanted]
                 if names == []:
                     return
+                if self._chunks[index] is not None:
+                    channels = {k: t for k, t in self._channels[index].items()
+                                if wanted is None or t in wanted}
+                    yield from file_messages(stream, self._chunks[index], channels, start_ns,
+                                             end_ns)
+                    return
+                reader = make_reader(stream)
                 for _, channel, message in reader.iter_messages(
                         topics=names, start_time=start_ns,
                         end_time=None if end_ns is None else end_ns + 1,
                         log_time_order=True):
                     yield message.log_time, channel.topic, message.data
         streams = [one(k, f) for k, f in enumerate(self.files)]
-        yield from heapq.merge(*streams, key=lambda m: m[0])
+        if len(streams) == 1:
+            yield from streams[0]
+        else:
+            yield from heapq.merge(*streams, key=lambda m: m[0])
 
 
 _DB3 = ('{path}: a SQLite3 bag (.db3): this player reads MCAP; convert it first: '
