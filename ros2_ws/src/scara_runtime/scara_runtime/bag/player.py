@@ -79,7 +79,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--start-paused', action='store_true')
     parser.add_argument('--remap', nargs='+', default=[], metavar='FROM:=TO')
     parser.add_argument('--qos-profile-overrides-path', metavar='FILE')
-    parser.add_argument('--read-ahead-queue-size', type=int, default=1000, metavar='N')
+    parser.add_argument('--read-ahead-queue-size', type=int, default=1000, metavar='N',
+                        help="rosbag2's; accepted, bounds nothing here: the bag is read one "
+                        'chunk (256 KiB from the suite\'s recorder) ahead of what plays')
     parser.add_argument('--wait-for-subscribers', type=float, default=2.0, metavar='S')
     parser.add_argument('--disable-keyboard-controls', action='store_true')
     args = parser.parse_args(argv)
