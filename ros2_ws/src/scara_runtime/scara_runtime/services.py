@@ -30,17 +30,25 @@ def failure_response(srv_type, error: BaseException):
     return response
 
 
-def serve(node: Node, srv_type, name: str, callback: Callable):
-    """``node.create_service`` with a callback that answers even when it raises."""
+def serve(node: Node, srv_type, name: str, callback: Callable, stats=None):
+    """``node.create_service`` with a callback that answers even when it raises; with
+    ``stats`` (runtime.diagnostics.ServiceStats) each answer is counted and timed."""
     log = ThrottledLog(node.get_logger())
     service = None
 
     def answer(request, response):
+        started = time.perf_counter()
+        failed = False
         try:
-            return callback(request, response)
+            response = callback(request, response)
         except Exception as error:  # a bug: the client is told, the node lives on
             log.error('failed', f'{service.srv_name} failed:\n{traceback.format_exc()}')
-            return failure_response(srv_type, error)
+            response = failure_response(srv_type, error)
+            failed = True
+        if stats is not None:
+            stats.record(time.perf_counter() - started,
+                         not failed and getattr(response, 'success', True) is False, failed)
+        return response
     service = node.create_service(srv_type, name, answer)
     return service
 

@@ -12,6 +12,7 @@ from rclpy.node import Node
 from scara_interfaces.srv import ComputeDynamics
 from scara_kinematics.core.checks import InputError, joint_vector
 from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.diagnostics import Diagnostics, ServiceStats
 from scara_runtime.parameters import declare_choice
 from scara_runtime.services import serve
 from scara_runtime.startup import run
@@ -28,7 +29,10 @@ class DynamicsServer(Node):
         self.models = {name: make_dynamics(self.description, name) for name in BACKENDS}
         self.backend = declare_choice(self, 'backend', 'closed_form', sorted(BACKENDS),
                                       'default dynamics backend')
-        serve(self, ComputeDynamics, 'compute_dynamics', self.on_dynamics)
+        self.diagnostics = Diagnostics(self)
+        stats = ServiceStats('compute_dynamics')
+        serve(self, ComputeDynamics, 'compute_dynamics', self.on_dynamics, stats)
+        self.diagnostics.add('compute_dynamics', stats.check)
         self.get_logger().info(f'serving compute_dynamics (default backend {self.backend})')
 
     def on_dynamics(self, request: ComputeDynamics.Request,

@@ -17,6 +17,7 @@ from geometry_msgs.msg import PoseStamped
 from rclpy.node import Node
 from scara_interfaces.msg import JointSolution
 from scara_interfaces.srv import ComputeFK, ComputeIK, ComputeJacobian
+from scara_runtime.diagnostics import Diagnostics, ServiceStats
 from scara_runtime.parameters import LiveSettings, declare_float
 from scara_runtime.services import serve
 from scara_runtime.startup import run
@@ -69,9 +70,13 @@ class KinematicsServer(Node):
         self.settings = LiveSettings(self, ('ik.orientation_tolerance', 'ik.reach_tolerance',
                                             'ik.quaternion_tolerance', 'singularity_threshold'),
                                      KinematicsSettings.from_values)
-        serve(self, ComputeFK, 'compute_fk', self.on_fk)
-        serve(self, ComputeIK, 'compute_ik', self.on_ik)
-        serve(self, ComputeJacobian, 'compute_jacobian', self.on_jacobian)
+        self.diagnostics = Diagnostics(self)
+        for srv_type, name, callback in ((ComputeFK, 'compute_fk', self.on_fk),
+                                         (ComputeIK, 'compute_ik', self.on_ik),
+                                         (ComputeJacobian, 'compute_jacobian', self.on_jacobian)):
+            stats = ServiceStats(name)
+            serve(self, srv_type, name, callback, stats)
+            self.diagnostics.add(name, stats.check)
         self.get_logger().info(
             f'serving compute_fk, compute_ik, compute_jacobian '
             f'({self.description.base_frame} -> {self.description.tool_frame})')

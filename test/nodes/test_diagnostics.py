@@ -1,0 +1,80 @@
+"""/diagnostics (scara_runtime.diagnostics) from the servers, over DDS: one status per
+service, named '<node>: <service>', with the namespace as hardware_id, counting each
+request the test makes (good and refused) and timing the slowest; and the updater's
+rules (an internal error is ERROR, a check that raises is ERROR and the node goes on)."""
+import time
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from ros_support import service_client
+from scara_interfaces.srv import ComputeFK
+from scara_runtime.diagnostics import ServiceStats
+
+pytestmark = pytest.mark.ros
+PERIOD = 0.2  # s: diagnostics.period of the server under test
+
+
+def latest(rx, name: str):
+    """The newest status named ``name`` and its values, and how many reports held it."""
+    found = [s for _, array in rx.messages('/diagnostics') for s in array.status
+             if s.name == name]
+    assert found, f'no status {name!r} yet'
+    return found[-1], {v.key: v.value for v in found[-1].values}, found
+
+
+def test_the_servers_report_each_request_on_diagnostics(start_node, ros_client, capture):
+    rx = capture({'/diagnostics': DiagnosticArray}, 'diagnostics')
+    start_node('scara_kinematics', 'kinematics_server', '-p', f'diagnostics.period:={PERIOD}')
+    client = service_client(ros_client, ComputeFK, '/scara/compute_fk')  # (its probes count)
+    node, executor = ros_client
+    deadline = time.monotonic() + 20
+    while not any(s.name == 'kinematics_server: compute_fk'
+                  for _, a in rx.messages('/diagnostics') for s in a.status):
+        assert time.monotonic() < deadline, 'no /diagnostics from kinematics_server'
+        time.sleep(0.1)
+    time.sleep(2 * PERIOD)  # the probes' answers reported
+    _, before, reports = latest(rx, 'kinematics_server: compute_fk')
+    seen = len(reports)
+    from scara_runtime.services import call
+    for positions in ([0.08, 0.3, 0.2, 0.05], [0.1, 0.0, 0.0, 0.1], [0.0] * 4, [0.1, 0.2]):
+        call(executor, client, ComputeFK.Request(positions=positions))
+    time.sleep(3 * PERIOD)
+    status, after, reports = latest(rx, 'kinematics_server: compute_fk')
+    assert status.hardware_id == '/scara' and status.level == DiagnosticStatus.OK
+    # three answered, one refused (two positions for four joints), all in the totals...
+    assert int(after['requests']) - int(before['requests']) == 4, (before, after)
+    assert int(after['refused']) - int(before['refused']) == 1
+    assert int(after['internal errors']) == 0
+    # ...and once each in the periods' counts since
+    periods = [{v.key: v.value for v in s.values} for s in reports[seen:]]
+    assert sum(int(p['requests in the period']) for p in periods) == 4
+    assert max(float(p['slowest answer in the period (ms)']) for p in periods) > 0.0
+    # the other services of the node report too, each under its own name
+    names = {s.name for _, a in rx.messages('/diagnostics') for s in a.status}
+    assert {'kinematics_server: compute_ik', 'kinematics_server: compute_jacobian'} <= names
+
+
+def test_an_internal_error_is_an_error_and_the_period_restarts():
+    stats = ServiceStats('compute_fk')
+    stats.record(0.002, refused=False, failed=False)
+    stats.record(0.010, refused=False, failed=True)
+    level, message, values = stats.check()
+    assert level == DiagnosticStatus.ERROR and '1 of 2 requests failed' in message
+    assert values['slowest answer in the period (ms)'] == pytest.approx(10.0)
+    level, message, values = stats.check()  # a new period: nothing in it, totals kept
+    assert level == DiagnosticStatus.OK and values['requests in the period'] == 0
+    assert values['requests'] == 2 and values['internal errors'] == 1
+
+
+def test_a_check_that_raises_gives_an_error_status_and_the_rest_report(ros_client):
+    from scara_runtime.diagnostics import OK, Diagnostics
+
+    node, _ = ros_client
+    diagnostics = Diagnostics(node)
+    node.destroy_timer(diagnostics.timer)  # statuses() called here, not on a period
+    diagnostics.add('broken', lambda: 1 / 0)
+    diagnostics.add('fine', lambda: (OK, 'all well', {'rate (Hz)': 999.5, 'skipped': 0}))
+    broken, fine = diagnostics.statuses()
+    assert broken.level == DiagnosticStatus.ERROR and 'ZeroDivisionError' in broken.message
+    assert fine.name == f'{node.get_name()}: fine' and fine.level == DiagnosticStatus.OK
+    assert [(v.key, v.value) for v in fine.values] == [('rate (Hz)', '999.5'), ('skipped', '0')]
