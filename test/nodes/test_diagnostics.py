@@ -78,3 +78,35 @@ def test_a_check_that_raises_gives_an_error_status_and_the_rest_report(ros_clien
     assert broken.level == DiagnosticStatus.ERROR and 'ZeroDivisionError' in broken.message
     assert fine.name == f'{node.get_name()}: fine' and fine.level == DiagnosticStatus.OK
     assert [(v.key, v.value) for v in fine.values] == [('rate (Hz)', '999.5'), ('skipped', '0')]
+
+
+def test_a_stream_reports_its_rate_and_a_stall_is_said(start_node, capture):
+    """reference_generator at 1 kHz on the wall clock: 'rate' OK near 1000 Hz; stopped
+    (SIGSTOP) for 0.5 s, the period that holds the stall says ERROR, with the ticks it
+    skipped, and the next ones are OK again."""
+    import signal
+
+    rx = capture({'/diagnostics': DiagnosticArray}, 'diagnostics_rate')
+    reference = start_node('scara_dynamics', 'reference_generator', '-p',
+                           'diagnostics.period:=1.0')
+    name = 'reference_generator: rate'
+    deadline = time.monotonic() + 20
+    while sum(s.name == name for _, a in rx.messages('/diagnostics') for s in a.status) < 3:
+        assert time.monotonic() < deadline, 'no rate status from reference_generator'
+        time.sleep(0.1)
+    status, values, reports = latest(rx, name)
+    assert status.level == DiagnosticStatus.OK, status.message
+    assert abs(float(values['rate (Hz)']) - 1000.0) < 50.0 and values['target rate (Hz)'] == '1000'
+    seen = len(reports)
+    reference.process.send_signal(signal.SIGSTOP)
+    time.sleep(0.5)
+    reference.process.send_signal(signal.SIGCONT)
+    time.sleep(3.5)
+    after = [(s, {v.key: v.value for v in s.values}) for s in latest(rx, name)[2][seen:]]
+    stalled = [(s, v) for s, v in after if int(v['ticks skipped in the period']) > 0]
+    assert stalled, [s.message for s, _ in after]
+    # ~500 ticks skipped of the period's ~1000: far beyond 10 % short
+    assert stalled[0][0].level == DiagnosticStatus.ERROR, stalled[0][0].message
+    assert int(stalled[0][1]['ticks skipped in the period']) >= 300
+    assert 'skipped after a stall' in stalled[0][0].message
+    assert after[-1][0].level == DiagnosticStatus.OK, after[-1][0].message

@@ -363,16 +363,25 @@ def attach_schedule(node: Node, schedule) -> None:
 
 
 def add_schedule(node: Node, period_ns: int, tick: Callable[[int], None],
-                 lead_ns: int = 0, ready: Callable[[], bool] | None = None
-                 ) -> FixedRate | ClockedSchedule:
+                 lead_ns: int = 0, ready: Callable[[], bool] | None = None,
+                 stats=None) -> FixedRate | ClockedSchedule:
     """Run ``tick(k)`` every ``period_ns`` on the node's StreamExecutor: on the wall
     clock's grid, or, when the node has ``use_sim_time``, as the ROS clock reaches each
     stamp (runtime.sim_time.ClockedSchedule, whose tick 0 waits for ``ready()`` when
     given); stalls, jumps and failures go to the node's log, throttled, with the
-    traceback."""
+    traceback. With ``stats`` (runtime.diagnostics.RateStats) each tick and each skip is
+    counted for /diagnostics."""
     log = ThrottledLog(node.get_logger())
+    if stats is not None:
+        inner = tick
+
+        def tick(k: int) -> None:
+            stats.tick()
+            inner(k)
 
     def on_skip(ticks: int) -> None:
+        if stats is not None:
+            stats.skip(ticks)
         log.warning('skip', f'fell {ticks} periods ({ticks * period_ns * 1e-6:.1f} ms) behind '
                     'real time: skipped ahead')
 

@@ -62,6 +62,7 @@ from scara_kinematics.core.checks import InputError
 from scara_kinematics.core.joint_state import JointStateReader, read_setpoint
 from scara_kinematics.core.stamps import set_stamp, stamp_ns
 from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.diagnostics import Diagnostics, RateStats
 from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.intra_process import local_subscriptions
 from scara_runtime.parameters import (declare_bool, declare_choice, declare_float,
@@ -70,8 +71,8 @@ from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
 from scara_runtime.services import Deferred
 from scara_runtime.sim_time import SimulationClock
 from scara_runtime.startup import StartupError, run
-from scara_runtime.stream_executor import (add_schedule, attach_schedule, steady_clock_ns,
-                                           uses_sim_time)
+from scara_runtime.stream_executor import (add_schedule, attach_schedule, ros_clock_ns,
+                                           steady_clock_ns, uses_sim_time)
 from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -179,8 +180,11 @@ class JointStateSimulator(Node):
             self.received_ns = lambda: self.schedule.now_ns  # commands age in simulated time
             pace = ('as fast as it goes' if factor == 0.0 else f'{factor:g}x real time')
             clocked = f', publishing /clock, {pace}' + (', lockstep' if lockstep else '')
-        else:
-            self.schedule = add_schedule(self, period_ns, self.on_tick)
+        else:  # (with its own clock, the rate is the clock's: not judged on /diagnostics)
+            self.diagnostics = Diagnostics(self)
+            rate_stats = RateStats(period_ns, ros_clock_ns(self))
+            self.schedule = add_schedule(self, period_ns, self.on_tick, stats=rate_stats)
+            self.diagnostics.add('rate', rate_stats.check)
             self.received_ns = steady_clock_ns(self)
             clocked = ', on the ROS clock' if uses_sim_time(self) else ''
         self.get_logger().info(

@@ -36,7 +36,8 @@ from scara_runtime.parameters import (LiveSettings, declare_bool, declare_choice
                                       declare_floats, declare_int)
 from scara_runtime.qos import PUBLISH_QOS
 from scara_runtime.startup import run
-from scara_runtime.stream_executor import add_schedule
+from scara_runtime.diagnostics import Diagnostics, RateStats
+from scara_runtime.stream_executor import add_schedule, ros_clock_ns
 from scara_runtime.throttled_log import ThrottledLog
 
 from ..core.excitation import DEFAULT_ACCELERATION, MAX_HARMONICS, series_condition
@@ -111,8 +112,12 @@ class ReferenceGenerator(Node):
         lockstep = declare_bool(self, 'lockstep', False, 'under use_sim_time, publish the '
                                 'first setpoint only once a subscriber is matched (a '
                                 'simulation in lockstep then loses none)')
+        self.diagnostics = Diagnostics(self)
+        rate_stats = RateStats(self.period_ns, ros_clock_ns(self))
         self.schedule = add_schedule(self, self.period_ns, self.on_tick, int(lead * 1e9),
-                                     ready=self.subscribed if lockstep else None)
+                                     ready=self.subscribed if lockstep else None,
+                                     stats=rate_stats)
+        self.diagnostics.add('rate', rate_stats.check)
         duration = self.profile.current.duration
         length = ('periodic' if sine else
                   f'{self.profile.current.approach:g} s to the start, then periodic, '
