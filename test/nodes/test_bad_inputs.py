@@ -165,6 +165,7 @@ def test_launch_with_a_malformed_file_starts_nothing_and_says_why_in_one_line(fi
     ('call.sh', ['player', 'seek', 'inf'], 'expected a finite number'),
     ('call.sh', ['player', 'rewind'], "invalid choice: 'rewind'"),
     ('record.sh', [], 'expected DIR [TOPIC ...] or --recover DIR'),
+    ('status.sh', ['--period', '0'], '--period 0: expected seconds in [0.05, 60]'),
     ('soak.sh', ['0'], 'expected a positive number of seconds'),
     ('bench.sh', ['teleport'], "invalid choice: 'teleport'"),
     ('generate_urdf.py', ['--params-file', ROOT / 'test' / 'conftest.py', '--check'],

@@ -2,6 +2,7 @@
 service, named '<node>: <service>', with the namespace as hardware_id, counting each
 request the test makes (good and refused) and timing the slowest; and the updater's
 rules (an internal error is ERROR, a check that raises is ERROR and the node goes on)."""
+import os
 import time
 
 import pytest
@@ -110,3 +111,27 @@ def test_a_stream_reports_its_rate_and_a_stall_is_said(start_node, capture):
     assert int(stalled[0][1]['ticks skipped in the period']) >= 300
     assert 'skipped after a stall' in stalled[0][0].message
     assert after[-1][0].level == DiagnosticStatus.OK, after[-1][0].message
+
+
+def test_status_sh_prints_the_suites_health_and_its_exit_says_the_worst(start_node, tmp_path):
+    import subprocess
+
+    from conftest import ROOT
+
+    status = [str(ROOT / 'scripts' / 'status.sh'), '--once', '--period', '1']
+    # a domain where nothing runs (this module's other nodes report on the test's one)
+    empty = {**os.environ, 'ROS_DOMAIN_ID': str((int(os.environ.get('ROS_DOMAIN_ID', '0'))
+                                                 + 101) % 232)}
+    quiet = subprocess.run(status, capture_output=True, text=True, timeout=60, env=empty)
+    assert quiet.returncode == 3 and 'no /diagnostics heard' in quiet.stderr, quiet
+    start_node('scara_dynamics', 'dynamics_server', '-p', 'diagnostics.period:=0.5')
+    deadline = time.monotonic() + 30
+    while True:  # (the server may still be starting: Pinocchio's import)
+        run = subprocess.run(status, capture_output=True, text=True, timeout=60)
+        if 'dynamics_server: compute_dynamics' in run.stdout or time.monotonic() > deadline:
+            break
+    line = next(x for x in run.stdout.splitlines() if 'dynamics_server: compute_dynamics' in x)
+    assert line.startswith('OK') and 'no request in the period' in line
+    # the exit says the worst of the screen (other nodes of this module may be on it)
+    rows = run.stdout.splitlines()[1:]
+    assert run.returncode == (0 if all(r.startswith('OK') for r in rows) else 1), run.stdout

@@ -165,7 +165,8 @@ class RateStats:
                   'period jitter p99 (ms)': jitter, 'ticks skipped in the period': skipped,
                   'skipped ticks': self.skipped_total}
         short = 1.0 - rate / target
-        said = (f'{rate:.1f} Hz of {target:g} Hz ({short * 100:.1f} % short)'
+        said = (f'{rate:.1f} Hz of {target:g} Hz ({abs(short) * 100:.1f} % '
+                f'{"short" if short > 0 else "over"})'
                 + (f', {skipped} ticks skipped after a stall' if skipped else ''))
         if short > self.ERROR_BELOW:
             return ERROR, said + ': the machine cannot keep this rate (fewer nodes, a lower '\
