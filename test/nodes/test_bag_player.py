@@ -240,7 +240,8 @@ def test_keyboard_controls_on_a_terminal_and_the_terminal_restored(suite_bag, ca
     try:
         time.sleep(4.0)  # start-up and discovery: paused, nothing is played
         assert rx.count('/p9/joint_states') == 0
-        assert key(b' ', 0.3) > 0  # playing
+        os.write(controller, b' ')  # playing (on a slow machine the player may still be
+        rx.wait_for('/p9/joint_states', 1, timeout=20)  # starting: then it starts playing)
         held = key(b' ')  # paused again
         assert key(b'', 0.5) == held
         assert key(b'\x1b[C') == held + 1  # the next message, and only it
