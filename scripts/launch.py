@@ -197,12 +197,16 @@ def time_arguments(args) -> list[str]:
 
 
 def ros_arguments(args) -> list[str]:
-    """Every node's ROS arguments: the layered parameter files, namespace and overrides."""
+    """Every node's ROS arguments: the layered parameter files, namespace and overrides
+    (with --replay: the display nodes on the bag's time, nothing simulated)."""
     ros = ['--ros-args']
     for path in args.params_files:
         ros += ['--params-file', path]
-    return ros + ['-r', f'__ns:={args.namespace}', '-p', f'mode:={args.mode}',
-                  '-p', f'profile:={args.profile}', *time_arguments(args)]
+    ros += ['-r', f'__ns:={args.namespace}']
+    if args.replay is not None:
+        return ros + ['-p', 'use_sim_time:=true']
+    return ros + ['-p', f'mode:={args.mode}', '-p', f'profile:={args.profile}',
+                  *time_arguments(args)]
 
 
 def print_params(args) -> int:
@@ -252,12 +256,9 @@ def player_command(args) -> list[str]:
 
 def commands(args) -> list[tuple[str, list[str]]]:
     ros = ros_arguments(args)
-    if args.replay is not None:  # the display nodes on the bag's time, not simulating
-        ros = ['--ros-args', *[a for path in args.params_files for a in ('--params-file', path)],
-               '-r', f'__ns:={args.namespace}', '-p', 'use_sim_time:=true']
-        if not suite(args):
-            return [('bag_player', player_command(args))]
     started = [('bag_player', player_command(args))] if args.replay is not None else []
+    if not suite(args):  # --replay of a bag with its own /tf, no display node
+        return started
     if args.deployment == 'container':  # the recorder is hosted too
         record = ['--record', str(pathlib.Path(args.record).resolve())] if args.record else []
         started += [('scara_container', [executable('scara_dynamics', 'scara_container'),

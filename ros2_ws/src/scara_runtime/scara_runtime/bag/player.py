@@ -329,13 +329,7 @@ class BagPlayer(Node):
                 f'seek to {bag_ns * 1e-9:.9f} s refused: after the end of what plays '
                 f'({self.last_ns * 1e-9:.9f} s)')
             return False
-        bag_ns = max(bag_ns, self.first_ns)
-        self._publish_latched_before(bag_ns)
-        self.playback.seek(bag_ns, now_ns)
-        self.messages = self.bag.messages(list(self.publishers_of), bag_ns, self.last_ns)
-        self.pending = next(self.messages, None)
-        if self.clock_pub is not None:
-            self.next_clock_ns = now_ns
+        self._play_from(max(bag_ns, self.first_ns), now_ns)
         self.get_logger().info(f'seek to {self._at(now_ns)}')
         return True
 
@@ -408,19 +402,22 @@ class BagPlayer(Node):
     def _begin(self, now_ns: int) -> None:
         """From the first message (again, on a loop): the latched topics' last message
         before that point first, then the messages in order."""
-        self._publish_latched_before(self.first_ns)
         if self.playback is None:
             self.playback = Playback(self.first_ns, now_ns, self.args.rate,
                                      self.args.start_paused)
-        else:
-            self.playback.seek(self.first_ns, now_ns)
-        self.messages = self.bag.messages(list(self.publishers_of), self.first_ns,
-                                          self.last_ns)
+        self._play_from(self.first_ns, now_ns)
+        while self.held_answers:
+            self.held_answers.pop(0)()
+
+    def _play_from(self, bag_ns: int, now_ns: int) -> None:
+        """Bag time ``bag_ns`` now: the latched topics' last message before it first, then
+        the messages from it in order (/clock from now)."""
+        self._publish_latched_before(bag_ns)
+        self.playback.seek(bag_ns, now_ns)
+        self.messages = self.bag.messages(list(self.publishers_of), bag_ns, self.last_ns)
         self.pending = next(self.messages, None)
         if self.clock_pub is not None:
             self.next_clock_ns = now_ns
-        while self.held_answers:
-            self.held_answers.pop(0)()
 
     def _publish_latched_before(self, point_ns: int) -> None:
         if point_ns <= self.bag.start_ns or not self.latched:
