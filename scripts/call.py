@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import signal
 import sys
 import time
@@ -21,6 +22,10 @@ PLAYER = {'pause': ('pause', 'Pause'), 'resume': ('resume', 'Resume'),
           'toggle': ('toggle_paused', 'TogglePaused'), 'is-paused': ('is_paused', 'IsPaused'),
           'next': ('play_next', 'PlayNext'), 'get-rate': ('get_rate', 'GetRate'),
           'rate': ('set_rate', 'SetRate'), 'seek': ('seek', 'Seek')}
+
+
+#: call.sh lifecycle ACTION: get, or the transition's label (rcl_lifecycle's)
+LIFECYCLE = ('get', 'configure', 'activate', 'deactivate', 'cleanup', 'shutdown')
 
 
 def _joints(text: list[str]) -> list[float]:
@@ -59,6 +64,12 @@ def parse(argv: list[str]) -> argparse.Namespace:
     player.add_argument('action', choices=sorted(PLAYER))
     player.add_argument('value', nargs='?', type=float, help='the rate, or the bag time (s)')
     player.add_argument('--node', default='bag_player', help='the player (default bag_player)')
+    managed = commands.add_parser(
+        'lifecycle', help="a managed node's lifecycle state (get) or a transition: configure, "
+        'activate, deactivate, cleanup, shutdown')
+    managed.add_argument('node', help='the node, in the namespace (e.g. '
+                         'computed_torque_controller) or absolute')
+    managed.add_argument('action', nargs='?', default='get', choices=LIFECYCLE)
     args = parser.parse_args(argv)
     if args.command == 'player':
         wants = args.action in ('rate', 'seek')
@@ -67,6 +78,10 @@ def parse(argv: list[str]) -> argparse.Namespace:
                 'expected a value' if wants else 'takes no value'))
         if wants and not math.isfinite(args.value):
             parser.error(f'player {args.action} {args.value}: expected a finite number')
+    if args.command == 'lifecycle' and not re.fullmatch(
+            r'/?[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*', args.node):
+        parser.error(f'lifecycle {args.node!r}: expected a node name like '
+                     'computed_torque_controller or /scara/computed_torque_controller')
     if not args.timeout > 0:
         parser.error(f'--timeout {args.timeout:g}: expected a positive number of seconds')
     if not args.namespace.startswith('/') or '//' in args.namespace:
@@ -245,16 +260,41 @@ def follow(args) -> int:
     return 0 if outcome.status == 4 and code == 0 else 1
 
 
+def lifecycle(args, executor, node) -> int:
+    """The node's lifecycle state, after the transition asked for if any: 0 when it is
+    done (or for get), 1 when the node refused it."""
+    from lifecycle_msgs.srv import ChangeState, GetState
+
+    name = args.node if args.node.startswith('/') else \
+        f'{args.namespace.rstrip("/")}/{args.node}'
+    done = True
+    if args.action != 'get':
+        client = node.create_client(ChangeState, f'{name}/change_state')
+        wait_for_service(executor, client, args.timeout)
+        request = ChangeState.Request()
+        request.transition.label = args.action
+        done = call(executor, client, request, args.timeout).success
+        said = 'done' if done else "refused (the node's log says why)"
+        print(f'{args.action}: {said}')
+    client = node.create_client(GetState, f'{name}/get_state')
+    wait_for_service(executor, client, args.timeout)
+    state = call(executor, client, GetState.Request(), args.timeout).current_state
+    print(f'state: {state.label} (id {state.id})')
+    return 0 if done else 1
+
+
 def main(argv: list[str]) -> int:
     args = parse(argv)
     if args.command == 'trajectory':
         return follow(args)
-    service_type, name, request = request_for(args)
     rclpy.init()
     node = rclpy.create_node('scara_call')
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     try:
+        if args.command == 'lifecycle':
+            return lifecycle(args, executor, node)
+        service_type, name, request = request_for(args)
         client = node.create_client(service_type, f'{args.namespace.rstrip("/")}/{name}')
         wait_for_service(executor, client, args.timeout)
         response = call(executor, client, request, args.timeout)

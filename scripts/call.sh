@@ -7,6 +7,9 @@
 #       (a follow_joint_trajectory goal; prints its feedback; Ctrl-C cancels it)
 #   scripts/call.sh player pause|resume|toggle|is-paused|next|get-rate|rate R|seek T
 #       (a bag_player's controls, rosbag2's services; --node NAME for another player)
+#   scripts/call.sh lifecycle NODE [get|configure|activate|deactivate|cleanup|shutdown]
+#       (a managed node's state, or a transition, then its state: e.g.
+#       computed_torque_controller; a transition the node refuses exits 1)
 # Exits 0 on success (a goal: SUCCESSFUL), 1 when the service answers success = false
 # (a goal ends otherwise), 2 on bad usage, 3 when the service or action is not there.
 # scripts/call.sh --help for the options.

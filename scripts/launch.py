@@ -83,6 +83,10 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--lockstep', action='store_true',
                         help='the simulator waits for the controller\'s answer to each tick '
                         'before the next; implies --sim-time')
+    parser.add_argument('--no-autostart', action='store_true',
+                        help='the managed nodes (simulator, reference, controller, '
+                        'state_publisher) start unconfigured and wait for a lifecycle manager '
+                        '(scripts/call.sh lifecycle NODE configure, then activate)')
     parser.add_argument('--log-dir', metavar='DIR', help='where the logs go (default: '
                         'log/launch-<time>)')
     parser.add_argument('--nodes', metavar='NAME[,NAME...]',
@@ -124,7 +128,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
 #: What --replay runs beside the player: the display nodes, state_publisher only where
 #: the bag has no /tf of its own; never these options, which simulate or record.
 REPLAY_REFUSES = ('--nodes', '--record', '--lockstep', '--real-time-factor', '--sim-time',
-                  '--mode', '--profile', '--print-params')
+                  '--mode', '--profile', '--print-params', '--no-autostart')
 
 
 def replay(parser, args, argv: list[str]) -> None:
@@ -205,6 +209,8 @@ def ros_arguments(args) -> list[str]:
     ros += ['-r', f'__ns:={args.namespace}']
     if args.replay is not None:
         return ros + ['-p', 'use_sim_time:=true']
+    if args.no_autostart:
+        ros += ['-p', 'autostart:=false']
     return ros + ['-p', f'mode:={args.mode}', '-p', f'profile:={args.profile}',
                   *time_arguments(args)]
 
@@ -354,6 +360,10 @@ class Launcher:
         else:
             print(f'[launch] {args.deployment} deployment in {args.namespace}{only}, simulator '
                   f'{args.mode}, reference {args.profile}; logs in {self.log_dir}', flush=True)
+            if args.no_autostart:
+                print('[launch] --no-autostart: the simulator, reference, controller and '
+                      'state_publisher wait, unconfigured, for a manager: scripts/call.sh '
+                      'lifecycle NODE configure, then activate', flush=True)
         if args.record and args.deployment == 'processes':
             self.recorder = self.start('bag_recorder', [
                 executable('scara_runtime', 'bag_recorder'), str(pathlib.Path(

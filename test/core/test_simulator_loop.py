@@ -174,3 +174,17 @@ def test_kinematic_mode_rests_where_it_is_without_a_recent_setpoint():
 def test_an_unknown_mode_is_refused():
     with pytest.raises(ValueError, match=re.escape('expected dynamic | kinematic')):
         loop('teleport')
+
+
+def test_held_still_no_time_passes_for_the_arm():
+    """An inactive simulator's ticks (hold_still) integrate nothing: the tick after them
+    integrates one period, as if the pause had not been."""
+    sim = loop()
+    sim.on_command(EFFORT.tolist(), monotonic_ns=0)
+    sim.tick(1, stamp_ns=MS, monotonic_ns=MS)
+    sim.hold_still(500)
+    sim.on_command(EFFORT.tolist(), monotonic_ns=501 * MS)
+    tick = sim.tick(501, stamp_ns=501 * MS, monotonic_ns=501 * MS)
+    expected = stepped(EFFORT, 2)
+    np.testing.assert_array_equal(tick.q, expected.q)
+    np.testing.assert_array_equal(tick.qd, expected.qd)

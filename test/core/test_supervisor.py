@@ -173,3 +173,40 @@ def test_new_gains_apply_from_the_next_step():
     np.testing.assert_array_equal(step.output.feedback, ZERO)
     np.testing.assert_allclose(step.effort, law_by_pinocchio(q, ZERO, Q, ZERO, ZERO, 0.0, 0.0),
                                atol=1e-9)
+
+
+def test_inactive_it_holds_where_the_arm_is_and_activated_until_the_reference_is_near():
+    """Lifecycle: inactive, the first position seen is held at rest (the law on a
+    one-point setpoint: g(q) at rest there, by Pinocchio) whatever the reference says;
+    activated, that position is held until the reference comes within the tolerance of
+    it, every joint; then the reference is tracked."""
+    sup = make()
+    sup.inactive = True  # as the node starts
+    far = Q + [0.05, 0.0, 0.0, 0.0]
+    sup.add_setpoint(T0, far, ZERO, ZERO)
+    step = sup.on_state(T0, Q, ZERO, now_ns=T0, monotonic_ns=0)
+    np.testing.assert_array_equal(step.setpoint.position, Q)
+    np.testing.assert_allclose(step.effort, gravity(Q), atol=1e-9)
+    assert not sup.cancel_trajectory()  # the hold is not a trajectory to cancel
+    tolerance = [0.01] * 4
+    sup.activate(tolerance, T0)
+    for k, offset in enumerate((0.05, 0.02, 0.011)):  # the reference coming closer
+        stamp = T0 + (k + 1) * MS
+        sup.add_setpoint(stamp, Q + [offset, 0.0, 0.0, 0.0], ZERO, ZERO)
+        assert not sup.reference_reached(stamp)
+        assert not sup.has_setpoint_for(stamp + MS)  # lockstep waits for it meanwhile
+        step = sup.on_state(stamp, Q, ZERO, now_ns=stamp, monotonic_ns=stamp - T0)
+        np.testing.assert_array_equal(step.setpoint.position, Q)
+    stamp = T0 + 4 * MS
+    near = Q + [0.009, -0.009, 0.009, -0.009]
+    sup.add_setpoint(stamp, near, ZERO, ZERO)
+    assert sup.reference_reached(stamp)
+    step = sup.on_state(stamp, Q, ZERO, now_ns=stamp, monotonic_ns=4 * MS)
+    np.testing.assert_allclose(step.effort, law_by_pinocchio(Q, ZERO, near, ZERO, ZERO),
+                               atol=1e-9)
+    # deactivated: the last position held, and a trajectory is the only other release
+    sup.deactivate(stamp)
+    np.testing.assert_array_equal(sup.setpoint_at(stamp + 100 * MS).position, Q)
+    sup.activate(tolerance, stamp)
+    sup.load_trajectory([1.0], [(near, None, None)], stamp, stamp)
+    assert sup.awaiting is None and sup.has_setpoint_for(stamp + 5 * MS)

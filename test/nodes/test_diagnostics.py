@@ -135,3 +135,57 @@ def test_status_sh_prints_the_suites_health_and_its_exit_says_the_worst(start_no
     # the exit says the worst of the screen (other nodes of this module may be on it)
     rows = run.stdout.splitlines()[1:]
     assert run.returncode == (0 if all(r.startswith('OK') for r in rows) else 1), run.stdout
+
+
+def test_the_controllers_loop_report_counts_its_period():
+    """ControllerHealth fed a real supervisor's steps: the RMS of the errors it tracked
+    (numpy's, over the same errors), the safe time on the stamps, and the levels."""
+    import numpy as np
+    from conftest import CONFIG
+    from scara_dynamics.core.backends import make_dynamics
+    from scara_dynamics.core.control_law import ComputedTorqueLaw
+    from scara_dynamics.core.supervisor import ControllerSettings, ControllerSupervisor
+    from scara_dynamics.nodes.controller_health import ControllerHealth
+    from scara_kinematics.core.description import load_description
+
+    robot = load_description(str(CONFIG))
+    settings = ControllerSettings.from_values({
+        'gains.kp': [400.0] * 4, 'gains.kd': [40.0] * 4, 'watchdog.timeout': 0.1,
+        'watchdog.safe_mode': 'gravity'})
+    sup = ControllerSupervisor(ComputedTorqueLaw(make_dynamics(robot), settings.kp,
+                                                 settings.kd, robot.effort_limit),
+                               robot, settings)
+    clock = [0]
+    health = ControllerHealth(robot.joint_names, lambda: clock[0])
+    ms = 1_000_000
+    rng = np.random.default_rng(3)
+    errors = []
+    q0 = np.array([0.1, 0.2, -0.2, 0.05])
+    for k in range(100):  # 100 ms tracking, each state off the setpoint by a known error
+        sup.add_setpoint(k * ms, q0, np.zeros(4), np.zeros(4))
+        error = rng.normal(0.0, 1e-3, 4)
+        errors.append(error)
+        health.received_state()
+        health.record(sup.on_state(k * ms, q0 - error, np.zeros(4), k * ms, k * ms), 20_000)
+    clock[0] = 100 * ms
+    level, message, values = health.check('reference')
+    assert level == DiagnosticStatus.OK, message
+    rms = np.sqrt(np.mean(np.square(errors), axis=0))
+    for name, value in zip(robot.joint_names, rms):
+        assert values[f'tracking RMS {name}'] == pytest.approx(value, rel=1e-9)
+    assert values['answers'] == values['joint states received'] == 100
+    assert values['execution time mean (us)'] == pytest.approx(20.0)
+    # then, in a period from 100 to 300 ms, states from 210 to 290 ms with no setpoint
+    # since 99 ms (older than the 0.1 s timeout): safe, each answer covering the time
+    # since the one before: (210 - 99) + 80 * 1 = 191 ms
+    for k in range(210, 291):
+        health.received_state()
+        health.record(sup.on_state(k * ms, q0, np.zeros(4), k * ms, k * ms), 20_000)
+    clock[0] = 300 * ms
+    level, message, values = health.check('reference')
+    # (the reason is the last safe answer's)
+    assert level == DiagnosticStatus.ERROR and 'setpoint is 191.0 ms old' in message, message
+    assert values['safe output (s)'] == pytest.approx(0.191)
+    assert values['answers'] == 81 and values['answers (total)'] == 181
+    level, message, _ = health.check('reference')  # a period with no joint state
+    assert level == DiagnosticStatus.WARN and 'no joint state' in message

@@ -4,7 +4,7 @@
         [default_params:=true|false] [namespace:=/scara]
         [mode:=dynamic|kinematic] [profile:=sine|quintic|cartesian|hold]
         [record:=DIR] [deployment:=container|processes]
-        [use_sim_time:=true|false] [lockstep:=true|false]
+        [use_sim_time:=true|false] [lockstep:=true|false] [autostart:=true|false]
 
 ``params_file`` layers files on top of the installed config/scara.yaml (later
 files win, as several --params-file do); ``default_params:=false`` starts from
@@ -15,7 +15,8 @@ have their launch counterparts (Ctrl-C, ~/.ros/log). ``record`` runs
 ``ros2 bag record -s mcap`` on every topic of the namespace. ``use_sim_time:=true``
 is scripts/launch.sh --sim-time (the simulator publishes /clock, every node runs on
 it, the bag records /clock with --use-sim-time); ``lockstep:=true`` is --lockstep
-(and implies use_sim_time).
+(and implies use_sim_time). ``autostart:=false`` is --no-autostart: the managed nodes
+wait, unconfigured, for a lifecycle manager (Nav2's lifecycle_manager, ros2 lifecycle).
 """
 import os
 
@@ -40,7 +41,9 @@ def _suite(context):
     parameters = [*files, {'mode': LaunchConfiguration('mode'),
                            'profile': LaunchConfiguration('profile'),
                            'use_sim_time': sim_time, 'clock.publish': sim_time,
-                           'lockstep': lockstep}]
+                           'lockstep': lockstep,
+                           'autostart': LaunchConfiguration('autostart').perform(
+                               context).lower() == 'true'}]
     separate = [Node(package=node.package, executable=node.executable, output='screen',
                      parameters=parameters)
                 for node in SUITE]
@@ -86,6 +89,7 @@ def generate_launch_description():
         DeclareLaunchArgument('use_sim_time', default_value='false',
                               choices=['true', 'false']),
         DeclareLaunchArgument('lockstep', default_value='false', choices=['true', 'false']),
+        DeclareLaunchArgument('autostart', default_value='true', choices=['true', 'false']),
         OpaqueFunction(function=_suite),
         OpaqueFunction(function=_record),
     ])

@@ -112,6 +112,11 @@ class SimulatorLoop:
     def add_setpoint(self, stamp_ns: int, q, qd, qdd) -> None:
         self.setpoints.add(stamp_ns, q, qd, qdd)
 
+    def hold_still(self, k: int) -> None:
+        """No time passes for the arm up to tick ``k`` (a paused, inactive simulator): the
+        next tick integrates one period, not the ones in between."""
+        self.integrated_k = k
+
     def tick(self, k: int, stamp_ns: int, monotonic_ns: int) -> Tick:
         """Advance to tick ``k`` (stamp ``stamp_ns``) and return the state there."""
         if self.mode == 'kinematic':

@@ -90,6 +90,11 @@ class ControllerSupervisor:
         self.last_stamp_ns: int | None = None
         self.last_state_monotonic: int | None = None
         self.safe_reason: str | None = 'waiting for a setpoint'
+        #: inactive (lifecycle): hold where the arm is, whatever the setpoint sources say
+        self.inactive = False
+        #: after an activation: (tolerance, held q) until the reference comes within
+        #: tolerance of the held position or a trajectory arrives
+        self.awaiting: tuple[np.ndarray, np.ndarray] | None = None
         self.apply(settings)
 
     def apply(self, settings: ControllerSettings) -> None:
@@ -119,6 +124,7 @@ class ControllerSupervisor:
             given = [p[column] is not None for p in points]
             if any(given) and not all(given):
                 raise TrajectoryError(f'{what} given for some points only')
+        self.awaiting = None
         velocities = None if points[0][1] is None else np.array([p[1] for p in points])
         accelerations = None if points[0][2] is None else np.array([p[2] for p in points])
         current = self.setpoint_at(now_ns)
@@ -137,7 +143,10 @@ class ControllerSupervisor:
         self.trajectory = (JointTrajectorySpline([0.0], [q]), now_ns)
 
     def cancel_trajectory(self) -> bool:
-        """Back to the reference; True if a trajectory was loaded."""
+        """Back to the reference; True if a trajectory was loaded. Not while holding after
+        an activation, or while inactive: that hold is not a trajectory to cancel."""
+        if self.awaiting is not None or self.inactive:
+            return False
         loaded = self.trajectory is not None
         self.trajectory = None
         return loaded
@@ -156,7 +165,52 @@ class ControllerSupervisor:
         """Whether the setpoint of ``stamp_ns`` is in: a trajectory is loaded, or the
         reference stream has reached that stamp (lockstep answers only then)."""
         newest = self.setpoints.newest_stamp()
-        return self.trajectory is not None or (newest is not None and newest >= stamp_ns)
+        streamed = newest is not None and newest >= stamp_ns
+        # (holding after an activation, the reference decides when the hold ends)
+        return streamed or (self.trajectory is not None and self.awaiting is None)
+
+    # -- lifecycle ------------------------------------------------------------------------
+
+    def deactivate(self, now_ns: int) -> None:
+        """Inactive: hold the last measured position at rest, gravity compensated (the law
+        on a one-point setpoint), or the first position measured from now on."""
+        self.inactive = True
+        self.awaiting = None
+        self.trajectory = None
+        if self.last_q is not None:
+            self.hold(self.last_q, now_ns)
+
+    def activate(self, tolerance, now_ns: int) -> None:
+        """Active: start from where the arm is, holding it until the reference comes within
+        ``tolerance`` (per joint) of it or a trajectory arrives. With no position measured
+        yet there is nothing to hold: the setpoint sources are followed at once."""
+        self.inactive = False
+        self.trajectory = None
+        if self.last_q is not None:
+            held = np.array(self.last_q, dtype=float)
+            self.hold(held, now_ns)
+            self.awaiting = (np.array(tolerance, dtype=float), held)
+
+    def forget(self) -> None:
+        """Cleaned up (lifecycle): no position, setpoint or trajectory kept; inactive."""
+        self.inactive, self.awaiting, self.trajectory = True, None, None
+        self.setpoints.clear()
+        self.last_q = self.last_qd = self.last_stamp_ns = self.last_state_monotonic = None
+
+    def reference_reached(self, stamp_ns: int) -> bool:
+        """After an activation: whether the reference at ``stamp_ns`` is within tolerance of
+        the held position, every joint; if so the hold ends and the reference is tracked."""
+        if self.awaiting is None:
+            return False
+        found = self.setpoints.at(stamp_ns)
+        if found is None or found[1] > self.settings.timeout:
+            return False
+        tolerance, held = self.awaiting
+        if np.any(np.abs(found[0].position - held) > tolerance):
+            return False
+        self.awaiting = None
+        self.trajectory = None
+        return True
 
     # -- steps ----------------------------------------------------------------------------
 
@@ -164,6 +218,8 @@ class ControllerSupervisor:
         """The answer to a good joint state (q, qd) stamped ``stamp_ns``."""
         self.last_q, self.last_qd, self.last_stamp_ns = q, qd, stamp_ns
         self.last_state_monotonic = monotonic_ns
+        if self.inactive and self.trajectory is None:  # the first position seen: held
+            self.hold(q, stamp_ns)
         age = (now_ns - stamp_ns) * 1e-9
         if age > self.settings.timeout:
             return self._safe(stamp_ns, q, f'joint state is {age * 1e3:.1f} ms old')

@@ -31,6 +31,14 @@ at ``action_monitor_rate``, path and goal tolerances from the goal or from
 arm holding where it was; a new goal, or a ``trajectory`` message, preempts the
 active one (aborted, saying so).
 
+Managed (scara_runtime.lifecycle; ``autostart`` true: configured and active at once).
+Unconfigured, it answers nothing. Inactive, it holds the arm where it was deactivated
+(that position at rest, gravity compensated: the law on a one-point setpoint; or where
+it first sees the arm), refuses goals and ignores ``trajectory``; deactivation aborts
+the active goal and drops a loaded trajectory. Activated, it starts from where the arm
+is: it holds that position until the reference comes within ``activation.tolerance``
+(per joint) of it, or a trajectory or goal arrives, so no effort steps.
+
 Live parameters (``ros2 param set``, validated, in force from the next joint
 state, or the next goal for the constraints): ``gains.kp``, ``gains.kd``,
 ``watchdog.timeout``, ``watchdog.safe_mode``, ``constraints.*``,
@@ -47,7 +55,6 @@ from control_msgs.action import FollowJointTrajectory
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.clock import Clock, ClockType, JumpThreshold
 from rclpy.duration import Duration
-from rclpy.node import Node
 from rclpy.task import Future
 from scara_interfaces.msg import ControllerState, JointSetpoint
 from scara_kinematics.core.checks import InputError, NonFiniteInput
@@ -55,12 +62,14 @@ from scara_kinematics.core.joint_state import (JointStateReader, read_setpoint,
                                                read_trajectory_point)
 from scara_kinematics.core.stamps import copy_stamp, set_stamp, stamp_ns
 from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.diagnostics import Diagnostics
 from scara_runtime.input_wait import say_what_is_missing
+from scara_runtime.lifecycle import ManagedNode
 from scara_runtime.parameters import (LiveSettings, declare_bool, declare_choice, declare_float,
                                       declare_floats)
 from scara_runtime.qos import ANSWERED_QOS, PUBLISH_QOS, STREAM_QOS
 from scara_runtime.startup import run
-from scara_runtime.stream_executor import steady_clock_ns
+from scara_runtime.stream_executor import ros_clock_ns, steady_clock_ns
 from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -70,6 +79,7 @@ from ..core.backends import BACKENDS, make_dynamics
 from ..core.control_law import SAFE_MODES, ComputedTorqueLaw, critically_damped
 from ..core.supervisor import ControllerSettings, ControllerSupervisor, ControlStep
 from ..core.trajectory import TrajectoryError
+from .controller_health import ControllerHealth
 from ..core.trajectory_goal import (INVALID_GOAL, SUCCESSFUL, GoalError, GoalMonitor, JointPoint,
                                     Outcome, Tolerances, check_goal)
 
@@ -88,7 +98,7 @@ class ActiveGoal:
     done: Future
 
 
-class ComputedTorqueController(Node):
+class ComputedTorqueController(ManagedNode):
     """Thin adapter: messages to arrays, the supervisor core, its steps to messages."""
 
     def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
@@ -112,6 +122,11 @@ class ComputedTorqueController(Node):
         law = ComputedTorqueLaw(make_dynamics(self.description, backend), settings.kp,
                                 settings.kd, self.description.effort_limit)
         self.supervisor = ControllerSupervisor(law, self.description, settings)
+        self.supervisor.inactive = True  # until activated
+        self.activation_tolerance = declare_floats(
+            self, 'activation.tolerance', [0.005, 0.01, 0.01, 0.005],
+            'after an activation the arm is held where it is until the reference comes this '
+            'close to it, per joint (m | rad), or a trajectory arrives', minimum=0.0)
         self.joint_names = list(self.description.joint_names)
         # the node clock's own reading (ROS time when use_sim_time): Clock.now() wraps it in
         # a Time object, a few us of every joint state
@@ -147,11 +162,11 @@ class ComputedTorqueController(Node):
         if self.lockstep:
             self.create_timer(0.01, self.on_pending, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.declare_action_parameters()
-        self.active: ActiveGoal | None = None
+        self.active_goal: ActiveGoal | None = None
         self.feedback = FollowJointTrajectory.Feedback(joint_names=self.joint_names)
         self.action = ActionServer(
             self, FollowJointTrajectory, '~/follow_joint_trajectory', self.execute_goal,
-            goal_callback=lambda goal: GoalResponse.ACCEPT,  # a bad goal is aborted, with why
+            goal_callback=self.on_goal,  # a bad goal is aborted, with why
             handle_accepted_callback=self.on_goal_accepted,
             cancel_callback=self.on_cancel_request)
         rate = declare_float(self, 'action_monitor_rate', 20.0,
@@ -163,6 +178,47 @@ class ComputedTorqueController(Node):
             f'computed-torque control ({backend}), Kp {settings.kp.tolist()}, Kd '
             f'{settings.kd.tolist()}, watchdog {settings.timeout * 1e3:g} ms -> '
             f'{settings.safe_mode}')
+        self.diagnostics = Diagnostics(self)
+        self.health = ControllerHealth(self.joint_names, ros_clock_ns(self))
+        self.diagnostics.add('loop', lambda: self.health.check(self.setpoint_source()))
+        self.diagnostics.add('lifecycle', self.lifecycle_check)
+        self.start()
+
+    # -- lifecycle (scara_runtime.lifecycle) ----------------------------------------------
+
+    def activate_node(self) -> None:
+        self.supervisor.activate(self.activation_tolerance, self.get_clock().now().nanoseconds)
+        if self.supervisor.awaiting is not None:
+            self.get_logger().info(
+                'active: holding q = '
+                f'{np.round(self.supervisor.awaiting[1], 4).tolist()} until the reference '
+                f'comes within {self.activation_tolerance} or a trajectory arrives')
+
+    def deactivate_node(self) -> None:
+        if self.active_goal is not None:
+            self.end_goal('abort', Outcome(SUCCESSFUL, 'aborted: the controller was '
+                                           'deactivated'), hold=False)
+        self.supervisor.deactivate(self.get_clock().now().nanoseconds)
+        q = self.supervisor.last_q
+        self.get_logger().info('inactive: holding ' + (
+            f'q = {np.round(q, 4).tolist()}' if q is not None else 'the first position seen'))
+
+    def setpoint_source(self) -> str:
+        """Which setpoint the answers follow now (for /diagnostics)."""
+        sup = self.supervisor
+        if not self.configured:
+            return 'none (unconfigured)'
+        if sup.inactive:
+            return 'hold (inactive)'
+        if sup.awaiting is not None:
+            return 'hold (activated: until the reference is near)'
+        if self.active_goal is not None:
+            return 'follow_joint_trajectory goal'
+        return 'trajectory' if sup.trajectory is not None else 'reference'
+
+    def cleanup_node(self) -> None:
+        self.pending = None
+        self.supervisor.forget()
 
     def declare_action_parameters(self) -> None:
         """The joint trajectory controller's constraints, live (they apply to the next goal)."""
@@ -221,7 +277,10 @@ class ComputedTorqueController(Node):
             self.answer_pending()
 
     def on_trajectory(self, msg: JointTrajectory) -> None:
-        if self.active is not None:
+        if not self.active:
+            self.drop(f'trajectory ignored: the controller is {self.state_label}')
+            return
+        if self.active_goal is not None:
             self.end_goal('abort', Outcome(SUCCESSFUL, 'preempted by a trajectory message'),
                           hold=False)
         if not msg.points:
@@ -245,6 +304,9 @@ class ComputedTorqueController(Node):
             self.answer_pending()
 
     def on_state(self, msg: JointState) -> None:
+        if not self.configured:  # unconfigured: not there
+            return
+        self.health.received_state()
         stamp = stamp_ns(msg.header.stamp)
         try:
             q, qd = self.reader.read(msg.name, msg.position, msg.velocity)
@@ -256,7 +318,8 @@ class ComputedTorqueController(Node):
         except InputError as error:
             self.drop(f'joint state dropped: {error}')
             return
-        if self.lockstep and self.reference_due and not self.supervisor.has_setpoint_for(stamp):
+        if (self.lockstep and self.active and self.reference_due
+                and not self.supervisor.has_setpoint_for(stamp)):
             if self.pending is None or self.pending[0] != stamp:  # (the simulator may repeat
                 self.pending = (stamp, q, qd, time.monotonic_ns())  # it: the wait goes on)
             return
@@ -264,12 +327,16 @@ class ComputedTorqueController(Node):
 
     def answer(self, stamp: int, q, qd) -> None:
         """The step of a good joint state, published, and the active goal checked."""
+        if self.supervisor.awaiting is not None and self.supervisor.reference_reached(stamp):
+            self.get_logger().info('the reference is within activation.tolerance: tracking it')
+        begun = time.perf_counter_ns()
         step = self.supervisor.on_state(stamp, q, qd, self._clock_now().nanoseconds,
                                         self._steady_ns())
         self.publish(step)
-        if self.active is not None and step.tracking:
-            outcome = self.active.monitor.check(stamp, q, qd, step.setpoint.position,
-                                                step.setpoint.velocity)
+        self.health.record(step, time.perf_counter_ns() - begun)
+        if self.active_goal is not None and step.tracking:
+            outcome = self.active_goal.monitor.check(stamp, q, qd, step.setpoint.position,
+                                                     step.setpoint.velocity)
             if outcome is not None:
                 self.end_goal('succeed' if outcome.succeeded else 'abort', outcome,
                               hold=not outcome.succeeded)
@@ -313,14 +380,23 @@ class ComputedTorqueController(Node):
                              'states and setpoints arrive')
 
     def on_watchdog(self) -> None:
+        if not self.configured:
+            return
         step = self.supervisor.watchdog(self.get_clock().now().nanoseconds, self._steady_ns())
         if step is not None:
             self.publish(step)
 
     # -- follow_joint_trajectory ----------------------------------------------------------
 
+    def on_goal(self, goal) -> GoalResponse:
+        if self.active:
+            return GoalResponse.ACCEPT
+        self.get_logger().warning(f'follow_joint_trajectory goal rejected: the controller is '
+                                  f'{self.state_label} (activate it first)')
+        return GoalResponse.REJECT
+
     def on_goal_accepted(self, handle) -> None:
-        if self.active is not None:
+        if self.active_goal is not None:
             self.end_goal('abort', Outcome(SUCCESSFUL, 'preempted by a new goal'), hold=False)
         handle.execute()
 
@@ -351,7 +427,7 @@ class ComputedTorqueController(Node):
             return FollowJointTrajectory.Result(error_code=code, error_string=str(error))
         active = ActiveGoal(handle, GoalMonitor(self.joint_names, tolerances, stamp or now,
                                                 spline.duration), Future())
-        self.active = active
+        self.active_goal = active
         self.monitor_timer.reset()
         self.get_logger().info(f'follow_joint_trajectory: {len(read)} points, '
                                f'{spline.duration:g} s (degree {spline.degree})')
@@ -367,7 +443,7 @@ class ComputedTorqueController(Node):
                                             error_string=outcome.message)
 
     def on_cancel_request(self, handle) -> CancelResponse:
-        if self.active is not None and self.active.handle is handle:
+        if self.active_goal is not None and self.active_goal.handle is handle:
             self.end_goal('cancel', Outcome(SUCCESSFUL, 'canceled: holding the position where '
                                             'it was cancelled'), hold=True)
         return CancelResponse.ACCEPT
@@ -375,7 +451,7 @@ class ComputedTorqueController(Node):
     def end_goal(self, how: str, outcome: Outcome, hold: bool) -> None:
         """End the active goal (its execute task resumes with ``how``); with ``hold`` the arm
         holds the last measured position."""
-        active, self.active = self.active, None
+        active, self.active_goal = self.active_goal, None
         self.monitor_timer.cancel()
         if hold and self.supervisor.last_q is not None:
             self.supervisor.hold(self.supervisor.last_q, self.get_clock().now().nanoseconds)
@@ -384,7 +460,7 @@ class ComputedTorqueController(Node):
     def on_monitor(self) -> None:
         """Feedback of the active goal: desired, actual and error at the last joint state."""
         sup = self.supervisor
-        if self.active is None or sup.last_q is None:
+        if self.active_goal is None or sup.last_q is None:
             return
         desired = sup.setpoint_at(sup.last_stamp_ns)
         if desired is None:
@@ -398,7 +474,7 @@ class ComputedTorqueController(Node):
         f.actual.velocities = sup.last_qd.tolist()
         f.error.positions = (desired.position - sup.last_q).tolist()
         f.error.velocities = (desired.velocity - sup.last_qd).tolist()
-        self.active.handle.publish_feedback(f)
+        self.active_goal.handle.publish_feedback(f)
 
     # -- outputs --------------------------------------------------------------------------
 

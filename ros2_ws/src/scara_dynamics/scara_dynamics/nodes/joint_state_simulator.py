@@ -50,11 +50,15 @@ The simulator as the clock (scara_runtime.sim_time.SimulationClock):
   answers, with the simulated time, once they are done. Both need ``clock.publish``.
 Under ``use_sim_time`` without ``clock.publish`` the simulator ticks on the ROS clock
 that someone else publishes.
+
+Managed (scara_runtime.lifecycle; ``autostart`` true: configured and active at once).
+Unless active it is paused: it publishes neither ``joint_states`` nor ``/clock``, and no
+time passes for the arm (activated, it goes on from the state it stopped in);
+``~/set_pause`` and ``~/step_simulation`` are refused until it is active.
 """
 from __future__ import annotations
 
 import numpy as np
-from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from scara_interfaces.msg import JointSetpoint
 from scara_interfaces.srv import StepSimulation
@@ -65,6 +69,7 @@ from scara_kinematics.robot_parameters import declare_robot
 from scara_runtime.diagnostics import Diagnostics, RateStats
 from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.intra_process import local_subscriptions
+from scara_runtime.lifecycle import ManagedNode
 from scara_runtime.parameters import (declare_bool, declare_choice, declare_float,
                                       declare_floats, declare_int)
 from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
@@ -84,7 +89,7 @@ from ..core.simulator_loop import (CATCH_UP_LIMIT, MODES, TIMEOUT_ACTIONS, Measu
                                    SimulatorLoop)
 
 
-class JointStateSimulator(Node):
+class JointStateSimulator(ManagedNode):
     """Thin adapter: effort commands in, the simulator loop core ticked, joint states out."""
 
     def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
@@ -170,18 +175,21 @@ class JointStateSimulator(Node):
         self.create_service(StepSimulation, '~/step_simulation', self.on_step)
         self.clock_msg = Clock()
         self.clock_pub = None
+        self.paused_by_request = False  # ~/set_pause's, apart from the lifecycle's pause
+        self.diagnostics = Diagnostics(self)
+        self.diagnostics.add('lifecycle', self.lifecycle_check)
         if own_clock:
             self.clock_pub = self.create_publisher(Clock, '/clock', PUBLISH_QOS)
             self.schedule = SimulationClock(
                 period_ns, self.on_tick, real_time_factor=factor, lockstep=lockstep,
                 lockstep_timeout_ns=int(lockstep_timeout * 1e9), on_wait=self.on_wait,
                 ready=self.controller_matched, on_error=self.on_tick_error)
+            self.schedule.pause()  # until activated
             attach_schedule(self, self.schedule)
             self.received_ns = lambda: self.schedule.now_ns  # commands age in simulated time
             pace = ('as fast as it goes' if factor == 0.0 else f'{factor:g}x real time')
             clocked = f', publishing /clock, {pace}' + (', lockstep' if lockstep else '')
         else:  # (with its own clock, the rate is the clock's: not judged on /diagnostics)
-            self.diagnostics = Diagnostics(self)
             rate_stats = RateStats(period_ns, ros_clock_ns(self))
             self.schedule = add_schedule(self, period_ns, self.on_tick, stats=rate_stats)
             self.diagnostics.add('rate', rate_stats.check)
@@ -190,6 +198,18 @@ class JointStateSimulator(Node):
         self.get_logger().info(
             f'{mode} simulator at {rate:g} Hz ({settings.integrator}, '
             f'{settings.substeps} substep(s){clocked}), from q = {self.simulator.q.tolist()}')
+        self.start()
+
+    # -- lifecycle (scara_runtime.lifecycle) ----------------------------------------------
+
+    def activate_node(self) -> None:
+        if self.clock_pub is not None and not self.paused_by_request:
+            self.schedule.resume()
+
+    def deactivate_node(self) -> None:
+        if self.clock_pub is not None:
+            self.schedule.pause()
+        self.get_logger().info(f'inactive: paused at q = {np.round(self.simulator.q, 4).tolist()}')
 
     # -- the clock: lockstep, pause and step ----------------------------------------------
 
@@ -223,9 +243,19 @@ class JointStateSimulator(Node):
         response.message = 'this simulator does not own the clock (clock.publish false)'
         return response
 
+    def refused_inactive(self, response):
+        """The answer of pause and step while the node is not active, or None."""
+        if self.active:
+            return None
+        response.success = False
+        response.message = (f'the simulator is {self.state_label}: paused by its lifecycle '
+                            '(activate it first)')
+        return response
+
     def on_set_pause(self, request, response):
-        if self.refused_without_clock(response):
+        if self.refused_without_clock(response) or self.refused_inactive(response):
             return response
+        self.paused_by_request = request.data
         if request.data:
             self.schedule.pause()
         else:
@@ -237,7 +267,7 @@ class JointStateSimulator(Node):
         return response
 
     def on_step(self, request, response):
-        if self.refused_without_clock(response):
+        if self.refused_without_clock(response) or self.refused_inactive(response):
             return response
         answer = Deferred()
 
@@ -284,6 +314,9 @@ class JointStateSimulator(Node):
         self.loop.add_setpoint(stamp_ns(msg.header.stamp), q, qd, qdd)
 
     def on_tick(self, k: int) -> None:  # the executor stops ticking at shutdown
+        if not self.active:  # (with its own clock, the clock is paused instead)
+            self.loop.hold_still(k)
+            return
         stamp = self.schedule.stamp_ns(k)
         if self.clock_pub is not None:  # before the joint state of its tick
             set_stamp(self.clock_msg.clock, stamp)

@@ -20,18 +20,21 @@ checked over a whole period first (refused, with the time and the joint, if the
 new sine would leave the limits) and followed from the next tick, on the same
 clock (so the reference moves to the new curve at once). Every other
 parameter is read-only.
+Managed (scara_runtime.lifecycle; ``autostart`` true: configured and active at once):
+unless active it publishes nothing; its grid and profile clock go on meanwhile, so
+once active again it publishes the setpoint of the time it is.
 """
 from __future__ import annotations
 
 import math
 
 import numpy as np
-from rclpy.node import Node
 from scara_interfaces.msg import JointSetpoint
 from scara_kinematics.core.checks import float_array
 from scara_kinematics.core.stamps import set_stamp
 from scara_kinematics.robot_parameters import declare_robot
 from scara_runtime.intra_process import local_subscriptions
+from scara_runtime.lifecycle import ManagedNode
 from scara_runtime.parameters import (LiveSettings, declare_bool, declare_choice, declare_float,
                                       declare_floats, declare_int)
 from scara_runtime.qos import PUBLISH_QOS
@@ -53,7 +56,7 @@ EXAMPLES = {
 }
 
 
-class ReferenceGenerator(Node):
+class ReferenceGenerator(ManagedNode):
     """Thin adapter: the profile core sampled on a fixed-rate grid, JointSetpoint out."""
 
     def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
@@ -118,6 +121,7 @@ class ReferenceGenerator(Node):
                                      ready=self.subscribed if lockstep else None,
                                      stats=rate_stats)
         self.diagnostics.add('rate', rate_stats.check)
+        self.diagnostics.add('lifecycle', self.lifecycle_check)
         duration = self.profile.current.duration
         length = ('periodic' if sine else
                   f'{self.profile.current.approach:g} s to the start, then periodic, '
@@ -128,12 +132,15 @@ class ReferenceGenerator(Node):
             length += (', regressor condition number '
                        f'{series_condition(self.description, self.profile.current.series):.3g}')
         self.get_logger().info(f'{name} reference at {rate:g} Hz ({length})')
+        self.start()
 
     def subscribed(self) -> bool:
         topic = self.publisher.topic_name
         return self.publisher.get_subscription_count() > 0 or local_subscriptions(topic) > 0
 
     def on_tick(self, k: int) -> None:  # the executor stops ticking at shutdown
+        if not self.active:
+            return
         try:
             q, qd, qdd = self.profile.current.sample(k * self.dt)
             self.last = q

@@ -12,17 +12,21 @@ Once at start: ``/tf_static`` (the tool's fixed joint; transient-local) and
 reliable, transient-local, depth 1, so a late subscriber still gets it), which is
 also its read-only parameter. ``frame_prefix`` is put before every frame name.
 Every parameter is read-only. The transforms are core.robot_tree's.
+Managed (scara_runtime.lifecycle; ``autostart`` true: configured and active at once):
+``/tf_static`` and ``robot_description`` are published on activation, ``/tf`` only
+while active.
 """
 from __future__ import annotations
 
 from geometry_msgs.msg import TransformStamped
-from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from scara_kinematics.core.checks import InputError
 from scara_kinematics.core.joint_state import JointStateReader
 from scara_kinematics.core.stamps import set_stamp, stamp_ns
 from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.diagnostics import Diagnostics
 from scara_runtime.input_wait import say_what_is_missing
+from scara_runtime.lifecycle import ManagedNode
 from scara_runtime.parameters import declare_float, declare_string
 from scara_runtime.qos import STREAM_QOS
 from scara_runtime.startup import StartupError, run
@@ -54,7 +58,7 @@ def _transform(joint, value: float, prefix: str) -> TransformStamped:
     return msg
 
 
-class StatePublisher(Node):
+class StatePublisher(ManagedNode):
     """Thin adapter: joint states in, the robot tree's transforms out on /tf."""
 
     def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
@@ -78,16 +82,23 @@ class StatePublisher(Node):
         self.dropped = 0
         self.log = ThrottledLog(self.get_logger())
         self.tf_pub = self.create_publisher(TFMessage, '/tf', TF_QOS)
-        static = self.create_publisher(TFMessage, '/tf_static', LATCHED_QOS)
-        static.publish(TFMessage(transforms=[_transform(j, 0.0, self.prefix) for j in joints
-                                             if j.index is None]))
+        self.static_pub = self.create_publisher(TFMessage, '/tf_static', LATCHED_QOS)
+        self.static = TFMessage(transforms=[_transform(j, 0.0, self.prefix) for j in joints
+                                            if j.index is None])
         self.description_pub = self.create_publisher(String, 'robot_description', LATCHED_QOS)
-        self.description_pub.publish(String(data=urdf))
+        self.urdf = String(data=urdf)
         self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
         say_what_is_missing(self, ['joint_states'])
         self.create_timer(1.0 / rate, self.on_timer)
         self.get_logger().info(f'/tf at {rate:g} Hz from joint_states; robot_description '
                                f'({len(urdf)} characters) and /tf_static latched')
+        self.diagnostics = Diagnostics(self)
+        self.diagnostics.add('lifecycle', self.lifecycle_check)
+        self.start()
+
+    def activate_node(self) -> None:
+        self.static_pub.publish(self.static)
+        self.description_pub.publish(self.urdf)
 
     def on_state(self, msg: JointState) -> None:
         try:
@@ -99,7 +110,7 @@ class StatePublisher(Node):
         self.latest = (stamp_ns(msg.header.stamp), q)
 
     def on_timer(self) -> None:
-        if self.latest is None or self.latest[0] == self.published_stamp:
+        if not self.active or self.latest is None or self.latest[0] == self.published_stamp:
             return
         stamp, q = self.latest
         transforms = [_transform(j, float(q[j.index]), self.prefix) for j in self.moving]
