@@ -189,3 +189,41 @@ def test_the_controllers_loop_report_counts_its_period():
     assert values['answers'] == 81 and values['answers (total)'] == 181
     level, message, _ = health.check('reference')  # a period with no joint state
     assert level == DiagnosticStatus.WARN and 'no joint state' in message
+
+
+def test_the_controller_reports_its_loop_and_a_lost_reference_is_an_error(start_node, capture):
+    """The loop in its own namespace: the controller's 'loop' status OK, every joint state
+    answered, tracking the reference; the reference stopped, the
+    output goes safe and the status says ERROR, with the reason, within 3 s."""
+    rx = capture({'/diagnostics': DiagnosticArray}, 'diagnostics_loop')
+    start_node('scara_dynamics', 'joint_state_simulator', namespace='/health')
+    reference = start_node('scara_dynamics', 'reference_generator', namespace='/health')
+    start_node('scara_dynamics', 'computed_torque_controller', '-p', 'diagnostics.period:=0.5',
+               namespace='/health')
+
+    def reports():
+        return [(s, {v.key: v.value for v in s.values}) for _, a in rx.messages('/diagnostics')
+                for s in a.status if s.name == 'computed_torque_controller: loop'
+                and s.hardware_id == '/health']
+    deadline = time.monotonic() + 30
+    while len(reports()) < 6 or int(reports()[-1][1]['answers']) < 400:
+        assert time.monotonic() < deadline, [s.message for s, _ in reports()]
+        time.sleep(0.1)
+    status, values = reports()[-1]
+    assert status.level == DiagnosticStatus.OK, status.message
+    assert values['setpoint source'] == 'reference'
+    # 0.5 s at 1 kHz, each answered (a state in flight at the period's edge aside)
+    assert abs(int(values['answers']) - int(values['joint states received'])) <= 2
+    # (three processes at 1 kHz track to ~1e-4 here; a busy machine's stalls cost more)
+    assert all(0 < float(values[f'tracking RMS joint{k}']) < 1e-2 for k in range(1, 5)), \
+        [(s.message, v) for s, v in reports()]
+    assert 0 < float(values['execution time mean (us)']) <= float(
+        values['execution time max (us)'])
+    seen = len(reports())
+    reference.stop()
+    stopped = time.monotonic()
+    while not any(s.level == DiagnosticStatus.ERROR for s, _ in reports()[seen:]):
+        assert time.monotonic() < stopped + 3.0, [s.message for s, _ in reports()[seen:]]
+        time.sleep(0.05)
+    error = next(s for s, _ in reports()[seen:] if s.level == DiagnosticStatus.ERROR)
+    assert 'safe output for' in error.message and 'setpoint is' in error.message, error.message

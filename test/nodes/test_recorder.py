@@ -137,3 +137,58 @@ def test_hidden_topics_only_when_asked_and_what_cannot_be_recorded_is_named_once
     assert f'{namespace}/controller_state' in topics and feedback not in topics
     assert out.count(f'{feedback} not recorded: no definition of control_msgs/action/'
                      'FollowJointTrajectory') == (1 if hidden else 0), out
+
+
+def test_messages_dropped_on_the_way_are_counted_on_diagnostics(ros_client, tmp_path):
+    """A best-effort writer of 8 kB messages at 1 kHz, read by a recorder stopped
+    (SIGSTOP) for 1 s: what the transport's buffers cannot hold is lost, and never
+    reaches the bag. The recorder's
+    'recording' status counts them from the sequence numbers; the bag, read back,
+    says how many are missing: the two must agree exactly."""
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from ros_support import Capture
+
+    node, _ = ros_client
+    rx = Capture({'/diagnostics': DiagnosticArray}, 'recorder_diagnostics')
+    publisher = node.create_publisher(JointState, '/recdrop/joint_states', QoSProfile(
+        depth=10, reliability=ReliabilityPolicy.BEST_EFFORT))
+    bag = tmp_path / 'recdrop'
+    recorder = NodeProcess('scara_runtime', 'bag_recorder', '-p', 'diagnostics.period:=0.2',
+                           namespace='/recdrop', params_file=None, log_dir=tmp_path,
+                           arguments=[str(bag)])
+    try:
+        deadline = time.monotonic() + 20.0
+        while publisher.get_subscription_count() == 0:
+            assert time.monotonic() < deadline, recorder.output()
+            time.sleep(0.05)
+        time.sleep(0.5)
+        msg = JointState(name=['joint1'], position=[0.0] * 1000)
+        count = 3000
+        start = time.monotonic()
+        for k in range(count):
+            if k == 1000:
+                recorder.process.send_signal(signal.SIGSTOP)
+            if k == 2000:
+                recorder.process.send_signal(signal.SIGCONT)
+            wait = start + k / 1000.0 - time.monotonic()
+            if wait > 0:
+                time.sleep(wait)
+            msg.header.stamp.sec = k
+            publisher.publish(msg)
+        time.sleep(1.0)
+
+        def reports():
+            return [{v.key: v.value for v in s.values} | {'level': s.level}
+                    for _, a in rx.messages('/diagnostics') for s in a.status
+                    if s.name == 'bag_recorder: recording' and s.hardware_id == '/recdrop']
+        assert any(r['level'] == DiagnosticStatus.WARN for r in reports()), reports()[-1]
+        dropped = int(reports()[-1]['dropped'])
+        assert recorder.stop() == 0, recorder.output()
+    finally:
+        recorder.stop()
+        rx.close()
+        node.destroy_publisher(publisher)
+    stamps = read_stamps(bag, '/recdrop/joint_states')
+    assert stamps == sorted(set(stamps)) and stamps[0] == 0 and stamps[-1] == count - 1
+    assert dropped > 100 and dropped == count - len(stamps), (dropped, len(stamps))

@@ -17,6 +17,11 @@ message's log time is the ROS clock when it is taken, as ``ros2 bag record
 A stream (a topic whose messages came less than STREAM_NS apart) that falls silent for
 more than GAP_NS and comes back is said once, with the gap's length (a cut link, a
 stalled publisher): the bag holds nothing of that time.
+On /diagnostics (``bag_recorder: recording``, each ``diagnostics.period``): the
+messages written in the period and in all, and those dropped on the way: the jumps of
+a topic's publication sequence numbers (counted while one writer publishes it; a
+number that goes back, a second writer or a restarted one, stops the count for that
+topic, as the values say). WARN when some were dropped in the period.
 Bag writing itself is bag.mcap_writer (no ROS).
 """
 from __future__ import annotations
@@ -25,6 +30,8 @@ import operator
 import sys
 
 from rclpy.node import Node
+
+from ..diagnostics import OK, WARN, Diagnostics
 from ..startup import StartupError, plain_arguments, report, run
 
 from .mcap_writer import BagError, BagWriter, recover
@@ -59,15 +66,41 @@ class BagRecorder(Node):
                 f'every topic under {namespace}, /tf and /tf_static'
                 + (', hidden ones too' if include_hidden else ''))
         self.get_logger().info(f'recording {what} to {self.bag.directory}')
+        self.written = self.dropped = 0  # in all
+        self.period = [0, 0]  # written, dropped in the period
+        self.dropped_on: dict[str, int] = {}
+        self.uncounted: set[str] = set()  # topics with several writers: drops not counted
+        self.diagnostics = Diagnostics(self)
+        self.diagnostics.add('recording', self.check)
+
+    def check(self):
+        written, dropped = self.period
+        self.period = [0, 0]
+        values = {'written in the period': written, 'dropped in the period': dropped,
+                  'written': self.written, 'dropped': self.dropped,
+                  'topics': len(self.topics.subscriptions),
+                  'drops not counted (several writers)': ', '.join(sorted(self.uncounted))}
+        values.update({f'dropped on {t}': n for t, n in sorted(self.dropped_on.items())})
+        if dropped:
+            return WARN, (f'{dropped} messages dropped on the way in the period (a loaded '
+                          'machine or link: they are not in the bag)'), values
+        return OK, f'{written} messages written in the period, {self.written} in all', values
 
     def _writer_of(self, topic: RawTopic):
         self.bag.add_topic(topic.name, topic.type_name, topic.definition, topic.offered,
                            topic.type_hash)
         write, name, log_time = self.bag.write, topic.name, self.log_time
         last = [None, None]  # the log times of the last message, and of the one before
+        sequence = [None]  # the last publication sequence number
 
         def on_message(data: bytes, info: dict) -> None:
             now = log_time(info)
+            number = info['publication_sequence_number']
+            if sequence[0] is not None and number != sequence[0] + 1:
+                self._jump(name, number - sequence[0] - 1)
+            sequence[0] = number
+            self.written += 1
+            self.period[0] += 1
             previous, before = last
             if (previous is not None and before is not None and now - previous > GAP_NS
                     and previous - before < STREAM_NS):
@@ -76,9 +109,16 @@ class BagRecorder(Node):
                     'between two messages of a stream: a cut link, a stalled or paused '
                     'publisher)')
             last[0], last[1] = now, previous
-            write(name, data, now, info['source_timestamp'],
-                  info['publication_sequence_number'])
+            write(name, data, now, info['source_timestamp'], number)
         return on_message
+
+    def _jump(self, topic: str, missing: int) -> None:
+        if missing < 0 or topic in self.uncounted:
+            self.uncounted.add(topic)
+            return
+        self.dropped += missing
+        self.period[1] += missing
+        self.dropped_on[topic] = self.dropped_on.get(topic, 0) + missing
 
     def destroy_node(self) -> None:
         metadata = self.bag.close()['rosbag2_bagfile_information']
