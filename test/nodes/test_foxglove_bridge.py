@@ -20,7 +20,8 @@ def get_message(type_name: str):
 
 
 TOPICS = ['/scara/joint_states', '/scara/reference', '/scara/effort_command',
-          '/scara/controller_state', '/scara/robot_description', '/tf', '/tf_static']
+          '/scara/controller_state', '/scara/robot_description', '/tf', '/tf_static',
+          '/diagnostics']
 
 
 @pytest.fixture(scope='module')
@@ -135,6 +136,8 @@ def test_the_shipped_layout_names_what_the_suite_publishes():
     assert (urdf['layerId'], urdf['topic']) == ('foxglove.Urdf', '/scara/robot_description')
     fields = {'/scara/controller_state': get_message('scara_interfaces/msg/ControllerState'),
               '/scara/effort_command': get_message('std_msgs/msg/Float64MultiArray')}
+    # the health panel reads /diagnostics, which the bridge forwards (TOPICS)
+    assert panels['DiagnosticSummary!health']['topicToRender'] == '/diagnostics'
     for name in ('Plot!tracking', 'Plot!efforts'):
         for path in panels[name]['paths']:
             topic, field = path['value'].split('.', 1)

@@ -3,10 +3,11 @@
     ros2 run scara_dynamics foxglove_bridge --ros-args --params-file config/scara.yaml \
         -r __ns:=/scara
 
-Forwards every topic of the suite (under the namespace), ``/tf`` and ``/tf_static``
-as raw CDR with ``ros2msg`` schemas: subscribed raw (bag.raw_topics) and never
-decoded, so the Foxglove app's 3D panel draws the arm from ``robot_description``
-and its plots show the topics. The URDF is also served through the server's asset
+Forwards every topic of the suite (under the namespace), ``/tf``, ``/tf_static`` and
+``/diagnostics`` (the layout's health panel) as raw CDR with ``ros2msg`` schemas:
+subscribed raw (bag.raw_topics) and never decoded, so the Foxglove app's 3D panel
+draws the arm from ``robot_description`` and its plots show the topics. The URDF is
+also served through the server's asset
 handler (``package://scara_dynamics/urdf/scara.urdf``), so the 3D panel needs no
 file path. Latched topics (transient-local: robot_description, /tf_static) are
 sent again every second, so a client that connects late gets them too. The server
@@ -67,7 +68,9 @@ class FoxgloveBridge(Node):
                                f'{error}') from None
         self.channels: dict[str, foxglove.Channel] = {}
         self.latched: dict[str, tuple[bytes, int]] = {}  # topic: (its last message, time)
-        self.topics = RawTopics(self, default_topics(self), self.channel_of, 'bridging')
+        # /diagnostics too: the layout's health panel reads it
+        self.topics = RawTopics(self, default_topics(self, extra=('/diagnostics',)),
+                                self.channel_of, 'bridging')
         self.create_timer(1.0, self.repeat_latched)
         self.url = f'ws://{host}:{port}'
         print(f'[foxglove_bridge] Foxglove: open a connection to {self.url}', flush=True)

@@ -69,12 +69,13 @@ def hidden(topic: str) -> bool:
     return any(token.startswith('_') for token in topic.split('/'))
 
 
-def default_topics(node: Node, include_hidden: bool = False) -> Callable[[str], bool]:
+def default_topics(node: Node, include_hidden: bool = False,
+                   extra: tuple[str, ...] = ()) -> Callable[[str], bool]:
     """Every topic under ``node``'s namespace, and /tf and /tf_static (and /clock when the
-    node runs on simulated time); hidden topics only with ``include_hidden``."""
+    node runs on simulated time) and ``extra``; hidden topics only with ``include_hidden``."""
     namespace = node.get_namespace()
     prefix = namespace if namespace.endswith('/') else namespace + '/'
-    wide = _TF + (('/clock',) if node.get_parameter('use_sim_time').value else ())
+    wide = _TF + (('/clock',) if node.get_parameter('use_sim_time').value else ()) + extra
     return lambda topic: ((topic in wide or topic.startswith(prefix))
                           and not topic.endswith(_NEVER)
                           and (include_hidden or not hidden(topic)))
