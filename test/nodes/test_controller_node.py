@@ -84,10 +84,21 @@ class Link:
         self.states.publish(msg)
         if not wait:
             return None
-        self.out.wait_for('/scara/controller_state', before + 1, timeout=5.0)
-        self.out.wait_for('/scara/effort_command', before + 1, timeout=5.0)
-        state = self.out.messages('/scara/controller_state', before)[-1][1]
-        effort = self.out.messages('/scara/effort_command', before)[-1][1]
+        # the answer on this stamp (an answer to an earlier state may still be on its way);
+        # effort_command and controller_state go out in pairs, so the effort of the k-th
+        # state is the k-th effort
+        deadline = time.monotonic() + 5.0
+        while True:
+            found = [k for k, (_, m) in enumerate(self.out.messages('/scara/controller_state'))
+                     if k >= before and stamp_of(m) == stamp]
+            if found:
+                break
+            assert time.monotonic() < deadline, f'no answer on the stamp {stamp}'
+            time.sleep(0.005)
+        k = found[-1]
+        self.out.wait_for('/scara/effort_command', k + 1, timeout=5.0)
+        state = self.out.messages('/scara/controller_state', k)[0][1]
+        effort = self.out.messages('/scara/effort_command', k)[0][1]
         return state, np.array(effort.data)
 
 
@@ -189,10 +200,12 @@ def test_old_joint_state_gives_gravity_hold(link):
     np.testing.assert_allclose(effort, gravity(q), atol=1e-12)
 
 
-def test_joint_states_of_a_stall_shorter_than_0_1_s_are_all_answered(link):
+def test_after_a_stall_the_newest_joint_states_are_answered_and_the_stale_ones_skipped(link):
     """The controller stopped (SIGSTOP) while 50 joint states (50 ms at 1 kHz) arrive, as
-    a busy machine may stall it: once it runs again it answers each one, on its own stamp
-    (a subscription that kept the last 10 would answer only 10)."""
+    a busy machine may stall it: once it runs again it does not work through the
+    backlog. It answers those within stale_after (5 ms) of the newest, stamps 45 to
+    50 ms, each on its own stamp, and skips the other 44, saying so (a subscription that
+    kept the last 10 would have lost 40 without a word)."""
     q = [0.1, 0.0, 0.0, 0.1]
     start = time.time_ns()
     link.setpoint(start, q)
@@ -205,9 +218,12 @@ def test_joint_states_of_a_stall_shorter_than_0_1_s_are_all_answered(link):
         time.sleep(0.05)  # the DDS thread takes them in; the executor does not run
     finally:
         link.controller.process.send_signal(signal.SIGCONT)
-    link.out.wait_for('/scara/controller_state', before + len(stamps), timeout=5.0)
-    answered = {stamp_of(m) for _, m in link.out.messages('/scara/controller_state', before)}
-    assert set(stamps) <= answered, f'{len(set(stamps) - answered)} of 50 never answered'
+    link.out.wait_for('/scara/controller_state', before + 6, timeout=5.0)
+    time.sleep(0.3)
+    answered = [stamp_of(m) for _, m in link.out.messages('/scara/controller_state', before)
+                if stamp_of(m) in stamps]
+    assert answered == stamps[-6:], [(a - start) * 1e-6 for a in answered]
+    assert 'stale joint states skipped' in link.controller.output()  # (throttled: once)
 
 
 def test_without_joint_states_the_watchdog_publishes_the_safe_output(link):

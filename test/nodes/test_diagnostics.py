@@ -212,8 +212,10 @@ def test_the_controller_reports_its_loop_and_a_lost_reference_is_an_error(start_
     status, values = reports()[-1]
     assert status.level == DiagnosticStatus.OK, status.message
     assert values['setpoint source'] == 'reference'
-    # 0.5 s at 1 kHz, each answered (a state in flight at the period's edge aside)
-    assert abs(int(values['answers']) - int(values['joint states received'])) <= 2
+    # 0.5 s at 1 kHz, each answered or skipped as stale (a state in flight at the
+    # period's edge aside)
+    assert abs(int(values['answers']) + int(values['stale joint states skipped'])
+               - int(values['joint states received'])) <= 2
     # (three processes at 1 kHz track to ~1e-4 here; a busy machine's stalls cost more)
     assert all(0 < float(values[f'tracking RMS joint{k}']) < 1e-2 for k in range(1, 5)), \
         [(s.message, v) for s, v in reports()]

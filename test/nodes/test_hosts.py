@@ -90,14 +90,27 @@ def test_both_hosts_stop_cleanly_and_no_node_died(run):
 
 
 def test_the_loop_over_the_link_loses_nothing_and_tracks_within_1e_3(run):
+    """Nothing lost on the link either way; the controller answers every joint state
+    but the stale ones of a backlog (it answers the newest), which it says."""
     start, end = run.loop
     states = in_window(run.control['/scara/joint_states'], start, end)
-    answers = in_window(run.robot['/scara/controller_state'], start, end)
     assert len(states) > 0.9 * (end - start) / MS
     assert missing_stamps(states).size == 0  # every joint state crossed the link
-    # every one was answered, and every answer crossed back to the robot host
-    assert {stamp_ns(m) for m in states} <= {stamp_ns(m) for m in answers} | {
-        stamp_ns(m) for m in in_window(run.robot['/scara/controller_state'], end, end + 10**9)}
+    # every one was answered, but for the stale ones of a backlog (the controller answers
+    # the newest: a few, and said), and every answer crossed back to the robot host
+    stamps = {stamp_ns(m) for m in states}
+    sent = stamps & {stamp_ns(m) for _, m in run.control['/scara/controller_state']}
+    received = {stamp_ns(m) for _, m in run.robot['/scara/controller_state']}
+    assert sent <= received, f'{len(sent - received)} answers did not cross back'
+    # the rule (stale_after 5 ms): of the states waiting together, those within 5 ms of
+    # the newest are answered, so a run of skipped states ends 6 ms before the newest of
+    # its backlog: the 6 states after each run are all answered
+    ordered = sorted(stamps)
+    answered = [t in sent for t in ordered]
+    ends = [k for k in range(len(ordered) - 6) if not answered[k] and answered[k + 1]]
+    assert all(all(answered[k + 1:k + 7]) for k in ends), \
+        [(ordered[k] - start) * 1e-9 for k in ends if not all(answered[k + 1:k + 7])]
+    assert all(answered) or 'stale joint states skipped' in run.logs['control']
     rms = tracking_rms(run.robot, start, end)
     assert np.all(rms <= 1e-3), f'tracking RMS {rms} over the link'
 

@@ -38,9 +38,12 @@ are coroutines stepped after every wake until they finish; while one is
 pending the wait lasts at most TASK_POLL_NS. Clients and guard conditions are
 not waited on: nodes with clients use the SingleThreadedExecutor; QoS event
 handlers (also waitables) are skipped.
-A callback that raises is logged with its traceback (throttled) and the node goes on;
-a service callback that raises is answered with success = false and the error
-(runtime.services.failure_response), never left without an answer. SIGINT and
+A subscription with a ``batch_callback`` attribute gets every message ready at once in
+one call, oldest first (the controller answers the newest joint states of a backlog
+and skips the stale ones). A callback that raises is logged with its traceback
+(throttled) and the node goes on; a service callback that raises is answered with
+success = false and the error (runtime.services.failure_response), never left
+without an answer. SIGINT and
 SIGTERM shut the context down (rclpy's handlers); the wait wakes within
 ``poll`` seconds and spin() returns.
 """
@@ -322,6 +325,14 @@ class StreamExecutor:
 
     def _drain(self, sub, log: ThrottledLog) -> None:
         handle, msg_type, raw, callback = sub.handle, sub.msg_type, sub.raw, sub.callback
+        batch_callback = getattr(sub, 'batch_callback', None)
+        if batch_callback is not None:  # every message ready, in one call (newest last)
+            batch = []
+            while (taken := handle.take_message(msg_type, raw)) is not None:
+                batch.append(taken[0])
+            if batch:
+                self._call(log, batch_callback, batch)
+            return
         with_info = sub._callback_type is Subscription.CallbackType.WithMessageInfo
         while True:  # spin() checks the context between rounds
             taken = handle.take_message(msg_type, raw)

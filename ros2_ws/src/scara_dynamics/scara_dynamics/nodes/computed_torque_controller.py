@@ -16,6 +16,12 @@ controller; header.stamp zero = start now). A trajectory replaces the one
 before and, while loaded, takes precedence over ``reference``; it holds its
 last point after its end; an empty trajectory (no points) cancels it.
 
+A backlog of joint states (the controller stalled: a busy machine) is not worked
+through: of those waiting together, the ones older than the newest by more than
+``stale_after`` (5 ms: five periods at 1 kHz; the scheduler's usual jitter is
+answered) are skipped, counted on /diagnostics and in a throttled
+warning; the answers are to the arm as it is now.
+
 Watchdog: a joint state or setpoint older than ``watchdog.timeout``, or a
 non-finite input, gives the safe output (``watchdog.safe_mode``: gravity = g(q),
 zero = no effort), said once when it starts, and once when tracking resumes by itself
@@ -148,7 +154,14 @@ class ComputedTorqueController(ManagedNode):
         self.create_subscription(JointTrajectory, 'trajectory', self.on_trajectory, STREAM_QOS)
         self.reference_sub = self.create_subscription(JointSetpoint, 'reference',
                                                       self.on_setpoint, STREAM_QOS)
-        self.create_subscription(JointState, 'joint_states', self.on_state, ANSWERED_QOS)
+        self.state_sub = self.create_subscription(JointState, 'joint_states', self.on_state,
+                                                  ANSWERED_QOS)
+        self.state_sub.batch_callback = self.on_states  # (runtime.stream_executor)
+        self.stale_ns = int(declare_float(
+            self, 'stale_after', 0.005, 'of joint states waiting together (a backlog after '
+            'a stall), those older than the newest by more than this (s) are skipped, '
+            'counted on /diagnostics: the answer is to the arm as it is now', 0.0, 10.0)
+            * 1e9)
         say_what_is_missing(self, ['joint_states', 'reference'])
         self.watchdog_timer = self.create_timer(settings.timeout / 2.0, self.on_watchdog)
         self.lockstep = declare_bool(
@@ -302,6 +315,22 @@ class ComputedTorqueController(ManagedNode):
                                f'(degree {spline.degree}) loaded')
         if self.pending is not None:  # its setpoint is the trajectory's now
             self.answer_pending()
+
+    def on_states(self, batch: list) -> None:
+        """Every joint state waiting, oldest first: the newest ones answered (those within
+        ``stale_after`` of the newest), the stale ones skipped and counted."""
+        if len(batch) > 1 and self.configured:
+            newest = max(stamp_ns(m.header.stamp) for m in batch)
+            fresh = [m for m in batch if newest - stamp_ns(m.header.stamp) <= self.stale_ns]
+            skipped = len(batch) - len(fresh)
+            if skipped:
+                self.health.skipped_states(skipped)
+                self.log.warning('stale', f'{skipped} stale joint states skipped (a backlog: '
+                                 f'the controller was stalled; {self.health.skipped_total} so '
+                                 'far): answering the newest')
+                batch = fresh
+        for msg in batch:
+            self.on_state(msg)
 
     def on_state(self, msg: JointState) -> None:
         if not self.configured:  # unconfigured: not there

@@ -4,9 +4,10 @@
 states received and answers computed, the execution time of an answer (mean, max),
 the time the output was safe (on the joint states' stamps) and why, the tracking RMS
 error per joint, the answers with a saturated joint, and which setpoint source is in
-force. ``check`` reports them and starts the next period: ERROR when the output was
-safe for half the period or more, WARN when it was safe at all or no joint state
-came, OK otherwise.
+force, and the stale joint states skipped (a backlog after a stall: the newest are
+answered). ``check`` reports them and starts the next period: ERROR when the output
+was safe for half the period or more, WARN when it was safe at all, when more than
+1 % of the states were skipped, or none came; OK otherwise.
 """
 from __future__ import annotations
 
@@ -16,6 +17,9 @@ from scara_runtime.diagnostics import ERROR, OK, WARN
 
 #: Safe output for this share of a period or more is an ERROR.
 SAFE_ERROR_SHARE = 0.5
+#: Stale joint states skipped beyond this share of those received is a WARN (a few, when
+#: the scheduler lets two or three arrive together, are the newest-first rule at work).
+SKIPPED_WARN_SHARE = 0.01
 
 
 class ControllerHealth:
@@ -41,9 +45,11 @@ class ControllerHealth:
         self.received_total += 1
 
     def skipped_states(self, count: int) -> None:
-        """Joint states not answered because a newer one was already in."""
+        """Joint states received but not answered: stale, newer ones were already in."""
         self.skipped += count
         self.skipped_total += count
+        self.received += count
+        self.received_total += count
 
     def record(self, step, busy_ns: int) -> None:
         """One answer (a core.supervisor ControlStep) and how long it took (ns)."""
@@ -84,7 +90,8 @@ class ControllerHealth:
                   'stale joint states skipped (total)': self.skipped_total}
         for name, value in zip(self.joint_names, rms):
             values[f'tracking RMS {name}'] = value
-        received, safe, reason = self.received, self.safe_ns, self.safe_reason
+        received, safe, reason, skipped = (self.received, self.safe_ns, self.safe_reason,
+                                           self.skipped)
         worst = max(rms) if self.tracked else None
         self._restart()
         if received == 0:
@@ -94,6 +101,9 @@ class ControllerHealth:
         if safe:
             return WARN, f'safe output for {safe * 1e-9:.3f} s: {reason}', values
         said = f'{values["answers"]} answers to {received} joint states'
+        if skipped > SKIPPED_WARN_SHARE * received:
+            return WARN, (f'{skipped} stale joint states skipped (the controller fell behind '
+                          'and answered the newest): ' + said), values
         if worst is not None:
             said += f', tracking RMS up to {worst:.2g} ({source})'
         return OK, said, values
