@@ -376,6 +376,11 @@ class Launcher:
         if args.sim_time and args.duration:
             from scara_runtime.clock_reader import LatestClock
             clock = LatestClock('launch_clock')
+        watch = None
+        if args.replay is None and not args.sim_time and any(
+                n.key in ('simulator', 'reference') for n in args.nodes):
+            from scara_runtime.loop_watch import LoopWatch
+            watch = LoopWatch(args.namespace)  # one line if the loop cannot keep its rate
         died = None
         logs = [self.log_dir / f'{name}.log' for name in self.nodes]
         urls = ({'[viewer] the arm live: '} if args.view else set()) | (
@@ -402,9 +407,13 @@ class Launcher:
                 break
             if clock is not None and clock.seconds() >= args.duration:
                 break
+            for line in watch.poll() if watch is not None else ():
+                print(f'[launch] {line}', flush=True)
             time.sleep(0.1)
         if clock is not None:
             clock.close()
+        if watch is not None:
+            watch.close()
         startup_error = None
         if died:
             name, code = died

@@ -210,3 +210,22 @@ def test_the_launch_file_names_what_exists():
     assert 'layered_parameter_files(' in source
     assert (INSTALL / 'scara_dynamics/share/scara_dynamics/launch/scara.launch.py').exists()
     assert (INSTALL / 'scara_dynamics/share/scara_dynamics/config/scara.yaml').exists()
+
+
+def test_a_loop_the_machine_cannot_keep_is_said_in_one_line(tmp_path, start_launch):
+    """The simulator and the reference asked for 20 kHz on the wall clock, more than
+    Python ticks here: their rate status goes ERROR, and after two reports (2 s) the
+    launcher says so once per stream, with the rate, the load and what to do."""
+    fast = tmp_path / 'fast.yaml'
+    fast.write_text('/**/joint_state_simulator:\n  ros__parameters:\n    rate_hz: 20000.0\n'
+                    '/**/reference_generator:\n  ros__parameters:\n    rate_hz: 20000.0\n')
+    launch = start_launch('--nodes', 'simulator,reference', '--params-file', str(fast),
+                          '--duration', '12')
+    assert launch.wait(90) == 0, launch.output()
+    lines = [x for x in launch.output().splitlines() if 'the loop cannot keep its rate' in x]
+    assert lines, launch.output()
+    streams = [x.split('rate: ')[1].split(' ticks')[0] for x in lines]
+    assert len(streams) == len(set(streams)), lines  # once each
+    for line in lines:
+        assert 'of 20000 Hz' in line and 'load' in line and '--lockstep' in line, line
+        assert int(line.split(' ticks at ')[1].split(' Hz')[0]) < 18000, line

@@ -35,6 +35,11 @@ class ThrottledLog:
         if suffix is not None:
             self.logger.warning(text + suffix)
 
+    def info(self, key: str, text: str) -> None:
+        suffix = self._due(key)
+        if suffix is not None:
+            self.logger.info(text + suffix)
+
     def error(self, key: str, text: str) -> None:
         suffix = self._due(key)
         if suffix is not None:

@@ -24,8 +24,9 @@ warning; the answers are to the arm as it is now.
 
 Watchdog: a joint state or setpoint older than ``watchdog.timeout``, or a
 non-finite input, gives the safe output (``watchdog.safe_mode``: gravity = g(q),
-zero = no effort), said once when it starts, and once when tracking resumes by itself
-as good data returns. The decisions are core.supervisor's; this node converts messages.
+zero = no effort), said when it starts, and when tracking resumes by itself as good
+data returns (throttled: at most once every 2 s each; /diagnostics counts the rest).
+The decisions are core.supervisor's; this node converts messages.
 
 Action ``~/follow_joint_trajectory`` (control_msgs/action/FollowJointTrajectory,
 so /scara/computed_torque_controller/follow_joint_trajectory), as ros2_controllers'
@@ -529,16 +530,16 @@ class ComputedTorqueController(ManagedNode):
             s.feedforward_effort = out.feedforward.tolist()
             s.feedback_effort = out.feedback.tolist()
             s.saturated = out.saturated.tolist()
-            if step.transition is not None:
-                self.get_logger().info(f'tracking ({step.reason} is over)')
+            if step.transition is not None:  # (throttled: a loaded machine flips often)
+                self.log.info('tracking', f'tracking ({step.reason} is over)')
         else:
             s.mode = ControllerState.MODE_SAFE
             s.error = s.error_rate = s.feedback_effort = _ZEROS
             s.feedforward_effort = self.effort_msg.data
             s.saturated = _FALSES
-            if step.transition is not None:  # said once on entering (and on leaving)
-                self.get_logger().warning(
-                    f'safe output ({self.supervisor.settings.safe_mode}): {step.reason}')
+            if step.transition is not None:  # said on entering (and on leaving), throttled:
+                self.log.warning(  # /diagnostics has the whole period's figures
+                    'safe', f'safe output ({self.supervisor.settings.safe_mode}): {step.reason}')
         self.state_pub.publish(s)
 
 

@@ -1,0 +1,72 @@
+"""The launcher's watch on the loop's rate: one line when the machine cannot keep it.
+
+The stream nodes report their rate on /diagnostics (``<node>: rate``, runtime.
+diagnostics.RateStats: ERROR beyond 10 % short), each period. ``LoopWatch`` reads
+those of one namespace when asked (nothing spins: the subscription keeps what came in
+the middleware, as clock_reader does) and, once a stream has been in ERROR for two
+reports in a row (2 s at the default period), gives one line: which stream, the rate
+measured against its target, the machine's load, and what to do (``--lockstep``, or
+a lower ``rate_hz``), once per stream: /diagnostics and scripts/status.sh go on
+saying how it fares.
+"""
+from __future__ import annotations
+
+import os
+
+import rclpy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+
+#: ERROR reports in a row before the line is said (two periods: 2 s by default).
+REPORTS = 2
+
+
+def overrun_line(name: str, values: dict, reports: int, period: float) -> str:
+    """The one line for a stream ``name`` whose last ``reports`` were ERROR."""
+    load = os.getloadavg()[0]
+    cores = len(os.sched_getaffinity(0))
+    rate = float(values.get('rate (Hz)', 'nan'))
+    target = float(values.get('target rate (Hz)', 'nan'))
+    return (f'the loop cannot keep its rate: {name} ticks at {rate:.0f} Hz of {target:g} Hz '
+            f'for {reports * period:.0f} s (load {load:.1f} on {cores} core(s)). To simulate '
+            'correctly at whatever speed this machine allows, run with --lockstep; or lower '
+            'rate_hz (a --params-file setting the simulator\'s and the reference\'s)')
+
+
+class LoopWatch:
+    """The rate statuses of ``namespace`` on /diagnostics, read by ``poll``."""
+
+    def __init__(self, namespace: str, name: str = 'launch_loop_watch') -> None:
+        self.namespace = namespace
+        self.context = rclpy.Context()
+        rclpy.init(args=[], context=self.context,
+                   signal_handler_options=SignalHandlerOptions.NO)
+        self.node = rclpy.create_node(name, context=self.context)
+        self.subscription = self.node.create_subscription(
+            DiagnosticArray, '/diagnostics', lambda msg: None,
+            QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+        self.errors: dict[str, int] = {}  # stream: ERROR reports in a row
+        self.said: set[str] = set()
+
+    def poll(self, period: float = 1.0) -> list[str]:
+        """The lines due now (none most of the time)."""
+        lines = []
+        while (taken := self.subscription.handle.take_message(DiagnosticArray, False)):
+            for status in taken[0].status:
+                if status.hardware_id != self.namespace or not status.name.endswith(': rate'):
+                    continue
+                name = status.name.split(':')[0]
+                if status.level != DiagnosticStatus.ERROR:
+                    self.errors[name] = 0
+                    continue
+                self.errors[name] = self.errors.get(name, 0) + 1
+                if self.errors[name] >= REPORTS and name not in self.said:
+                    self.said.add(name)
+                    values = {v.key: v.value for v in status.values}
+                    lines.append(overrun_line(name, values, self.errors[name], period))
+        return lines
+
+    def close(self) -> None:
+        self.node.destroy_node()
+        self.context.try_shutdown()
