@@ -352,7 +352,9 @@ def test_call_sh_sends_a_goal_prints_feedback_and_exits_on_its_result(arm):
         [*CALL, 'trajectory', '--point', '1.0', *map(str, waypoint), '--goal-tolerance',
          '1e-3', '--goal-time', '2'], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stdout + result.stderr
-    assert result.stdout.count('feedback: desired') >= 10
+    # 20 Hz over the 1 s goal; the first ones can go out before call.sh's feedback
+    # subscription is matched (discovery on a loaded machine): a few are enough
+    assert result.stdout.count('feedback: desired') >= 3
     assert 'status: SUCCEEDED' in result.stdout and 'error_code: 0 (SUCCESSFUL)' in (
         result.stdout)
     bad = subprocess.run([*CALL, 'trajectory', '--point', '1.0', '0.1', '0', '0', '0.3'],

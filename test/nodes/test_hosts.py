@@ -141,8 +141,23 @@ def test_a_cut_holds_the_arm_and_tracking_comes_back(run, index):
         f'lost from {(missing.min() - cut) * 1e-9:+.3f} s to {(missing.max() - cut) * 1e-9:+.3f} s'
 
 
+def since(log: str, start_ns: int) -> str:
+    """The lines of a node log stamped at or after ``start_ns`` (the start-up before the
+    loop window, a discovery race, is judged elsewhere)."""
+    kept = []
+    for line in log.splitlines():
+        parts = line.split('] [', 2)
+        try:
+            stamp = float(parts[1])
+        except (IndexError, ValueError):
+            continue
+        if stamp * 1e9 >= start_ns:
+            kept.append(line)
+    return '\n'.join(kept)
+
+
 def test_the_simulator_and_the_controller_say_each_loss_once_and_each_return(run):
-    robot, control = run.logs['robot'], run.logs['control']
+    robot, control = (since(run.logs[name], run.loop[0]) for name in ('robot', 'control'))
     assert robot.count('effort_command stream lost') == len(CUTS), robot[-3000:]
     assert robot.count('effort_command stream back after') == len(CUTS), robot[-3000:]
     assert control.count('safe output (gravity): no joint state for') == len(CUTS), \

@@ -42,6 +42,8 @@ def test_reported_effort_is_the_inverse_dynamics_along_the_reference(start_node,
     rx.wait_for_publishers()
     rx.wait_for('/scara/joint_states', 10)
     start = following(rx)  # once the simulator has discovered the generator
+    rx.wait_for('/scara/reference', 1)  # and the generator this capture (it writes to
+    start = max(start, rx.count('/scara/joint_states'))  # matched readers only)
     rx.wait_for('/scara/joint_states', start + 1500, timeout=30)  # counted, not timed
     refs = sorted((stamp_of(m), m) for _, m in rx.messages('/scara/reference'))
     ref_stamps = [stamp for stamp, _ in refs]
