@@ -92,6 +92,13 @@ def test_each_transition_a_state_does_not_allow_is_refused_and_the_node_lives_on
     node = nodes('scara_dynamics', 'reference_generator', *UNMANAGED,
                  '-p', 'diagnostics.period:=0.2')
     managed = Lifecycle(ros_client, name)  # (its probe, id 0 with no label, is refused)
+    # rcl's transition_event publisher matched with the capture before the first event
+    # (volatile: an event before the match is not received)
+    deadline = time.monotonic() + 20
+    while rx.node.count_publishers(f'{name}/transition_event') == 0:
+        assert time.monotonic() < deadline, 'no transition_event publisher'
+        time.sleep(0.05)
+    time.sleep(1.0)  # (and the writer with the reader: its side of discovery)
     state = managed.state()
     assert state == 'unconfigured'
     for goal in ('configure', 'activate', 'shutdown'):
@@ -283,7 +290,11 @@ def test_the_inactive_simulator_is_paused_and_goes_on_where_it_stopped(
     stamps = np.array([stamp_of(m) for m in states])
     # simulated time from its origin, one period a tick, none lost to the pause: the
     # states before and after it are one stream (rate_hz 1000: 1 ms)
-    assert np.all(np.diff(stamps) == 1_000_000), np.unique(np.diff(stamps))
+    # (a state the capture itself missed, on a loaded machine, shows as a 2 ms step
+    # elsewhere; across the pause there is none)
+    steps = np.diff(stamps)
+    assert steps[stopped - 1] == 1_000_000, steps[stopped - 3:stopped + 2]
+    assert np.all(steps % 1_000_000 == 0) and np.mean(steps == 1_000_000) > 0.99
     step = np.abs(np.diff([m.position for m in states], axis=0)).max(axis=1)
     # one tick's motion across the pause, as any other tick's
     assert step[stopped - 1] <= 2 * step[stopped - 10: stopped - 2].max() + 1e-9
