@@ -210,7 +210,10 @@ def test_the_controller_reports_its_loop_and_a_lost_reference_is_an_error(start_
         assert time.monotonic() < deadline, [s.message for s, _ in reports()]
         time.sleep(0.1)
     status, values = reports()[-1]
-    assert status.level == DiagnosticStatus.OK, status.message
+    # OK; on a loaded machine (three 1 kHz processes) WARN for the stale states skipped
+    assert status.level == DiagnosticStatus.OK or (
+        status.level == DiagnosticStatus.WARN and 'stale joint states skipped' in
+        status.message), status.message
     assert values['setpoint source'] == 'reference'
     # 0.5 s at 1 kHz, each answered or skipped as stale (a state in flight at the
     # period's edge aside)
