@@ -1,16 +1,17 @@
 #!/usr/bin/env bash
 # Benchmarks of the SCARA suite: figures as ratios to baselines timed in the same run.
 #   scripts/bench.sh [kinematics] [dynamics] [services] [loop] [record] [action] [see]
-#                    [identify] [stack] [time] [hosts] [play]   (default: all)
+#                    [identify] [stack] [time] [hosts] [play] [load]   (default: all)
 #                    [--sim-time] [--real-time-factor R|max] [--lockstep]  (launch.sh's, for
 #                    identify's records)
-# All groups take about 8 minutes on 2 cores (identify records two 60 s bags, stack runs
-# the whole suite 60 s); the loop runs 60 s per deployment (SCARA_BENCH_LOOP_SECONDS=10
-# shortens it, SCARA_BENCH_STACK_SECONDS the stack; time runs its lockstep cases over
+# The long groups: identify records two 60 s bags, stack runs the whole suite 60 s; the
+# loop runs 60 s per deployment (SCARA_BENCH_LOOP_SECONDS=10 shortens it,
+# SCARA_BENCH_STACK_SECONDS the stack; time runs its lockstep cases over
 # SCARA_BENCH_TIME_SECONDS simulated seconds, 30 by default, and real time over twice that;
 # hosts runs the loop split over two network namespaces (root) and on one host, 60 s each,
 # SCARA_BENCH_HOSTS_SECONDS); play plays a 60 s bag of five 1 kHz topics at rates 1 and 5
-# (SCARA_BENCH_PLAY_SECONDS).
+# (SCARA_BENCH_PLAY_SECONDS); load runs the loop in each deployment beside 0, 1 and 2 busy
+# processes, 60 s each (SCARA_BENCH_LOAD_SECONDS), and the cost of /diagnostics.
 # scripts/soak.sh is the load and soak run.
 # Prints a table and writes bench/results.json.
 set -euo pipefail

@@ -12,7 +12,7 @@ SRC = ROOT / 'ros2_ws' / 'src'
 KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'python3-yaml',
         'pinocchio': 'pinocchio', 'mcap': 'python3-mcap', 'meshcat': 'python3-meshcat',
         'foxglove': 'python3-foxglove-sdk', 'zstandard': 'python3-zstandard',
-        'lz4': 'python3-lz4'}
+        'lz4': 'python3-lz4', 'zmq': 'python3-zmq'}
 
 
 def imported_top_levels(package: str) -> set[str]:

@@ -351,3 +351,39 @@ def test_the_services_pause_step_set_the_rate_and_seek_as_rosbag2s(suite_bag, ro
     rest = stamps(played + 3)
     assert rest == sorted(rest) and rest[-1] == (COUNT - 1) * MS, rest[-5:]
     assert 'seek to' in out and 'refused' in out, out
+
+
+def test_diagnostics_say_where_the_playback_is(suite_bag, capture):
+    """'bag_player: playback' on /diagnostics (each 0.25 s): while playing, the count of
+    messages played agrees with the bag time it reports (the latched description, then
+    one joint state per bag millisecond: 1 + 1000 t, within 0.1 s of lateness); started
+    paused, it says so at 0 s with nothing played."""
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+
+    rx = capture({'/diagnostics': DiagnosticArray, '/p9/joint_states': JointState,
+                  '/p9/robot_description': String}, 'play9', latched=['/p9/robot_description'])
+    period = ('--ros-args', '-p', 'diagnostics.period:=0.25', '--')
+    finish(play(suite_bag, '/p9', *period))
+
+    def reports():
+        return [(s, {v.key: v.value for v in s.values}) for _, a in rx.messages('/diagnostics')
+                for s in a.status if s.name == 'bag_player: playback']
+    playing = [(s, v) for s, v in reports() if v.get('state') == 'playing']
+    assert len(playing) >= 4, [s.message for s, _ in reports()]  # a 2 s bag, 4 reports a s
+    for status, values in playing:
+        at = float(values['bag time (s from its start)'])
+        assert abs(int(values['messages played']) - (1 + 1000 * at)) <= 100, status.message
+        assert status.level == DiagnosticStatus.OK and values['rate'] == '1', status.message
+    assert float(playing[0][1]['bag time (s from its start)']) < 1.0
+    paused = play(suite_bag, '/p9', '--start-paused', *period)
+    try:
+        deadline = time.monotonic() + 30
+        while not [v for s, v in reports() if v.get('state') == 'paused']:
+            assert time.monotonic() < deadline and paused.poll() is None, \
+                [s.message for s, _ in reports()[-3:]]
+            time.sleep(0.1)
+    finally:
+        paused.terminate()
+        paused.communicate(timeout=30)
+    status, values = next((s, v) for s, v in reports() if v.get('state') == 'paused')
+    assert status.message == 'paused at 0.000 s of the bag' and values['messages played'] == '0'

@@ -95,6 +95,16 @@ def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(client, ca
         lost = [t for t in seen if min(stamps) <= t <= max(stamps) and t not in at_client]
         assert not lost, (topic, len(lost), len(stamps))
     assert len(decoded['/scara/effort_command']) >= len(decoded['/scara/joint_states']) - 5
+    # the bridge's own status, through itself: this client on every channel it took, and
+    # at least as many messages forwarded each second as the client received
+    reports = [{v.key: v.value for v in s.values} for a in decoded['/diagnostics']
+               for s in a.status if s.name == 'foxglove_bridge: server']
+    assert reports, [s.name for a in decoded['/diagnostics'] for s in a.status]
+    assert int(reports[-1]['topics bridged']) >= len(TOPICS)
+    assert (int(reports[-1]['clients subscribed']), int(reports[-1]['channel subscriptions'])) \
+        == (1, len(wanted))
+    per_second = sum(len(frames) for frames in received.values()) / 10.0
+    assert max(int(r['messages forwarded in the period']) for r in reports) >= 0.9 * per_second
 
 
 def test_the_urdf_is_served_as_an_asset(client):

@@ -91,3 +91,48 @@ def test_malformed_states_are_dropped_and_the_node_goes_on(link):
     assert received[0].near_singular  # theta2 = 0: det Jr = a2 sin theta2 = 0
     assert node.alive()
     assert 'dropped' in node.output()
+
+
+def test_diagnostics_count_the_states_in_dropped_and_answered(link, capture):
+    """'jacobian_publisher: jacobian' on /diagnostics (each 1 s): 5 good states and 2
+    malformed ones published here appear in its totals as 7 in, 2 dropped and 5
+    Jacobians out (the Jacobians this test receives), and the period that held the drops
+    says WARN with the reason."""
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+
+    executor, states, received, _ = link
+    rx = capture({'/diagnostics': DiagnosticArray}, 'jacobian_diagnostics')
+    name = 'jacobian_publisher: jacobian'
+
+    def reports():
+        return [(s, {v.key: v.value for v in s.values}) for _, a in rx.messages('/diagnostics')
+                for s in a.status if s.name == name]
+    deadline = time.monotonic() + 20
+    while len(reports()) < 2:
+        assert time.monotonic() < deadline, 'no jacobian status on /diagnostics'
+        time.sleep(0.1)
+    _, before = reports()[-1]
+    seen = len(reports())
+    received.clear()
+    names = ['joint1', 'joint2', 'joint3', 'joint4']
+    for k in range(5):
+        states.publish(_state(40 + k, names, [0.1, 0.2 * k, 0.3, 0.0]))
+    states.publish(_state(46, names[:3], [0.1, 0.2, 0.3]))  # a joint missing
+    states.publish(_state(47, names, [0.1, float('nan'), 0.3, 0.0]))
+    _collect(executor, received, 5)
+    while len(reports()) < seen + 3:  # the period of the states reported, and one more
+        assert time.monotonic() < deadline + 10, 'the reports stopped'
+        executor.spin_once(timeout_sec=0.1)
+    status, after = reports()[-1]
+    assert len(received) == 5
+    assert status.hardware_id == '/scara'
+
+    def delta(key):
+        return int(after[key]) - int(before[key])
+    assert (delta('joint states received'), delta('dropped'),
+            delta('Jacobians published')) == (7, 2, 5)
+    period = [(s, v) for s, v in reports()[seen:] if int(v['dropped in the period'])]
+    assert period and period[0][0].level == DiagnosticStatus.WARN
+    assert 'dropped: the last because' in period[0][0].message, period[0][0].message
+    assert 0 < float(period[0][1]['time per answer mean (us)']) <= float(
+        period[0][1]['time per answer max (us)'])

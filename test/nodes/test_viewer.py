@@ -134,6 +134,47 @@ def test_the_page_draws_the_arm_moving(start_node):
         time.sleep(0.2)
 
 
+def test_diagnostics_say_the_scene_is_drawn_and_a_dead_page_server_is_an_error(
+        start_node, capture):
+    """'viewer: scene' on /diagnostics: OK while it draws the arm (30 Hz asked: about 15
+    updates in each 0.5 s period, from 1 kHz joint states); the page's server killed,
+    ERROR within 3 s, and the viewer lives on."""
+    import signal
+
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+
+    rx = capture({'/diagnostics': DiagnosticArray}, 'viewer_diagnostics')
+    start_node('scara_dynamics', 'scara_container', namespace='/viewdiag',
+               arguments=['--nodes', 'reference,simulator'])
+    viewer = start_node('scara_dynamics', 'viewer', '-p', f'port:={PORT + 1}', '-p',
+                        'diagnostics.period:=0.5', namespace='/viewdiag')
+
+    def reports():
+        return [(s, {v.key: v.value for v in s.values}) for _, a in rx.messages('/diagnostics')
+                for s in a.status if s.name == 'viewer: scene' and s.hardware_id == '/viewdiag']
+    deadline = time.monotonic() + 60
+    while sum(s.level == DiagnosticStatus.OK for s, _ in reports()) < 3:
+        assert time.monotonic() < deadline and viewer.alive(), (
+            [s.message for s, _ in reports()], viewer.output()[-2000:])
+        time.sleep(0.2)
+    drawing = [v for s, v in reports() if s.level == DiagnosticStatus.OK]
+    assert max(int(v['scene updates in the period']) for v in drawing) in range(10, 17)
+    assert all(int(v['joint states received in the period']) > 100 for v in drawing)
+    assert drawing[-1]['page'] == f'http://127.0.0.1:{PORT + 1}/static/'
+    server = subprocess.run(['pgrep', '-P', str(viewer.process.pid), '-f', 'serve-meshcat'],
+                            capture_output=True, text=True).stdout.split()
+    assert len(server) == 1, server
+    seen = len(reports())
+    os.kill(int(server[0]), signal.SIGKILL)
+    killed = time.monotonic()
+    while not any(s.level == DiagnosticStatus.ERROR for s, _ in reports()[seen:]):
+        assert time.monotonic() < killed + 3.0, [s.message for s, _ in reports()[seen:]]
+        time.sleep(0.05)
+    error = next(s for s, _ in reports()[seen:] if s.level == DiagnosticStatus.ERROR)
+    assert "the page's server exited (code -9)" in error.message, error.message
+    assert viewer.alive()
+
+
 def test_launch_with_view_and_foxglove_prints_both_urls(tmp_path):
     result = subprocess.run([str(ROOT / 'scripts' / 'launch.sh'), '--view', '--foxglove',
                              '--duration', '8', '--log-dir', str(tmp_path)],

@@ -25,6 +25,7 @@
   <exec_depend>pinocchio</exec_depend>
   <exec_depend>python3-mcap</exec_depend>
   <exec_depend>python3-meshcat</exec_depend>
+  <exec_depend>python3-zmq</exec_depend>
   <exec_depend>python3-foxglove-sdk</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <!-- launch/scara.launch.py, on full installs -->

@@ -174,3 +174,55 @@ class RateStats:
         if short > self.WARN_BELOW:
             return WARN, said, values
         return OK, said, values
+
+
+class InputStats:
+    """A subscriber's input and what it made of it: messages ``received``, ``dropped``
+    (malformed: the reason kept), and answers ``published`` with the time each took,
+    reported and restarted each period by ``check``. No input in a period is WARN (the
+    publisher is missing or stopped), a drop is WARN with the last reason."""
+
+    def __init__(self, topic: str, answers: str) -> None:
+        self.topic, self.answers = topic, answers
+        self.received_total = self.dropped_total = self.published_total = 0
+        self.reason = ''
+        self._restart()
+
+    def _restart(self) -> None:
+        self.received = self.dropped = self.published = 0
+        self.busy_ns = self.slowest_ns = 0
+
+    def receive(self) -> None:
+        self.received += 1
+        self.received_total += 1
+
+    def drop(self, reason: str) -> None:
+        self.dropped += 1
+        self.dropped_total += 1
+        self.reason = reason
+
+    def publish(self, took_ns: int) -> None:
+        self.published += 1
+        self.published_total += 1
+        self.busy_ns += took_ns
+        if took_ns > self.slowest_ns:
+            self.slowest_ns = took_ns
+
+    def check(self) -> tuple[bytes, str, dict]:
+        received, dropped, published = self.received, self.dropped, self.published
+        values = {f'{self.topic} received in the period': received,
+                  'dropped in the period': dropped,
+                  f'{self.answers} in the period': published,
+                  'time per answer mean (us)': (self.busy_ns / published * 1e-3
+                                                if published else 0.0),
+                  'time per answer max (us)': self.slowest_ns * 1e-3,
+                  f'{self.topic} received': self.received_total,
+                  'dropped': self.dropped_total, self.answers: self.published_total}
+        self._restart()
+        if not received:
+            return WARN, (f'no {self.topic} in the period: is its publisher running (and '
+                          'in this namespace)?'), values
+        said = f'{received} {self.topic} in, {published} {self.answers} out'
+        if dropped:
+            return WARN, f'{said}, {dropped} dropped: the last because {self.reason}', values
+        return OK, said, values

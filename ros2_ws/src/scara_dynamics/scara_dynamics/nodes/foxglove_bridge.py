@@ -20,13 +20,19 @@ capability, so a browser tab cannot command the arm. ``allow_client_publish``,
 ``allow_parameters`` and ``allow_services`` enable them explicitly (they are
 advertised only; this bridge forwards nothing back into ROS). It warns when it binds
 anything but loopback. Every parameter is read-only.
+
+On /diagnostics (``foxglove_bridge: server``, each ``diagnostics.period``): the topics
+bridged, the clients subscribed and their channel subscriptions, and the messages forwarded
+in the period (WARN while no topic of the suite is found).
 """
 from __future__ import annotations
 
 import foxglove
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.node import Node
+from foxglove.websocket import ServerListener
 from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.diagnostics import OK, WARN, Diagnostics
 from scara_runtime.parameters import declare_host, declare_int
 from scara_runtime.startup import StartupError, run
 
@@ -34,6 +40,19 @@ from scara_runtime.bag.raw_topics import RawTopic, RawTopics, default_topics
 from ..core.urdf import urdf_text
 
 URDF_URI = 'package://scara_dynamics/urdf/scara.urdf'
+
+
+class Subscriptions(ServerListener):
+    """The clients' channel subscriptions, as the server reports them (its threads)."""
+
+    def __init__(self) -> None:
+        self.held: set[tuple[int, int]] = set()  # (client id, channel id)
+
+    def on_subscribe(self, client, channel) -> None:
+        self.held.add((client.id, channel.id))
+
+    def on_unsubscribe(self, client, channel) -> None:
+        self.held.discard((client.id, channel.id))
 
 
 class FoxgloveBridge(Node):
@@ -58,11 +77,13 @@ class FoxgloveBridge(Node):
             self.get_logger().warning('advertising ' + ', '.join(c.name for c in capabilities)
                                       + ' (enabled by parameter)')
         self.urdf = urdf_text(description).encode()
+        self.client_subscriptions = Subscriptions()
+        self.sent = self.sent_total = 0
         try:
             self.server = foxglove.start_server(
                 name='scara', host=host, port=port, capabilities=capabilities,
                 supported_encodings=['cdr'] if capabilities else None,
-                asset_handler=self.asset)
+                asset_handler=self.asset, server_listener=self.client_subscriptions)
         except RuntimeError as error:
             raise StartupError(f'the Foxglove server on {host}:{port} did not start: '
                                f'{error}') from None
@@ -73,6 +94,8 @@ class FoxgloveBridge(Node):
                                 self.channel_of, 'bridging')
         self.create_timer(1.0, self.repeat_latched)
         self.url = f'ws://{host}:{port}'
+        self.diagnostics = Diagnostics(self)
+        self.diagnostics.add('server', self.check)
         print(f'[foxglove_bridge] Foxglove: open a connection to {self.url}', flush=True)
         self.get_logger().info(f'Foxglove WebSocket server on {self.url}')
 
@@ -85,18 +108,35 @@ class FoxgloveBridge(Node):
             schema=foxglove.Schema(name=topic.type_name, encoding='ros2msg',
                                    data=topic.definition.encode()))
         self.channels[topic.name] = channel
-        log, name = channel.log, topic.name
+        log, name, bridge = channel.log, topic.name, self
         if all(q['durability'] == 'transient_local' for q in topic.offered):
             latched = self.latched
 
             def forward_latched(data: bytes, info: dict) -> None:
                 latched[name] = (data, info['received_timestamp'])
                 log(data, log_time=info['received_timestamp'])
+                bridge.sent += 1
             return forward_latched
 
         def forward(data: bytes, info: dict) -> None:
             log(data, log_time=info['received_timestamp'])
+            bridge.sent += 1
         return forward
+
+    def check(self) -> tuple[bytes, str, dict]:
+        sent, self.sent = self.sent, 0
+        self.sent_total += sent
+        held = set(self.client_subscriptions.held)
+        clients = len({client for client, _ in held})
+        values = {'url': self.url, 'topics bridged': len(self.channels),
+                  'clients subscribed': clients, 'channel subscriptions': len(held),
+                  'messages forwarded in the period': sent,
+                  'messages forwarded': self.sent_total}
+        if not self.channels:
+            return WARN, (f'no topic of the suite found yet under {self.get_namespace()}: '
+                          'is the suite running in this namespace?'), values
+        return OK, (f'{len(self.channels)} topics on {self.url}, {clients} clients on '
+                    f'{len(held)} channels, {sent} messages forwarded in the period'), values
 
     def repeat_latched(self) -> None:
         for name, (data, stamp) in list(self.latched.items()):

@@ -10,7 +10,10 @@ http://127.0.0.1:7000/static/); the viewer prints the URL. meshcat 0.3.2's own
 server listens on every interface whatever it prints: this one serves meshcat's
 page from a server process of the viewer's, bound to ``host`` only (127.0.0.1 by
 default, a warning for anything else), and stopped with the viewer. Every
-parameter is read-only.
+parameter is read-only. On /diagnostics (``viewer: scene``, each
+``diagnostics.period``): the joint states received and dropped and the scene updates
+drawn in the period, with the time each took (WARN when a state was dropped, or none
+came), and ERROR when the page's server has exited.
 """
 from __future__ import annotations
 
@@ -22,6 +25,7 @@ import meshcat
 import meshcat.geometry as g
 import numpy as np
 import pinocchio as pin
+import zmq
 from pinocchio.visualize import MeshcatVisualizer
 from rclpy.node import Node
 from scara_interfaces.msg import JointSetpoint
@@ -30,6 +34,7 @@ from scara_kinematics.core.forward import forward
 from scara_kinematics.core.joint_state import JointStateReader
 from scara_kinematics.core.model import kinematic_model
 from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.diagnostics import ERROR, Diagnostics, InputStats
 from scara_runtime.parameters import declare_float, declare_host, declare_int
 from scara_runtime.qos import STREAM_QOS
 from scara_runtime.startup import StartupError, run
@@ -40,6 +45,9 @@ from ..core.camera import framing
 from ..core.urdf import urdf_text
 
 GHOST_RGBA = [0.35, 0.6, 1.0, 0.35]
+#: How long a scene update waits for the page's server (meshcat's REQ socket would wait
+#: for ever on a dead one).
+SERVER_TIMEOUT_MS = 1000
 #: The base frame has +y0 up (gravity along -y0): the scene turns it into Meshcat's z-up.
 Y_UP = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [0.0, 1.0, 0.0, 0.0],
                  [0.0, 0.0, 0.0, 1.0]])
@@ -87,7 +95,9 @@ class Viewer(Node):
         self.q = self.reference = None
         self.trail = np.zeros((3, 0))
         self.trail_points = max(2, int(trail * rate))
-        self.dropped = 0
+        self.stats = InputStats('joint states', 'scene updates')
+        self.diagnostics = Diagnostics(self)
+        self.diagnostics.add('scene', self.check)
         self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
         self.create_subscription(JointSetpoint, 'reference', self.on_reference, STREAM_QOS)
         self.create_timer(1.0 / rate, self.on_timer)
@@ -118,6 +128,9 @@ class Viewer(Node):
         visual = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.VISUAL)
         collision = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.COLLISION)
         window = meshcat.Visualizer(zmq_url=zmq_url)
+        window.window.zmq_socket.setsockopt(zmq.RCVTIMEO, SERVER_TIMEOUT_MS)
+        window.window.zmq_socket.setsockopt(zmq.LINGER, 0)
+        self.page_lost = ''  # why the page no longer updates, once it does not
         self.arm = MeshcatVisualizer(model, collision, visual)
         self.arm.initViewer(viewer=window)
         self.arm.loadViewerModel(rootNodeName='scara')
@@ -143,12 +156,33 @@ class Viewer(Node):
         self.arm.display(q0)
         self.ghost.display(q0)
 
+    def check(self) -> tuple[bytes, str, dict]:
+        level, message, values = self.stats.check()
+        values['page'] = self.url
+        if self._page_lost():
+            return ERROR, (f'{self.page_lost}: the browser no longer sees the arm; restart '
+                           'the viewer'), values
+        return level, message, values
+
+    def _page_lost(self) -> bool:
+        if not self.page_lost:
+            code = self.server.poll()
+            if code is not None:
+                self._lose_page(f'the page\'s server exited (code {code})')
+        return bool(self.page_lost)
+
+    def _lose_page(self, why: str) -> None:
+        self.page_lost = why
+        self.get_logger().error(f'{why}: the scene is no longer drawn; restart the viewer')
+
     def on_state(self, msg: JointState) -> None:
+        self.stats.receive()
         try:
             self.q, _ = self.reader.read(msg.name, msg.position)
         except InputError as error:
-            self.dropped += 1
-            self.log.warning('drop', f'joint state dropped ({self.dropped} so far): {error}')
+            self.stats.drop(str(error))
+            self.log.warning('drop', f'joint state dropped ({self.stats.dropped_total} so '
+                             f'far): {error}')
 
     def on_reference(self, msg: JointSetpoint) -> None:
         try:
@@ -157,6 +191,20 @@ class Viewer(Node):
             self.log.warning('reference', f'reference dropped: {error}')
 
     def on_timer(self) -> None:
+        if self._page_lost():
+            return
+        began = time.perf_counter_ns()
+        try:
+            self.draw()
+        except zmq.Again:  # (killed while it drew: said as an exit, the likelier cause)
+            if not self._page_lost():
+                self._lose_page(f'the page\'s server did not answer in {SERVER_TIMEOUT_MS} '
+                                'ms')
+            return
+        if self.q is not None:
+            self.stats.publish(time.perf_counter_ns() - began)
+
+    def draw(self) -> None:
         if self.q is not None:
             self.arm.display(self.q)
             tool = forward(self.model, self.q).position.reshape(3, 1)

@@ -3,13 +3,19 @@
 Subscribes ``joint_states`` (sensor_msgs/JointState), publishes ``jacobian``
 (scara_interfaces/JacobianStamped) with the input's stamp. Joints are mapped by
 name; ``data_dot`` (dJ/dt) is filled when the state carries velocities. A
-malformed state is dropped with a throttled warning.
+malformed state is dropped with a throttled warning. On /diagnostics
+(``jacobian_publisher: jacobian``, each ``diagnostics.period``): the joint states
+received, dropped and answered in the period and the time per answer (WARN when a
+state was dropped, or none came).
 """
 from __future__ import annotations
+
+import time
 
 from rclpy.node import Node
 from scara_interfaces.msg import JacobianStamped
 from sensor_msgs.msg import JointState
+from scara_runtime.diagnostics import Diagnostics, InputStats
 from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.parameters import LiveSettings, declare_float
 from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
@@ -40,15 +46,21 @@ class JacobianPublisher(Node):
         self.publisher = self.create_publisher(JacobianStamped, 'jacobian', PUBLISH_QOS)
         self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
         say_what_is_missing(self, ['joint_states'])
-        self.dropped = 0
         self.log = ThrottledLog(self.get_logger())
+        self.stats = InputStats('joint states', 'Jacobians published')
+        self.diagnostics = Diagnostics(self)
+        self.diagnostics.add('jacobian', self.stats.check)
 
     def on_state(self, state: JointState) -> None:
+        began = time.perf_counter_ns()
+        stats = self.stats
+        stats.receive()
         try:
             q, qd = self.reader.read(state.name, state.position, state.velocity)
         except InputError as error:
-            self.dropped += 1
-            self.log.warning('drop', f'joint state dropped ({self.dropped} so far): {error}')
+            stats.drop(str(error))
+            self.log.warning('drop', f'joint state dropped ({stats.dropped_total} so far): '
+                             f'{error}')
             return
         out = JacobianStamped()
         out.header.stamp = state.header.stamp
@@ -61,6 +73,7 @@ class JacobianPublisher(Node):
         out.manipulability = manipulability(self.model, q)
         out.near_singular = near_singular(self.model, q, self.threshold.current)
         self.publisher.publish(out)
+        stats.publish(time.perf_counter_ns() - began)
 
 
 def main(args=None) -> int:

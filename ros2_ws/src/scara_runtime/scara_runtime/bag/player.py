@@ -28,7 +28,10 @@ its names and rosbag2_interfaces' types: ``~/pause``, ``~/resume``, ``~/toggle_p
 ``~/is_paused``, ``~/play_next`` (only while paused), ``~/set_rate`` (> 0),
 ``~/get_rate``, ``~/seek`` (a bag time; the start where earlier, refused after the end;
 the latched topics' last message before it first); ``play_next`` and ``seek`` asked
-before the first message are answered once playing begins, as rosbag2's are.
+before the first message are answered once playing begins, as rosbag2's are. On
+/diagnostics (``bag_player: playback``, each ``diagnostics.period``): waiting, playing
+or paused, the rate, where in the bag, the messages played in the period and how late
+the latest was against its schedule at worst (WARN beyond LATE_WARN_NS).
 """
 from __future__ import annotations
 
@@ -46,6 +49,7 @@ from rosbag2_interfaces.srv import (GetRate, IsPaused, Pause, PlayNext, Resume, 
 from rosgraph_msgs.msg import Clock
 
 from ..cli import ArgumentParser
+from ..diagnostics import OK, WARN, Diagnostics
 from ..services import Deferred, serve
 from ..startup import StartupError, plain_arguments, report, run
 from ..stream_executor import attach_schedule
@@ -59,6 +63,8 @@ from .reader import BagReader, BagReadError
 CLOCK_HZ = 40.0
 #: After every topic has a subscriber, the time their readers get to match the player.
 SETTLE_NS = 500_000_000
+#: A message later than this against its schedule makes the playback status WARN.
+LATE_WARN_NS = 10_000_000
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
@@ -194,12 +200,16 @@ class BagPlayer(Node):
         self.next_clock_ns = None
         self.started = time.monotonic_ns() + int(args.delay * 1e9)
         self.played = 0
+        self.played_reported = 0  # self.played at the last /diagnostics report
+        self.late_ns = 0  # the worst lateness of a wake's first message, in the period
         self.matched_at = None  # when every topic had a subscriber
         self.commands: list[str] = []  # the keyboard's, applied between ticks
         self.held_answers: list = []  # service answers held until playing begins
         self.keyboard = (Keyboard(self.commands.append)
                          if Keyboard.wanted(args.disable_keyboard_controls) else None)
         self._create_services()
+        self.diagnostics = Diagnostics(self)
+        self.diagnostics.add('playback', self.check)
         attach_schedule(self, self)
         what = ', '.join(f'{t} -> {args.remap[t]}' if t in args.remap else t
                          for t in self.publishers_of)
@@ -235,6 +245,10 @@ class BagPlayer(Node):
         if not self.playback.paused:  # every message up to the bag's time now, as recorded
             horizon, write, messages = self.playback.bag_ns(now_ns), self.write, self.messages
             pending = self.pending
+            if pending is not None and pending[0] <= horizon:  # (once a wake: cheap)
+                late = now_ns - self.playback.due_ns(pending[0])
+                if late > self.late_ns:
+                    self.late_ns = late
             while pending is not None and pending[0] <= horizon:
                 write[pending[1]](pending[2])
                 ran += 1
@@ -254,6 +268,28 @@ class BagPlayer(Node):
                 self.get_logger().info(f'played {self.played} messages: done')
                 self.context.try_shutdown()
         return ran
+
+    def check(self) -> tuple[bytes, str, dict]:
+        played, self.played_reported = self.played - self.played_reported, self.played
+        late, self.late_ns = self.late_ns * 1e-6, 0
+        values = {'bag': self.args.bag, 'messages played in the period': played,
+                  'messages played': self.played, 'late at worst (ms)': late}
+        playback = self.playback
+        if playback is None:
+            values['state'] = 'waiting'
+            return OK, ('waiting: the delay, then a subscriber on each topic '
+                        f'(--wait-for-subscribers {self.args.wait_for_subscribers:g} s)'), values
+        at = (playback.bag_ns(time.monotonic_ns()) - self.bag.start_ns) * 1e-9
+        values.update({'state': 'paused' if playback.paused else 'playing',
+                       'rate': playback.rate, 'bag time (s from its start)': at})
+        if playback.paused:
+            return OK, f'paused at {at:.3f} s of the bag', values
+        said = (f'playing at rate {playback.rate:g}, {at:.3f} s into the bag: {played} '
+                f'messages in the period, at worst {late:.2f} ms late')
+        if late * 1e6 > LATE_WARN_NS:
+            return WARN, said + (': behind the bag\'s schedule (a lower --rate, fewer topics, '
+                                 'or a less busy machine)'), values
+        return OK, said, values
 
     # -- controls: the keyboard's and the services' (between ticks, on the executor) ------
 

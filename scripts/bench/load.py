@@ -1,0 +1,240 @@
+"""The 1 kHz loop on a loaded machine: how it degrades, and what /diagnostics says.
+
+Each deployment (one scara_container; four processes) runs the loop with the state
+publisher, on the wall clock, beside 0, 1 and 2 busy processes (``while True``, one
+per core at 2), ``seconds`` (60) each after a warm-up, with an observer process-side
+capture of joint_states, controller_state and /diagnostics. Over the window:
+- answers lost: joint states with no controller_state of their stamp, less the
+  ones the controller skipped as stale (it answers the newest of a backlog: counted
+  apart, from its 'loop' status);
+- safe-output time (the controller's 'loop' status, summed over the periods);
+- the tracking RMS (controller_state.error of the tracking answers);
+- the effort's age at each joint state: its stamp less the stamp of the newest
+  answer the observer had by then, in periods (1 when the loop keeps up); its worst,
+  and the share of ticks beyond 2 periods;
+- every status of the suite on /diagnostics: the count of each level, and when the
+  effort was first older than 2 periods, how long until an ERROR was said;
+and the cost of diagnostics: the container loop (reference, simulator, controller)
+with ``diagnostics.period`` 1 s against 60 s (reports 60 times rarer), alternated
+three times, CPU from /proc; beside it the per-answer bookkeeping every answer pays
+whatever the period (the controller's ControllerHealth and the rate counters), timed
+offline, at 1 kHz.
+"""
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+from loop import CONFIG, ROOT, TICK_NS, _cpu_seconds, _executable, _stamp, _start
+
+HOGS = (0, 1, 2)
+LEVELS = ('OK', 'WARN', 'ERROR', 'STALE')
+PROCESSES = ('reference_generator', 'joint_state_simulator', 'computed_torque_controller',
+             'state_publisher')
+LOOP_STATUS = 'computed_torque_controller: loop'
+
+
+def _suite(deployment: str) -> dict:
+    if deployment == 'container':
+        return {'scara_container': _start('scara_container', '--nodes',
+                                          'reference,simulator,controller,state')}
+    return {name: _start(name) for name in PROCESSES}
+
+
+def _stop(processes: dict) -> dict:
+    for process in processes.values():
+        process.send_signal(signal.SIGTERM)
+    return {name: p.wait(30) for name, p in processes.items()}
+
+
+def _hogs(count: int) -> list:
+    return [subprocess.Popen([sys.executable, '-c', 'while True: pass']) for _ in range(count)]
+
+
+def measure(deployment: str, hogs: int, seconds: float) -> dict:
+    sys.path.insert(0, str(ROOT / 'test'))
+    from diagnostic_msgs.msg import DiagnosticArray
+    from ros_support import Capture
+    from scara_interfaces.msg import ControllerState
+    from sensor_msgs.msg import JointState
+
+    capture = Capture({'/scara/joint_states': JointState,
+                       '/scara/controller_state': ControllerState,
+                       '/diagnostics': DiagnosticArray}, f'bench_load_{deployment}_{hogs}')
+    processes, busy = _suite(deployment), []
+    try:
+        capture.wait_for_publishers(30.0)
+        capture.wait_for('/scara/controller_state', 1, 30.0)
+        time.sleep(3.0)  # the transient and discovery settle, then the hogs start
+        busy = _hogs(hogs)
+        time.sleep(2.0)
+        marks = {topic: capture.count(topic) for topic in capture.types}
+        began = time.time_ns()
+        time.sleep(seconds)
+        ended = time.time_ns()
+        time.sleep(1.5)  # the answers in flight, and the window's last report
+        alive = {name: p.poll() is None for name, p in processes.items()}
+    finally:
+        for hog in busy:
+            hog.kill()
+            hog.wait()
+        codes = _stop(processes)
+        capture.close()
+    states = [(t, m) for t, m in capture.messages('/scara/joint_states',
+                                                  marks['/scara/joint_states'])
+              if t <= ended]
+    answers = capture.messages('/scara/controller_state', marks['/scara/controller_state'])
+    reports = [(t, s) for t, a in capture.messages('/diagnostics', marks['/diagnostics'])
+               for s in a.status if began <= t <= ended + 1_000_000_000]
+    stamps = np.array(sorted({_stamp(m) for _, m in states}))
+    answered = {_stamp(m) for _, m in answers}
+    loop = [{v.key: v.value for v in s.values} for _, s in reports if s.name == LOOP_STATUS]
+    skipped = sum(int(v['stale joint states skipped']) for v in loop)
+    unanswered = int(sum(1 for s in stamps if s not in answered))
+    tracking = np.array([m.error for _, m in answers if m.mode == 0
+                         and stamps[0] <= _stamp(m) <= stamps[-1]])
+    age, late_at = _effort_age(states, answers)
+    levels: dict[str, list[int]] = {}
+    for _, status in reports:
+        levels.setdefault(status.name, [0, 0, 0, 0])[status.level[0]] += 1
+    first_error = next((t for t, s in reports if s.level[0] == 2 and t >= (late_at or 0)),
+                       None)
+    grid = (stamps - stamps[0]) // TICK_NS
+    return {
+        'deployment': deployment, 'hogs': hogs, 'seconds': (ended - began) * 1e-9,
+        'joint_states': len(stamps),
+        'joint_states_lost': int(grid[-1] + 1 - len(set(grid.tolist()))),
+        'answers_missing': unanswered, 'skipped_stale': skipped,
+        'answers_lost': max(0, unanswered - skipped),
+        'safe_output_s': sum(float(v['safe output (s)']) for v in loop),
+        'tracking_rms': (np.sqrt(np.mean(tracking ** 2, axis=0)).tolist()
+                         if len(tracking) else None),
+        'effort_age_max_periods': float(age.max()) if len(age) else None,
+        'effort_age_p99_periods': float(np.percentile(age, 99)) if len(age) else None,
+        'beyond_2_periods': float(np.mean(age > 2.0)) if len(age) else None,
+        'error_said_after_s': (None if late_at is None or first_error is None
+                               else (first_error - late_at) * 1e-9),
+        'first_beyond_2_periods_s': None if late_at is None else (late_at - began) * 1e-9,
+        'levels': levels, 'alive': alive, 'exit_codes': codes,
+    }
+
+
+def _effort_age(states: list, answers: list) -> tuple[np.ndarray, int | None]:
+    """At each joint state the observer received: its stamp less the stamp of the newest
+    answer received before it, in periods; and when that was first beyond 2 periods
+    (the observer's receive time, ns), if ever."""
+    answer_t = np.array([t for t, _ in answers], dtype=np.int64)
+    answer_s = np.maximum.accumulate(np.array([_stamp(m) for _, m in answers],
+                                              dtype=np.int64))
+    state_t = np.array([t for t, _ in states], dtype=np.int64)
+    state_s = np.array([_stamp(m) for _, m in states], dtype=np.int64)
+    index = np.searchsorted(answer_t, state_t, side='right') - 1
+    known = index >= 0
+    age = (state_s[known] - answer_s[index[known]]) / TICK_NS
+    beyond = np.flatnonzero(age > 2.0)
+    return age, (int(state_t[known][beyond[0]]) if beyond.size else None)
+
+
+def bookkeeping_us() -> float:
+    """Microseconds a 1 kHz answer pays for diagnostics whatever the period: the
+    controller's received_state + record, and a stream's RateStats.tick."""
+    sys.path.insert(0, str(ROOT / 'test'))
+    from scara_dynamics.core.backends import make_dynamics
+    from scara_dynamics.core.control_law import ComputedTorqueLaw
+    from scara_dynamics.core.supervisor import ControllerSettings, ControllerSupervisor
+    from scara_dynamics.nodes.controller_health import ControllerHealth
+    from scara_kinematics.core.description import load_description
+    from scara_runtime.diagnostics import RateStats
+
+    robot = load_description(str(CONFIG))
+    settings = ControllerSettings.from_values({
+        'gains.kp': [400.0] * 4, 'gains.kd': [40.0] * 4, 'watchdog.timeout': 0.1,
+        'watchdog.safe_mode': 'gravity'})
+    sup = ControllerSupervisor(ComputedTorqueLaw(make_dynamics(robot), settings.kp,
+                                                 settings.kd, robot.effort_limit),
+                               robot, settings)
+    q = np.array([0.1, 0.2, -0.2, 0.05])
+    sup.add_setpoint(0, q, np.zeros(4), np.zeros(4))
+    step = sup.on_state(0, q, np.zeros(4), 0, 0)
+    health = ControllerHealth(robot.joint_names, time.monotonic_ns)
+    rate = RateStats(TICK_NS, time.monotonic_ns)
+    count, best = 20000, float('inf')
+    for _ in range(5):
+        began = time.perf_counter()
+        for _ in range(count):
+            health.received_state()
+            health.record(step, 20_000)
+            rate.tick()  # the simulator's, the reference's (two streams, one each here)
+            rate.tick()
+        best = min(best, time.perf_counter() - began)
+        health.check('reference')
+        rate.check()
+    return best / count * 1e6
+
+
+def diagnostics_cost(seconds: float = 15.0, rounds: int = 3) -> dict:
+    """The container loop's CPU (share of a core) with reports each 1 s and each 60 s."""
+    shares = {'1 s': [], '60 s': []}
+    for _ in range(rounds):
+        for arm, period in (('1 s', '1.0'), ('60 s', '60.0')):
+            processes = _suite_cost(period)
+            try:
+                time.sleep(5.0)
+                pid = processes['scara_container'].pid
+                cpu, began = _cpu_seconds(pid), time.monotonic()
+                time.sleep(seconds)
+                shares[arm].append((_cpu_seconds(pid) - cpu) / (time.monotonic() - began))
+            finally:
+                _stop(processes)
+    with_, without = np.mean(shares['1 s']), np.mean(shares['60 s'])
+    return {'with': shares['1 s'], 'without': shares['60 s'],
+            'publishing_share': float(with_ - without),
+            'bookkeeping_us_per_answer': bookkeeping_us()}
+
+
+def _suite_cost(period: str) -> dict:
+    return {'scara_container': subprocess.Popen(
+        [_executable('scara_container'), '--nodes', 'reference,simulator,controller',
+         '--ros-args', '--params-file', str(CONFIG), '-r', '__ns:=/scara', '-p',
+         f'diagnostics.period:={period}'], stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL)}
+
+
+def bench_load(seconds: float = 60.0) -> dict:
+    runs = [measure(deployment, hogs, seconds)
+            for deployment in ('container', 'processes') for hogs in HOGS]
+    return {'runs': runs, 'diagnostics_cost': diagnostics_cost()}
+
+
+def show(result: dict) -> None:
+    for run in result['runs']:
+        rms = (np.array2string(np.array(run['tracking_rms']), precision=1)
+               if run['tracking_rms'] is not None else 'none')
+        print(f"  [{run['deployment']}, {run['hogs']} hogs] {run['seconds']:.0f} s, "
+              f"{run['joint_states']} joint states ({run['joint_states_lost']} lost): "
+              f"answers lost {run['answers_lost']}, skipped as stale {run['skipped_stale']}; "
+              f"safe output {run['safe_output_s']:.2f} s; tracking RMS {rms}")
+        age = run['effort_age_max_periods']
+        said = ('' if run['first_beyond_2_periods_s'] is None else
+                f"; first beyond 2 periods at {run['first_beyond_2_periods_s']:.1f} s, "
+                + ('no ERROR said after it' if run['error_said_after_s'] is None
+                   else f"ERROR said {run['error_said_after_s']:.2f} s later (target <= 3)"))
+        print(f"    effort age: max {age:.1f} periods, p99 {run['effort_age_p99_periods']:.1f}, "
+              f"{run['beyond_2_periods'] * 100:.2f} % of ticks beyond 2{said}")
+        worst = {name: counts for name, counts in run['levels'].items() if any(counts[1:])}
+        print('    diagnostics: ' + (', '.join(
+            f"{name.split(': ')[0]} {name.split(': ')[1]} "
+            + '/'.join(f'{n} {level}' for n, level in zip(counts, LEVELS) if n)
+            for name, counts in sorted(worst.items())) or
+            f"all {sum(sum(c) for c in run['levels'].values())} reports OK")
+            + f"; exit codes {run['exit_codes']}")
+    cost = result['diagnostics_cost']
+    print(f"  diagnostics: container loop {np.mean(cost['with']) * 100:.1f} % of a core with "
+          f"reports each 1 s, {np.mean(cost['without']) * 100:.1f} % each 60 s (3 rounds): "
+          f"publishing costs {cost['publishing_share'] * 100:+.2f} % of a core; the per-answer "
+          f"bookkeeping {cost['bookkeeping_us_per_answer']:.2f} us, "
+          f"{cost['bookkeeping_us_per_answer'] * 1e-3 * 100:.2f} % of a core at 1 kHz "
+          '(target, both: <= 2 %)')
