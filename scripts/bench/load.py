@@ -9,11 +9,12 @@ capture of joint_states, controller_state and /diagnostics. Over the window:
   apart, from its 'loop' status);
 - safe-output time (the controller's 'loop' status, summed over the periods);
 - the tracking RMS (controller_state.error of the tracking answers);
-- the effort's age at each joint state: its stamp less the stamp of the newest
-  answer the observer had by then, in periods (1 when the loop keeps up); its worst,
-  and the share of ticks beyond 2 periods;
-- every status of the suite on /diagnostics: the count of each level, and when the
-  effort was first older than 2 periods, how long until an ERROR was said;
+- an effort's age: its answer's publish time (the DDS source timestamp of its
+  controller_state, written just after the effort) less the stamp of the joint state
+  it answers, in periods: the worst, p99, and the share beyond 2 periods;
+- every status of the suite on /diagnostics: the count of each level; and from the
+  hogs' start, the first second in which more than 10 % of the answers were older
+  than 2 periods, and how long after its start an ERROR was said;
 and the cost of diagnostics: the container loop (reference, simulator, controller)
 with ``diagnostics.period`` 1 s against 60 s (reports 60 times rarer), alternated
 three times, CPU from /proc; beside it the per-answer bookkeeping every answer pays
@@ -61,17 +62,19 @@ def measure(deployment: str, hogs: int, seconds: float) -> dict:
     from scara_interfaces.msg import ControllerState
     from sensor_msgs.msg import JointState
 
+    # the writers' times (DDS source timestamps, the wall clock): when each was published
     capture = Capture({'/scara/joint_states': JointState,
                        '/scara/controller_state': ControllerState,
-                       '/diagnostics': DiagnosticArray}, f'bench_load_{deployment}_{hogs}')
+                       '/diagnostics': DiagnosticArray}, f'bench_load_{deployment}_{hogs}',
+                      source_time=True)
     processes, busy = _suite(deployment), []
     try:
         capture.wait_for_publishers(30.0)
         capture.wait_for('/scara/controller_state', 1, 30.0)
         time.sleep(3.0)  # the transient and discovery settle, then the hogs start
+        loaded = time.time_ns()
         busy = _hogs(hogs)
         time.sleep(2.0)
-        marks = {topic: capture.count(topic) for topic in capture.types}
         began = time.time_ns()
         time.sleep(seconds)
         ended = time.time_ns()
@@ -83,25 +86,27 @@ def measure(deployment: str, hogs: int, seconds: float) -> dict:
             hog.wait()
         codes = _stop(processes)
         capture.close()
-    states = [(t, m) for t, m in capture.messages('/scara/joint_states',
-                                                  marks['/scara/joint_states'])
-              if t <= ended]
-    answers = capture.messages('/scara/controller_state', marks['/scara/controller_state'])
-    reports = [(t, s) for t, a in capture.messages('/diagnostics', marks['/diagnostics'])
-               for s in a.status if began <= t <= ended + 1_000_000_000]
-    stamps = np.array(sorted({_stamp(m) for _, m in states}))
+    states = [m for t, m in capture.messages('/scara/joint_states') if began <= t <= ended]
+    answers = [(t, m) for t, m in capture.messages('/scara/controller_state')
+               if t >= loaded]
+    reports = [(t, s) for t, a in capture.messages('/diagnostics') if t >= loaded
+               for s in a.status]
+    window = [(t, s) for t, s in reports if began <= t <= ended + 1_000_000_000]
+    stamps = np.array(sorted({_stamp(m) for m in states}))
     answered = {_stamp(m) for _, m in answers}
-    loop = [{v.key: v.value for v in s.values} for _, s in reports if s.name == LOOP_STATUS]
+    loop = [{v.key: v.value for v in s.values} for _, s in window if s.name == LOOP_STATUS]
     skipped = sum(int(v['stale joint states skipped']) for v in loop)
     unanswered = int(sum(1 for s in stamps if s not in answered))
-    tracking = np.array([m.error for _, m in answers if m.mode == 0
-                         and stamps[0] <= _stamp(m) <= stamps[-1]])
-    age, late_at = _effort_age(states, answers)
+    inside = [(t, m) for t, m in answers if stamps[0] <= _stamp(m) <= stamps[-1]]
+    tracking = np.array([m.error for _, m in inside if m.mode == 0])
+    # an effort's age: its answer's publish time less the stamp of the state it answers
+    age = np.array([(t - _stamp(m)) / TICK_NS for t, m in inside])
+    behind = _first_second_behind(answers)
+    error_at = next((t for t, s in reports if s.level[0] == 2 and behind is not None
+                     and t >= behind), None)
     levels: dict[str, list[int]] = {}
-    for _, status in reports:
+    for _, status in window:
         levels.setdefault(status.name, [0, 0, 0, 0])[status.level[0]] += 1
-    first_error = next((t for t, s in reports if s.level[0] == 2 and t >= (late_at or 0)),
-                       None)
     grid = (stamps - stamps[0]) // TICK_NS
     return {
         'deployment': deployment, 'hogs': hogs, 'seconds': (ended - began) * 1e-9,
@@ -112,30 +117,32 @@ def measure(deployment: str, hogs: int, seconds: float) -> dict:
         'safe_output_s': sum(float(v['safe output (s)']) for v in loop),
         'tracking_rms': (np.sqrt(np.mean(tracking ** 2, axis=0)).tolist()
                          if len(tracking) else None),
-        'effort_age_max_periods': float(age.max()) if len(age) else None,
-        'effort_age_p99_periods': float(np.percentile(age, 99)) if len(age) else None,
-        'beyond_2_periods': float(np.mean(age > 2.0)) if len(age) else None,
-        'error_said_after_s': (None if late_at is None or first_error is None
-                               else (first_error - late_at) * 1e-9),
-        'first_beyond_2_periods_s': None if late_at is None else (late_at - began) * 1e-9,
+        'effort_age_max_periods': float(age.max()),
+        'effort_age_p99_periods': float(np.percentile(age, 99)),
+        'beyond_2_periods': float(np.mean(age > 2.0)),
+        'behind_from_s': None if behind is None else (behind - loaded) * 1e-9,
+        'error_said_after_s': (None if behind is None or error_at is None
+                               else (error_at - behind) * 1e-9),
         'levels': levels, 'alive': alive, 'exit_codes': codes,
     }
 
 
-def _effort_age(states: list, answers: list) -> tuple[np.ndarray, int | None]:
-    """At each joint state the observer received: its stamp less the stamp of the newest
-    answer received before it, in periods; and when that was first beyond 2 periods
-    (the observer's receive time, ns), if ever."""
-    answer_t = np.array([t for t, _ in answers], dtype=np.int64)
-    answer_s = np.maximum.accumulate(np.array([_stamp(m) for _, m in answers],
-                                              dtype=np.int64))
-    state_t = np.array([t for t, _ in states], dtype=np.int64)
-    state_s = np.array([_stamp(m) for _, m in states], dtype=np.int64)
-    index = np.searchsorted(answer_t, state_t, side='right') - 1
-    known = index >= 0
-    age = (state_s[known] - answer_s[index[known]]) / TICK_NS
-    beyond = np.flatnonzero(age > 2.0)
-    return age, (int(state_t[known][beyond[0]]) if beyond.size else None)
+def _first_second_behind(answers: list) -> int | None:
+    """The start (ns) of the first second, from the hogs' start, in which more than 10 %
+    of the answers were published more than 2 periods after their state's stamp."""
+    if not answers:
+        return None
+    start = answers[0][0]
+    buckets: dict[int, list[int]] = {}
+    for t, m in answers:
+        counts = buckets.setdefault((t - start) // 1_000_000_000, [0, 0])
+        counts[0] += 1
+        counts[1] += (t - _stamp(m)) > 2 * TICK_NS
+    for second in sorted(buckets):
+        total, late = buckets[second]
+        if late > 0.1 * total:
+            return start + second * 1_000_000_000
+    return None
 
 
 def bookkeeping_us() -> float:
@@ -218,12 +225,14 @@ def show(result: dict) -> None:
               f"answers lost {run['answers_lost']}, skipped as stale {run['skipped_stale']}; "
               f"safe output {run['safe_output_s']:.2f} s; tracking RMS {rms}")
         age = run['effort_age_max_periods']
-        said = ('' if run['first_beyond_2_periods_s'] is None else
-                f"; first beyond 2 periods at {run['first_beyond_2_periods_s']:.1f} s, "
-                + ('no ERROR said after it' if run['error_said_after_s'] is None
+        said = ('; never more than 10 % of a second\'s answers beyond 2 periods'
+                if run['behind_from_s'] is None else
+                f"; beyond 2 periods for more than 10 % of a second from "
+                f"{run['behind_from_s']:.1f} s after the hogs' start: "
+                + ('no ERROR said' if run['error_said_after_s'] is None
                    else f"ERROR said {run['error_said_after_s']:.2f} s later (target <= 3)"))
         print(f"    effort age: max {age:.1f} periods, p99 {run['effort_age_p99_periods']:.1f}, "
-              f"{run['beyond_2_periods'] * 100:.2f} % of ticks beyond 2{said}")
+              f"{run['beyond_2_periods'] * 100:.2f} % of answers beyond 2{said}")
         worst = {name: counts for name, counts in run['levels'].items() if any(counts[1:])}
         print('    diagnostics: ' + (', '.join(
             f"{name.split(': ')[0]} {name.split(': ')[1]} "

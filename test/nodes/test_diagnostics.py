@@ -191,6 +191,46 @@ def test_the_controllers_loop_report_counts_its_period():
     assert level == DiagnosticStatus.WARN and 'no joint state' in message
 
 
+def test_answers_from_old_joint_states_are_late_and_many_are_an_error():
+    """ControllerHealth judges each answer's age against 2 periods, the period being the
+    smallest interval between stamps (1 ms here): 150 of 1000 answers 3 ms old is
+    beyond 10 %: ERROR; 50 is beyond 1 %: WARN; ages of 2 ms are not late: OK."""
+    import numpy as np
+    from conftest import CONFIG
+    from scara_dynamics.core.backends import make_dynamics
+    from scara_dynamics.core.control_law import ComputedTorqueLaw
+    from scara_dynamics.core.supervisor import ControllerSettings, ControllerSupervisor
+    from scara_dynamics.nodes.controller_health import ControllerHealth
+    from scara_kinematics.core.description import load_description
+
+    robot = load_description(str(CONFIG))
+    settings = ControllerSettings.from_values({
+        'gains.kp': [400.0] * 4, 'gains.kd': [40.0] * 4, 'watchdog.timeout': 0.1,
+        'watchdog.safe_mode': 'gravity'})
+    sup = ControllerSupervisor(ComputedTorqueLaw(make_dynamics(robot), settings.kp,
+                                                 settings.kd, robot.effort_limit),
+                               robot, settings)
+    ms, q = 1_000_000, np.array([0.1, 0.2, -0.2, 0.05])
+    clock = [0]
+    health = ControllerHealth(robot.joint_names, lambda: clock[0])
+    k = 0
+    for late, expected in ((150, DiagnosticStatus.ERROR), (50, DiagnosticStatus.WARN),
+                           (0, DiagnosticStatus.OK)):
+        for n in range(1000):
+            sup.add_setpoint(k * ms, q, np.zeros(4), np.zeros(4))
+            health.received_state()
+            age = 3 * ms if n >= 1000 - late else 2 * ms  # (2 periods exactly: not late)
+            health.record(sup.on_state(k * ms, q, np.zeros(4), k * ms, k * ms), 20_000, age)
+            k += 1
+        clock[0] = k * ms
+        level, message, values = health.check('reference')
+        assert level == expected, message
+        assert values['answers late (state older than 2 periods)'] == late
+        assert values['period (ms)'] == pytest.approx(1.0)
+        assert values['oldest state answered (ms)'] == pytest.approx(3.0 if late else 2.0)
+    assert 'cannot keep up' not in message
+
+
 def test_the_controller_reports_its_loop_and_a_lost_reference_is_an_error(start_node, capture):
     """The loop in its own namespace: the controller's 'loop' status OK, every joint state
     answered, tracking the reference; the reference stopped, the
@@ -210,10 +250,10 @@ def test_the_controller_reports_its_loop_and_a_lost_reference_is_an_error(start_
         assert time.monotonic() < deadline, [s.message for s, _ in reports()]
         time.sleep(0.1)
     status, values = reports()[-1]
-    # OK; on a loaded machine (three 1 kHz processes) WARN for the stale states skipped
-    assert status.level == DiagnosticStatus.OK or (
-        status.level == DiagnosticStatus.WARN and 'stale joint states skipped' in
-        status.message), status.message
+    # OK; on a loaded machine (three 1 kHz processes) WARN for the stale states skipped,
+    # WARN or ERROR for answers from states older than 2 periods: never a safe output
+    assert status.level == DiagnosticStatus.OK or 'stale joint states skipped' in \
+        status.message or 'older than 2 periods' in status.message, status.message
     assert values['setpoint source'] == 'reference'
     # 0.5 s at 1 kHz, each answered or skipped as stale (a state in flight at the
     # period's edge aside)
@@ -227,8 +267,12 @@ def test_the_controller_reports_its_loop_and_a_lost_reference_is_an_error(start_
     seen = len(reports())
     reference.stop()
     stopped = time.monotonic()
-    while not any(s.level == DiagnosticStatus.ERROR for s, _ in reports()[seen:]):
+
+    def safe_errors():  # (not an ERROR for late answers, which a slow machine may say)
+        return [s for s, _ in reports()[seen:] if s.level == DiagnosticStatus.ERROR
+                and 'older than 2 periods' not in s.message]
+    while not safe_errors():
         assert time.monotonic() < stopped + 3.0, [s.message for s, _ in reports()[seen:]]
         time.sleep(0.05)
-    error = next(s for s, _ in reports()[seen:] if s.level == DiagnosticStatus.ERROR)
+    error = safe_errors()[0]
     assert 'safe output for' in error.message and 'setpoint is' in error.message, error.message

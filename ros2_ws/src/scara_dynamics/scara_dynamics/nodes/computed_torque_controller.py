@@ -360,10 +360,10 @@ class ComputedTorqueController(ManagedNode):
         if self.supervisor.awaiting is not None and self.supervisor.reference_reached(stamp):
             self.get_logger().info('the reference is within activation.tolerance: tracking it')
         begun = time.perf_counter_ns()
-        step = self.supervisor.on_state(stamp, q, qd, self._clock_now().nanoseconds,
-                                        self._steady_ns())
+        now = self._clock_now().nanoseconds
+        step = self.supervisor.on_state(stamp, q, qd, now, self._steady_ns())
         self.publish(step)
-        self.health.record(step, time.perf_counter_ns() - begun)
+        self.health.record(step, time.perf_counter_ns() - begun, now - stamp)
         if self.active_goal is not None and step.tracking:
             outcome = self.active_goal.monitor.check(stamp, q, qd, step.setpoint.position,
                                                      step.setpoint.velocity)
