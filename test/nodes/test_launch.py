@@ -215,12 +215,13 @@ def test_the_launch_file_names_what_exists():
 def test_a_loop_the_machine_cannot_keep_is_said_in_one_line(tmp_path, start_launch):
     """The simulator and the reference asked for 20 kHz on the wall clock, more than
     Python ticks here: their rate status goes ERROR, and after two reports (2 s) the
-    launcher says so once per stream, with the rate, the load and what to do."""
+    launcher says so once per stream, with the rate, the load and what to do; and once
+    for the controller, which cannot answer within 2 periods (0.1 ms)."""
     fast = tmp_path / 'fast.yaml'
     fast.write_text('/**/joint_state_simulator:\n  ros__parameters:\n    rate_hz: 20000.0\n'
                     '/**/reference_generator:\n  ros__parameters:\n    rate_hz: 20000.0\n')
-    launch = start_launch('--nodes', 'simulator,reference', '--params-file', str(fast),
-                          '--duration', '12')
+    launch = start_launch('--nodes', 'simulator,reference,controller', '--params-file',
+                          str(fast), '--duration', '12')
     assert launch.wait(90) == 0, launch.output()
     lines = [x for x in launch.output().splitlines() if 'the loop cannot keep its rate' in x]
     assert lines, launch.output()
@@ -229,3 +230,9 @@ def test_a_loop_the_machine_cannot_keep_is_said_in_one_line(tmp_path, start_laun
     for line in lines:
         assert 'of 20000 Hz' in line and 'load' in line and '--lockstep' in line, line
         assert int(line.split(' ticks at ')[1].split(' Hz')[0]) < 18000, line
+    # the controller, its states 0.05 ms apart, answers them more than 0.1 ms late: its
+    # loop status says it cannot keep up, and the launcher says that once too
+    late = [x for x in launch.output().splitlines() if 'the loop cannot keep up' in x]
+    assert len(late) == 1, launch.output()
+    assert 'computed_torque_controller answered' in late[0] and 'older than 2 periods' in \
+        late[0] and '--lockstep' in late[0] and 'load' in late[0], late[0]

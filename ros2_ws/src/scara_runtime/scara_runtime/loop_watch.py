@@ -7,7 +7,9 @@ the middleware, as clock_reader does) and, once a stream has been in ERROR for t
 reports in a row (2 s at the default period), gives one line: which stream, the rate
 measured against its target, the machine's load, and what to do (``--lockstep``, or
 a lower ``rate_hz``), once per stream: /diagnostics and scripts/status.sh go on
-saying how it fares.
+saying how it fares. The controller's loop status says ERROR when it cannot keep up
+(more than 10 % of its answers from joint states older than 2 periods): two of those
+in a row give one line too, with the share late and the way out.
 """
 from __future__ import annotations
 
@@ -34,6 +36,18 @@ def overrun_line(name: str, values: dict, reports: int, period: float) -> str:
             'rate_hz (a --params-file setting the simulator\'s and the reference\'s)')
 
 
+def late_line(name: str, message: str, reports: int, period: float) -> str:
+    """The one line for a controller ``name`` whose last ``reports`` said it cannot keep up
+    (``message``: the last one's, which counts the late answers)."""
+    load = os.getloadavg()[0]
+    cores = len(os.sched_getaffinity(0))
+    late = message.split(': the controller')[0]
+    return (f'the loop cannot keep up: {name} answered {late}, for {reports * period:.0f} s '
+            f'(load {load:.1f} on {cores} core(s)). Run the container deployment (the '
+            'default), --lockstep to simulate correctly at this machine\'s speed, or a lower '
+            'rate_hz')
+
+
 class LoopWatch:
     """The rate statuses of ``namespace`` on /diagnostics, read by ``poll``."""
 
@@ -54,15 +68,22 @@ class LoopWatch:
         lines = []
         while (taken := self.subscription.handle.take_message(DiagnosticArray, False)):
             for status in taken[0].status:
-                if status.hardware_id != self.namespace or not status.name.endswith(': rate'):
+                late = status.name.endswith(': loop')
+                if status.hardware_id != self.namespace or not (
+                        late or status.name.endswith(': rate')):
                     continue
                 name = status.name.split(':')[0]
-                if status.level != DiagnosticStatus.ERROR:
+                if status.level != DiagnosticStatus.ERROR or (
+                        late and 'cannot keep up' not in status.message):
                     self.errors[name] = 0
                     continue
                 self.errors[name] = self.errors.get(name, 0) + 1
                 if self.errors[name] >= REPORTS and name not in self.said:
                     self.said.add(name)
+                    if late:
+                        lines.append(late_line(name, status.message, self.errors[name],
+                                               period))
+                        continue
                     values = {v.key: v.value for v in status.values}
                     lines.append(overrun_line(name, values, self.errors[name], period))
         return lines

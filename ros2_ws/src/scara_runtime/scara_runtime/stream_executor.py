@@ -206,8 +206,10 @@ class StreamExecutor:
                     handled.clear()
                 else:
                     time.sleep(pause * 1e-9)
-            # simulated time flat out never sleeps: hand the lock to the wait thread's work
-            while self._event_driven and self._serve_waiting:
+            # simulated time flat out never sleeps, nor does a schedule that is behind (an
+            # overloaded machine): hand the lock to the wait thread's work, or its timers
+            # (/diagnostics), services and subscriptions would wait for ever
+            while self._serve_waiting and (self._event_driven or pause <= 0):
                 time.sleep(50e-6)
             with lock:
                 if not context.ok():
