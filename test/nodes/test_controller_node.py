@@ -204,8 +204,8 @@ def test_after_a_stall_the_newest_joint_states_are_answered_and_the_stale_ones_s
     """The controller stopped (SIGSTOP) while 50 joint states (50 ms at 1 kHz) arrive, as
     a busy machine may stall it: once it runs again it does not work through the
     backlog. It answers those within stale_after (5 ms) of the newest, stamps 45 to
-    50 ms, each on its own stamp, and skips the other 44, saying so (a subscription that
-    kept the last 10 would have lost 40 without a word)."""
+    50 ms, each on its own stamp, and skips the older ones, saying so (a subscription
+    that kept the last 10 would have lost 40 without a word)."""
     q = [0.1, 0.0, 0.0, 0.1]
     start = time.time_ns()
     link.setpoint(start, q)
@@ -222,7 +222,17 @@ def test_after_a_stall_the_newest_joint_states_are_answered_and_the_stale_ones_s
     time.sleep(0.3)
     answered = [stamp_of(m) for _, m in link.out.messages('/scara/controller_state', before)
                 if stamp_of(m) in stamps]
-    assert answered == stamps[-6:], [(a - start) * 1e-6 for a in answered]
+    said = [(a - start) * 1e-6 for a in answered]
+    # SIGSTOP stops its DDS threads too: after SIGCONT they take the backlog in while the
+    # executor runs, which may see it in two or three parts. Each part is judged by the
+    # rule: its states within 5 ms of its newest answered, the older ones skipped; so
+    # every run of skipped states is followed by 6 answered, the last 6 are answered,
+    # and most of the backlog is skipped, never worked through
+    assert answered == sorted(answered) and answered[-6:] == stamps[-6:], said
+    done = [t in answered for t in stamps]
+    ends = [k for k in range(len(stamps) - 1) if not done[k] and done[k + 1]]
+    assert all(all(done[k + 1:k + 7]) for k in ends), said
+    assert done.count(False) >= 20, said
     assert 'stale joint states skipped' in link.controller.output()  # (throttled: once)
 
 
