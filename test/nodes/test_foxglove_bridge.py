@@ -83,7 +83,9 @@ def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(client, ca
     types = {c['topic']: get_message(c['schemaName']) for c in wanted}
     decoded = {topic: [deserialize_message(data, types[topic]) for data in frames]
                for topic, frames in received.items()}
-    assert all(decoded[t] for t in TOPICS), {t: len(v) for t, v in decoded.items()}
+    missing = [t for t in TOPICS if not decoded[t]]
+    assert not missing, f'nothing on {missing} in 10 s; ' + ', '.join(
+        f'{t} {len(v)}' for t, v in decoded.items())
     assert 'joint4' in decoded['/scara/robot_description'][0].data
     for topic in ('/scara/joint_states', '/scara/controller_state', '/scara/reference'):
         stamps = [m.header.stamp.sec * 10 ** 9 + m.header.stamp.nanosec for m in decoded[topic]]

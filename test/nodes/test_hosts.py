@@ -123,7 +123,8 @@ def test_a_cut_holds_the_arm_and_tracking_comes_back(run, index):
     # holds it: from 0.4 s on, it moves by less than 5e-3
     held = in_window(run.robot['/scara/joint_states'], cut + 400 * MS, heal)
     q = np.array([m.position for m in held])
-    assert len(q) > 0.9 * (heal - cut - 400 * MS) / MS
+    assert len(q) > 0.8 * (heal - cut - 400 * MS) / MS  # (ticks skipped after a stall
+    # aside: on one core a 15 ms stall is a tenth of the 0.5 s cut's window)
     spread = q.max(axis=0) - q.min(axis=0)
     assert np.all(spread <= 5e-3), f'the arm moved by {spread} while the link was cut'
     back = heal + int(BACK_WITHIN[length] * 1e9)

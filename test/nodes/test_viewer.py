@@ -144,8 +144,8 @@ def test_diagnostics_say_the_scene_is_drawn_and_a_dead_page_server_is_an_error(
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
     rx = capture({'/diagnostics': DiagnosticArray}, 'viewer_diagnostics')
-    start_node('scara_dynamics', 'scara_container', namespace='/viewdiag',
-               arguments=['--nodes', 'reference,simulator'])
+    loop = start_node('scara_dynamics', 'scara_container', namespace='/viewdiag',
+                      arguments=['--nodes', 'reference,simulator'])
     viewer = start_node('scara_dynamics', 'viewer', '-p', f'port:={PORT + 1}', '-p',
                         'diagnostics.period:=0.5', namespace='/viewdiag')
 
@@ -173,6 +173,9 @@ def test_diagnostics_say_the_scene_is_drawn_and_a_dead_page_server_is_an_error(
     error = next(s for s, _ in reports()[seen:] if s.level == DiagnosticStatus.ERROR)
     assert "the page's server exited (code -9)" in error.message, error.message
     assert viewer.alive()
+    # stopped here, not at the module's end: the next test launches the suite, and on one
+    # core a 1 kHz loop left running would slow its start past its duration
+    assert viewer.stop() == 0 and loop.stop() == 0
 
 
 def test_launch_with_view_and_foxglove_prints_both_urls(tmp_path):
