@@ -24,22 +24,32 @@ TOPICS = ['/scara/joint_states', '/scara/reference', '/scara/effort_command',
           '/diagnostics']
 
 
-@pytest.fixture(scope='module')
-def client(start_node):
+def connect_client(deadline: float):
     from websockets.sync.client import connect
 
-    start_node('scara_dynamics', 'scara_container', '-p', f'port:={PORT}',
-               arguments=['--nodes', 'reference,simulator,controller,state,foxglove'])
-    deadline = time.monotonic() + 60.0
     while True:  # the server starts with the container
         try:
-            socket = connect(f'ws://127.0.0.1:{PORT}', open_timeout=5,
-                             subprotocols=['foxglove.sdk.v1', 'foxglove.websocket.v1'],
-                             max_size=None)
-            break
+            return connect(f'ws://127.0.0.1:{PORT}', open_timeout=5, close_timeout=2,
+                           subprotocols=['foxglove.sdk.v1', 'foxglove.websocket.v1'],
+                           max_size=None)
         except OSError:
             assert time.monotonic() < deadline, 'no Foxglove server'
             time.sleep(0.5)
+
+
+@pytest.fixture(scope='module')
+def server(start_node):
+    start_node('scara_dynamics', 'scara_container', '-p', f'port:={PORT}',
+               arguments=['--nodes', 'reference,simulator,controller,state,foxglove'])
+    connect_client(time.monotonic() + 60.0).close()
+
+
+@pytest.fixture
+def client(server):
+    """A connection of the test's own: a stream one test subscribed to and left in the
+    server's send buffer cannot hold up the next (on one core the 1 kHz backlog took over
+    20 s to drain, and the client's keepalive ping waited behind it)."""
+    socket = connect_client(time.monotonic() + 10.0)
     yield socket
     socket.close()
 
@@ -75,9 +85,7 @@ def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(client, ca
             if isinstance(frame, bytes) and frame[0] == 0x01:  # message data
                 subscription, = struct.unpack_from('<I', frame, 1)
                 received[wanted[subscription]['topic']].append(frame[13:])
-    finally:  # the later tests need no stream: unread, its frames would fill the client's
-        # queue, its reading would stop, and the server's pong be missed (a keepalive
-        # timeout 20 s later, which a slow machine reached before the next test was done)
+    finally:
         client.send(json.dumps({'op': 'unsubscribe',
                                 'subscriptionIds': list(range(len(wanted)))}))
     types = {c['topic']: get_message(c['schemaName']) for c in wanted}

@@ -179,8 +179,10 @@ def test_diagnostics_say_the_scene_is_drawn_and_a_dead_page_server_is_an_error(
 
 
 def test_launch_with_view_and_foxglove_prints_both_urls(tmp_path):
+    # 20 s: on one core, beside the 1 kHz loop, the viewer said its URL after 6.8 s when
+    # launched alone, and had not after 8 s in a run of the whole test suite
     result = subprocess.run([str(ROOT / 'scripts' / 'launch.sh'), '--view', '--foxglove',
-                             '--duration', '8', '--log-dir', str(tmp_path)],
+                             '--duration', '20', '--log-dir', str(tmp_path)],
                             capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stdout + result.stderr
     assert '[launch] the arm live: http://127.0.0.1:7000/static/' in result.stdout, (
