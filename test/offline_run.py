@@ -3,7 +3,8 @@
 Tick n: the simulator publishes the state at t_n with the effort it held over
 (t_{n-1}, t_n]; the controller answers with the effort for (t_n, t_{n+1}] from
 that (measured) state and the reference at t_n. Returns what joint_states would
-hold: stamps (ns), positions, velocities, efforts (N x 4).
+hold: stamps (ns), positions, velocities, efforts (N x 4). ``supervised_law``: the
+controller node's supervisor and law, for tests (and benchmarks) of what it reports.
 """
 from __future__ import annotations
 
@@ -11,6 +12,20 @@ import numpy as np
 from scara_dynamics.core.closed_form import ClosedFormDynamics
 from scara_dynamics.core.control_law import ComputedTorqueLaw, critically_damped
 from scara_dynamics.core.simulator import JointSimulator, SimulatorSettings
+
+
+def supervised_law(robot, timeout: float = 0.1):
+    """A ControllerSupervisor over the computed-torque law as the controller node builds
+    it (kp 400, kd 40, a gravity-compensated safe output after ``timeout`` s)."""
+    from scara_dynamics.core.backends import make_dynamics
+    from scara_dynamics.core.supervisor import ControllerSettings, ControllerSupervisor
+
+    settings = ControllerSettings.from_values({
+        'gains.kp': [400.0] * 4, 'gains.kd': [40.0] * 4, 'watchdog.timeout': timeout,
+        'watchdog.safe_mode': 'gravity'})
+    law = ComputedTorqueLaw(make_dynamics(robot), settings.kp, settings.kd,
+                            robot.effort_limit)
+    return ControllerSupervisor(law, robot, settings)
 
 
 def closed_loop(truth, model, profile, seconds: float, rate_hz: float = 1000.0,

@@ -149,20 +149,13 @@ def bookkeeping_us() -> float:
     """Microseconds a 1 kHz answer pays for diagnostics whatever the period: the
     controller's received_state + record, and a stream's RateStats.tick."""
     sys.path.insert(0, str(ROOT / 'test'))
-    from scara_dynamics.core.backends import make_dynamics
-    from scara_dynamics.core.control_law import ComputedTorqueLaw
-    from scara_dynamics.core.supervisor import ControllerSettings, ControllerSupervisor
     from scara_dynamics.nodes.controller_health import ControllerHealth
     from scara_kinematics.core.description import load_description
     from scara_runtime.diagnostics import RateStats
+    from offline_run import supervised_law
 
     robot = load_description(str(CONFIG))
-    settings = ControllerSettings.from_values({
-        'gains.kp': [400.0] * 4, 'gains.kd': [40.0] * 4, 'watchdog.timeout': 0.1,
-        'watchdog.safe_mode': 'gravity'})
-    sup = ControllerSupervisor(ComputedTorqueLaw(make_dynamics(robot), settings.kp,
-                                                 settings.kd, robot.effort_limit),
-                               robot, settings)
+    sup = supervised_law(robot)
     q = np.array([0.1, 0.2, -0.2, 0.05])
     sup.add_setpoint(0, q, np.zeros(4), np.zeros(4))
     step = sup.on_state(0, q, np.zeros(4), 0, 0)

@@ -142,19 +142,12 @@ def test_the_controllers_loop_report_counts_its_period():
     (numpy's, over the same errors), the safe time on the stamps, and the levels."""
     import numpy as np
     from conftest import CONFIG
-    from scara_dynamics.core.backends import make_dynamics
-    from scara_dynamics.core.control_law import ComputedTorqueLaw
-    from scara_dynamics.core.supervisor import ControllerSettings, ControllerSupervisor
+    from offline_run import supervised_law
     from scara_dynamics.nodes.controller_health import ControllerHealth
     from scara_kinematics.core.description import load_description
 
     robot = load_description(str(CONFIG))
-    settings = ControllerSettings.from_values({
-        'gains.kp': [400.0] * 4, 'gains.kd': [40.0] * 4, 'watchdog.timeout': 0.1,
-        'watchdog.safe_mode': 'gravity'})
-    sup = ControllerSupervisor(ComputedTorqueLaw(make_dynamics(robot), settings.kp,
-                                                 settings.kd, robot.effort_limit),
-                               robot, settings)
+    sup = supervised_law(robot)
     clock = [0]
     health = ControllerHealth(robot.joint_names, lambda: clock[0])
     ms = 1_000_000
@@ -197,19 +190,12 @@ def test_answers_from_old_joint_states_are_late_and_many_are_an_error():
     beyond 10 %: ERROR; 50 is beyond 1 %: WARN; ages of 2 ms are not late: OK."""
     import numpy as np
     from conftest import CONFIG
-    from scara_dynamics.core.backends import make_dynamics
-    from scara_dynamics.core.control_law import ComputedTorqueLaw
-    from scara_dynamics.core.supervisor import ControllerSettings, ControllerSupervisor
+    from offline_run import supervised_law
     from scara_dynamics.nodes.controller_health import ControllerHealth
     from scara_kinematics.core.description import load_description
 
     robot = load_description(str(CONFIG))
-    settings = ControllerSettings.from_values({
-        'gains.kp': [400.0] * 4, 'gains.kd': [40.0] * 4, 'watchdog.timeout': 0.1,
-        'watchdog.safe_mode': 'gravity'})
-    sup = ControllerSupervisor(ComputedTorqueLaw(make_dynamics(robot), settings.kp,
-                                                 settings.kd, robot.effort_limit),
-                               robot, settings)
+    sup = supervised_law(robot)
     ms, q = 1_000_000, np.array([0.1, 0.2, -0.2, 0.05])
     clock = [0]
     health = ControllerHealth(robot.joint_names, lambda: clock[0])

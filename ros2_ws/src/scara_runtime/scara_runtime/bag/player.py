@@ -30,8 +30,9 @@ its names and rosbag2_interfaces' types: ``~/pause``, ``~/resume``, ``~/toggle_p
 the latched topics' last message before it first); ``play_next`` and ``seek`` asked
 before the first message are answered once playing begins, as rosbag2's are. On
 /diagnostics (``bag_player: playback``, each ``diagnostics.period``): waiting, playing
-or paused, the rate, where in the bag, the messages played in the period and how late
-the latest was against its schedule at worst (WARN beyond LATE_WARN_NS).
+or paused, the rate, where in the bag, the messages played in the period, and the
+largest delay of one of them behind the time its bag stamp was due (WARN beyond
+LATE_WARN_NS).
 """
 from __future__ import annotations
 
