@@ -129,8 +129,10 @@ def test_a_bag_of_the_suite_opens_as_a_scene(tmp_path):
     from rosbags.typesys import Stores, get_typestore
 
     bag = tmp_path / 'scene'
-    result = subprocess.run([str(ROOT / 'scripts' / 'launch.sh'), '--duration', '6',
-                             '--record', str(bag)], capture_output=True, text=True,
+    # in lockstep, 3 simulated seconds however slow the start: on one core, 6 s of wall
+    # time left 0.4 s of /tf after the start-up
+    result = subprocess.run([str(ROOT / 'scripts' / 'launch.sh'), '--lockstep', '--duration',
+                             '3', '--record', str(bag)], capture_output=True, text=True,
                             timeout=120)
     assert result.returncode == 0, result.stdout + result.stderr
     store = get_typestore(Stores.ROS2_JAZZY)
@@ -152,6 +154,7 @@ def test_a_bag_of_the_suite_opens_as_a_scene(tmp_path):
     # (other tests of this module may publish prefixed frames on the same domain)
     assert 'tool0' in {t.child_frame_id for m in found['/tf_static'] for t in m.transforms}
     ours = [m for m in found['/tf'] if m.transforms[0].header.frame_id == 'base_link']
-    assert len(ours) >= 10  # /tf over the recording (its rate is test_tf_comes_at_...)
+    assert len(ours) >= 30  # /tf over the recording, 20 Hz of simulated time (its rate is
+    # test_tf_comes_at_...'s)
     assert {t.child_frame_id for t in ours[-1].transforms} == {
         'link1', 'link2', 'link3', 'link4'}
