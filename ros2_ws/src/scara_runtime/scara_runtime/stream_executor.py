@@ -15,7 +15,10 @@ Fixed-rate work runs here too: a node lists schedules in ``node.rate_schedules``
 under ``use_sim_time``, runtime.sim_time's schedules on the ROS clock). An *event
 driven* schedule's next deadline may be None (waiting for a /clock, or a
 controller's answer): the spinning thread then waits until the wait thread has
-handled what came, never spinning while time stands still.
+handled what came, never spinning while time stands still. A tick that what came
+made due is run by the wait thread itself, at once (a lockstep simulator's next
+tick once the answer is in, a reference's tick once the /clock is): no hand-over
+between the threads on the loop's path.
 The spinning thread runs them, sleeping until the earliest deadline; a second
 thread waits on the middleware's entities, and one lock keeps every callback
 and tick one at a time, so nodes see a single thread. (One rmw_wait costs
@@ -124,6 +127,7 @@ class StreamExecutor:
         self.after_ticks: list[Callable[[], None]] = []
         self._handled = threading.Event()  # set by the wait thread for event-driven schedules
         self._event_driven = False
+        self._schedules: list = []
         self._serve_waiting = False  # the wait thread wants the lock
 
     def add_node(self, node: Node) -> None:
@@ -181,6 +185,7 @@ class StreamExecutor:
         # The schedules run on this thread, between plain sleeps; the middleware's entities
         # are waited on by a second thread. One lock keeps the callbacks one at a time.
         self._polling = True
+        self._schedules = schedules
         self._event_driven = any(getattr(s, 'event_driven', False) for s in schedules)
         server = threading.Thread(target=self._serve, args=(context,), name='stream-wait',
                                   daemon=True)
@@ -214,13 +219,17 @@ class StreamExecutor:
             with lock:
                 if not context.ok():
                     return
-                now = time.monotonic_ns()
-                for schedule in schedules:
-                    schedule.run_due(now)
-                for sub, log in self._polled:
-                    self._drain(sub, log)
-                for hook in self.after_ticks:
-                    hook()
+                self._tick(schedules, time.monotonic_ns())
+
+    def _tick(self, schedules, now_ns: int) -> None:
+        """The schedules' due ticks, then the raw subscriptions and the after-tick hooks
+        (the lock held)."""
+        for schedule in schedules:
+            schedule.run_due(now_ns)
+        for sub, log in self._polled:
+            self._drain(sub, log)
+        for hook in self.after_ticks:
+            hook()
 
     def _serve(self, context) -> None:
         try:
@@ -296,10 +305,27 @@ class StreamExecutor:
                     if not context.ok():
                         return
                     self._handle(wait_set, subscriptions, timers, waiting, waitables)
-                    for hook in self.after_ticks:
-                        hook()
-                if self._event_driven:
+                    wake = self._tick_if_due() if self._event_driven else True
+                    if not self._event_driven:
+                        for hook in self.after_ticks:
+                            hook()
+                if self._event_driven and wake:
                     self._handled.set()
+
+    def _tick_if_due(self) -> bool:
+        """What came made an event-driven schedule due (a controller's answer, a /clock):
+        its tick runs here, at once, with no hand-over to the spinning thread (a wake of
+        it, and the GIL passed, at each tick). Whether that thread must look again: a
+        deadline is left (the lock held)."""
+        schedules = self._schedules
+        now = time.monotonic_ns()
+        deadlines = [d for d in (s.next_deadline() for s in schedules) if d is not None]
+        if deadlines and min(deadlines) <= now:
+            self._tick(schedules, now)
+            return any(s.next_deadline() is not None for s in schedules)
+        for hook in self.after_ticks:
+            hook()
+        return True
 
     def _handle(self, wait_set, subscriptions, timers, waiting, waitables) -> None:
         """Everything the wait found ready, then the pending tasks."""

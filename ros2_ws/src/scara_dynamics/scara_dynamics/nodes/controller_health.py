@@ -88,7 +88,7 @@ class ControllerHealth:
         squares = self.squares
         for k, e in enumerate(out.error.tolist()):
             squares[k] += e * e
-        if out.saturated.any():
+        if True in out.saturated.tolist():  # (numpy's any: ~2 us, at every answer)
             self.saturated += 1
 
     def check(self, source: str) -> tuple[bytes, str, dict]:

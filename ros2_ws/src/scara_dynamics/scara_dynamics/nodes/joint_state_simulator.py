@@ -36,7 +36,9 @@ The simulator as the clock (scara_runtime.sim_time.SimulationClock):
 - ``clock.publish`` (false): publish ``/clock`` (rosgraph_msgs/Clock) each tick, before
   that tick's ``joint_states``; tick k is then simulated time k / rate_hz from 0, in
   every run, and ``command_timeout`` counts simulated time. Give the other nodes
-  ``use_sim_time:=true``.
+  ``use_sim_time:=true``. With ``use_sim_time`` its own ROS clock is set at each tick,
+  not from the /clock it hears (it does not subscribe: a wake per tick saved, and no
+  other /clock publisher moves it).
 - ``clock.real_time_factor`` (1.0; 0: as fast as it goes): simulated seconds per wall
   second. A machine too slow for it slows the simulation down; it never skips.
 - ``lockstep`` (false; needs ``clock.publish``): tick k + 1 is integrated only once an
@@ -178,8 +180,14 @@ class JointStateSimulator(ManagedNode):
         self.paused_by_request = False  # ~/set_pause's, apart from the lifecycle's pause
         self.diagnostics = Diagnostics(self)
         self.diagnostics.add('lifecycle', self.lifecycle_check)
+        self.own_time = None
         if own_clock:
             self.clock_pub = self.create_publisher(Clock, '/clock', PUBLISH_QOS)
+            if uses_sim_time(self):  # its ROS clock is set as it ticks, not heard back over
+                # DDS: no wake of its own per tick (no /clock subscription), and another
+                # /clock publisher cannot move it
+                self._time_source.detach_node()
+                self.own_time = self._time_source.clock_callback
             self.schedule = SimulationClock(
                 period_ns, self.on_tick, real_time_factor=factor, lockstep=lockstep,
                 lockstep_timeout_ns=int(lockstep_timeout * 1e9), on_wait=self.on_wait,
@@ -320,6 +328,8 @@ class JointStateSimulator(ManagedNode):
         stamp = self.schedule.stamp_ns(k)
         if self.clock_pub is not None:  # before the joint state of its tick
             set_stamp(self.clock_msg.clock, stamp)
+            if self.own_time is not None:
+                self.own_time(self.clock_msg)
             self.clock_pub.publish(self.clock_msg)
         tick = self.loop.tick(k, stamp, self.received_ns())
         if tick.skipped:
