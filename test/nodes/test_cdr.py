@@ -1,4 +1,5 @@
-"""runtime.cdr writes exactly the bytes rmw writes when rclpy publishes a message object.
+"""runtime.cdr writes exactly the bytes rmw writes when rclpy publishes a message object,
+and runtime.cdr_reader reads rmw's bytes into the message rclpy's own take gives.
 
 The reference is not serialize_message (stray bytes here, DESIGN §4): each random
 message is published by rclpy over Fast DDS and taken by a raw subscription, and
@@ -119,6 +120,28 @@ def _imu(rng):  # fixed-size arrays (float64[9]) and nested messages
 
 MAKERS = [_joint_state, _joint_setpoint, _multi_array, _controller_state, _jacobian, _tf,
           _imu]
+
+
+def _clock(rng):
+    from rosgraph_msgs.msg import Clock
+
+    msg = Clock()
+    msg.clock.sec, msg.clock.nanosec = rng.randrange(-2**31, 2**31), rng.randrange(0, 10**9)
+    return msg
+
+
+def _trajectory(rng):  # a sequence of messages with sequences and a Duration each
+    from builtin_interfaces.msg import Duration
+    from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+    msg = _header(JointTrajectory(), rng)
+    msg.joint_names = _names(rng)
+    for _ in range(rng.randrange(0, 4)):
+        msg.points.append(JointTrajectoryPoint(
+            positions=_floats(rng), velocities=_floats(rng), accelerations=_floats(rng),
+            effort=_floats(rng), time_from_start=Duration(sec=rng.randrange(0, 100),
+                                                          nanosec=rng.randrange(0, 10**9))))
+    return msg
 
 
 def _rmw_bytes(node, executor, messages):
@@ -242,3 +265,43 @@ def test_a_type_with_an_unsupported_field_is_refused_by_name():
 
     with pytest.raises(ValueError, match='wstring'):
         _field('msg.text', 'wstring', 0, {})
+
+
+READ = [_joint_state, _joint_setpoint, _multi_array, _controller_state, _jacobian, _tf,
+        _clock, _trajectory]
+
+
+@pytest.mark.parametrize('make', READ, ids=lambda m: m.__name__.strip('_'))
+def test_the_reader_gives_what_rclpys_take_gives(ros_client, make):
+    """rmw's bytes of random messages, read by runtime.cdr_reader: equal to rclpy's own
+    deserialization of the same bytes and to the message published, with rclpy's kinds
+    of values (array.array for numbers, str, the nested classes)."""
+    import array
+
+    from rclpy.serialization import deserialize_message
+    from scara_runtime.cdr_reader import reader
+
+    node, executor = ros_client
+    rng = random.Random(hash(make.__name__) % 2**32 + 2)
+    messages = [make(rng) for _ in range(40)]
+    msg_type = type(messages[0])
+    read = reader(msg_type)
+    assert read is not None
+    for k, (data, msg) in enumerate(zip(_rmw_bytes(node, executor, messages), messages)):
+        ours, theirs = read(data), deserialize_message(data, msg_type)
+        assert type(ours) is msg_type and ours == theirs == msg, (k, ours, theirs)
+        for field in msg_type.get_fields_and_field_types():
+            mine, rclpys = getattr(ours, field), getattr(theirs, field)
+            assert type(mine) is type(rclpys), (field, type(mine), type(rclpys))
+            if isinstance(mine, array.array):
+                assert mine.typecode == rclpys.typecode
+            setattr(ours, field, rclpys)  # its setters work as on rclpy's message
+
+
+def test_the_reader_leaves_to_rclpy_what_it_does_not_read():
+    """Fixed-size arrays (numpy in rclpy) and octet fields: no reader, rclpy's take."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from scara_runtime.cdr_reader import reader
+    from sensor_msgs.msg import Imu
+
+    assert reader(Imu) is None and reader(DiagnosticArray) is None

@@ -65,6 +65,7 @@ from rclpy.node import Node
 from rclpy.subscription import Subscription
 from rclpy.task import Task
 
+from .cdr_reader import reader
 from .fixed_rate import FixedRate
 from .services import Deferred, failure_response
 from .sim_time import ClockedSchedule
@@ -353,17 +354,26 @@ class StreamExecutor:
 
     def _drain(self, sub, log: ThrottledLog) -> None:
         handle, msg_type, raw, callback = sub.handle, sub.msg_type, sub.raw, sub.callback
+        read = None if raw else reader(msg_type)
+        if read is not None:  # the bytes, read here: cheaper than rclpy's conversion
+            take = handle.take_message
+
+            def take_message(msg_type, raw):
+                taken = take(msg_type, True)
+                return None if taken is None else (read(taken[0]), taken[1])
+        else:
+            take_message = handle.take_message
         batch_callback = getattr(sub, 'batch_callback', None)
         if batch_callback is not None:  # every message ready, in one call (newest last)
             batch = []
-            while (taken := handle.take_message(msg_type, raw)) is not None:
+            while (taken := take_message(msg_type, raw)) is not None:
                 batch.append(taken[0])
             if batch:
                 self._call(log, batch_callback, batch)
             return
         with_info = sub._callback_type is Subscription.CallbackType.WithMessageInfo
         while True:  # spin() checks the context between rounds
-            taken = handle.take_message(msg_type, raw)
+            taken = take_message(msg_type, raw)
             if taken is None:
                 return
             if with_info:  # (message, {source/received timestamps, sequence numbers})
