@@ -7,7 +7,9 @@ cheaper but never ran the callbacks of a node with several subscriptions here
 and ignored SIGTERM. ``StreamExecutor`` keeps one wait set for the
 subscriptions, timers and services of its nodes, takes *every* message that is
 ready (in the order the subscriptions were created, so a node can ask for its
-setpoints before its states) and calls the callbacks directly.
+setpoints before its states) and calls the callbacks directly. A message is taken
+as its bytes and read by runtime.cdr_reader (a third of rclpy's conversion), for
+every type that module reads.
 
 Fixed-rate work runs here too: a node lists schedules in ``node.rate_schedules``
 (objects with ``start()``, ``next_deadline()`` in monotonic ns and
