@@ -148,34 +148,63 @@ def test_diagnostics_say_the_scene_is_drawn_and_a_dead_page_server_is_an_error(
                       arguments=['--nodes', 'reference,simulator'])
     viewer = start_node('scara_dynamics', 'viewer', '-p', f'port:={PORT + 1}', '-p',
                         'diagnostics.period:=0.5', namespace='/viewdiag')
+    try:
+        def reports():
+            return [(s, {v.key: v.value for v in s.values})
+                    for _, a in rx.messages('/diagnostics') for s in a.status
+                    if s.name == 'viewer: scene' and s.hardware_id == '/viewdiag']
+        deadline = time.monotonic() + 60
+        while sum(s.level == DiagnosticStatus.OK for s, _ in reports()) < 3:
+            assert time.monotonic() < deadline and viewer.alive(), (
+                [s.message for s, _ in reports()], viewer.output()[-2000:])
+            time.sleep(0.2)
+        drawing = [v for s, v in reports() if s.level == DiagnosticStatus.OK]
+        assert max(int(v['scene updates in the period']) for v in drawing) in range(10, 17)
+        # 1 kHz: ~500 a period; on one core a period of the viewer's start beside the loop
+        # had 100 or fewer (the CI run of 0cbf5d2): some period has the stream's rate, every
+        # one has some
+        received = [int(v['joint states received in the period']) for v in drawing]
+        assert max(received) > 100 and min(received) > 0, received
+        assert drawing[-1]['page'] == f'http://127.0.0.1:{PORT + 1}/static/'
+        server = subprocess.run(['pgrep', '-P', str(viewer.process.pid), '-f', 'serve-meshcat'],
+                                capture_output=True, text=True).stdout.split()
+        assert len(server) == 1, server
+        seen = len(reports())
+        os.kill(int(server[0]), signal.SIGKILL)
+        killed = time.monotonic()
+        while not any(s.level == DiagnosticStatus.ERROR for s, _ in reports()[seen:]):
+            assert time.monotonic() < killed + 3.0, [s.message for s, _ in reports()[seen:]]
+            time.sleep(0.05)
+        error = next(s for s, _ in reports()[seen:] if s.level == DiagnosticStatus.ERROR)
+        assert "the page's server exited (code -9)" in error.message, error.message
+        assert viewer.alive()
+        assert viewer.stop() == 0 and loop.stop() == 0
+    finally:  # stopped here, not at the module's end, even when the test fails: the next
+        # test launches the suite, and on one core a 1 kHz loop left running would slow
+        # its start past its duration
+        viewer.stop()
+        loop.stop()
 
-    def reports():
-        return [(s, {v.key: v.value for v in s.values}) for _, a in rx.messages('/diagnostics')
-                for s in a.status if s.name == 'viewer: scene' and s.hardware_id == '/viewdiag']
-    deadline = time.monotonic() + 60
-    while sum(s.level == DiagnosticStatus.OK for s, _ in reports()) < 3:
-        assert time.monotonic() < deadline and viewer.alive(), (
-            [s.message for s, _ in reports()], viewer.output()[-2000:])
+
+def test_a_killed_viewer_leaves_no_page_server_behind(start_node):
+    """SIGKILL gives the viewer no time to stop its page's server: the server sees it is
+    orphaned and exits (a CI run's launch, stopped while the viewer was starting, once
+    left one holding its port for the next test)."""
+    import signal
+
+    port = PORT + 2
+    viewer = start_node('scara_dynamics', 'viewer', '-p', f'port:={port}',
+                        namespace='/viewkill')
+    deadline = time.monotonic() + 60.0
+    while f'http://127.0.0.1:{port}/static/' not in viewer.output():
+        assert time.monotonic() < deadline and viewer.alive(), viewer.output()
         time.sleep(0.2)
-    drawing = [v for s, v in reports() if s.level == DiagnosticStatus.OK]
-    assert max(int(v['scene updates in the period']) for v in drawing) in range(10, 17)
-    assert all(int(v['joint states received in the period']) > 100 for v in drawing)
-    assert drawing[-1]['page'] == f'http://127.0.0.1:{PORT + 1}/static/'
-    server = subprocess.run(['pgrep', '-P', str(viewer.process.pid), '-f', 'serve-meshcat'],
-                            capture_output=True, text=True).stdout.split()
-    assert len(server) == 1, server
-    seen = len(reports())
-    os.kill(int(server[0]), signal.SIGKILL)
-    killed = time.monotonic()
-    while not any(s.level == DiagnosticStatus.ERROR for s, _ in reports()[seen:]):
-        assert time.monotonic() < killed + 3.0, [s.message for s, _ in reports()[seen:]]
-        time.sleep(0.05)
-    error = next(s for s, _ in reports()[seen:] if s.level == DiagnosticStatus.ERROR)
-    assert "the page's server exited (code -9)" in error.message, error.message
-    assert viewer.alive()
-    # stopped here, not at the module's end: the next test launches the suite, and on one
-    # core a 1 kHz loop left running would slow its start past its duration
-    assert viewer.stop() == 0 and loop.stop() == 0
+    assert listening(port) == ['127.0.0.1']
+    viewer.stop(signal.SIGKILL)
+    deadline = time.monotonic() + 5.0  # (it looks every 0.5 s)
+    while listening(port):
+        assert time.monotonic() < deadline, f'port {port} still served after the viewer died'
+        time.sleep(0.1)
 
 
 def test_launch_with_view_and_foxglove_prints_both_urls(tmp_path):

@@ -17,6 +17,7 @@ came), and ERROR when the page's server has exited.
 """
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import time
@@ -48,14 +49,27 @@ GHOST_RGBA = [0.35, 0.6, 1.0, 0.35]
 #: How long a scene update waits for the page's server (meshcat's REQ socket would wait
 #: for ever on a dead one).
 SERVER_TIMEOUT_MS = 1000
+#: How often (s) the page's server looks whether its viewer is still there.
+ORPHAN_POLL_S = 0.5
 #: The base frame has +y0 up (gravity along -y0): the scene turns it into Meshcat's z-up.
 Y_UP = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [0.0, 1.0, 0.0, 0.0],
                  [0.0, 0.0, 0.0, 1.0]])
 
 
 def serve_meshcat(host: str, port: int) -> None:
-    """Run meshcat's ZMQ/web bridge with its web server bound to ``host`` only."""
+    """Run meshcat's ZMQ/web bridge with its web server bound to ``host`` only, until the
+    viewer that started it is gone (killed, or stopped before it could stop this)."""
+    import threading
+
     from meshcat.servers.zmqserver import ZMQWebSocketBridge
+
+    parent = os.getppid()
+
+    def orphaned() -> None:  # an orphan is adopted by another process: its parent changes
+        while os.getppid() == parent:
+            time.sleep(ORPHAN_POLL_S)
+        os._exit(0)
+    threading.Thread(target=orphaned, daemon=True).start()
 
     class LoopbackBridge(ZMQWebSocketBridge):
         def make_app(self):
@@ -89,8 +103,12 @@ class Viewer(Node):
                               0.0, 60.0)
         self.log = ThrottledLog(self.get_logger())
         self.server, zmq_url, self.url = self._start_server(host, port)
-        self.model = kinematic_model(self.description)
-        self._load_scene(zmq_url)
+        try:
+            self.model = kinematic_model(self.description)
+            self._load_scene(zmq_url)
+        except BaseException:  # (a stop during the start, a scene that fails): not left
+            self._stop_server()
+            raise
         self.reader = JointStateReader(self.description.joint_names)
         self.q = self.reference = None
         self.trail = np.zeros((3, 0))
@@ -215,12 +233,15 @@ class Viewer(Node):
         if self.reference is not None:
             self.ghost.display(self.reference)
 
-    def destroy_node(self) -> None:
+    def _stop_server(self) -> None:
         self.server.terminate()
         try:
             self.server.wait(5.0)
         except subprocess.TimeoutExpired:
             self.server.kill()
+
+    def destroy_node(self) -> None:
+        self._stop_server()
         super().destroy_node()
 
 
