@@ -371,9 +371,16 @@ def test_diagnostics_say_where_the_playback_is(suite_bag, capture):
     playing = [(s, v) for s, v in reports() if v.get('state') == 'playing']
     assert len(playing) >= 4, [s.message for s, _ in reports()]  # a 2 s bag, 4 reports a s
     for status, values in playing:
-        at = float(values['bag time (s from its start)'])
-        assert abs(int(values['messages played']) - (1 + 1000 * at)) <= 100, status.message
-        assert status.level == DiagnosticStatus.OK and values['rate'] == '1', status.message
+        # never ahead of the bag time; behind it by no more than the lateness it reports
+        # (on one core a stalled player said 2 played at 0.241 s, 240 ms late, WARN)
+        at, late = float(values['bag time (s from its start)']), float(
+            values['late at worst (ms)']) * 1e-3
+        played = int(values['messages played'])
+        assert 1 + 1000 * (at - late) - 100 <= played <= 1 + 1000 * at + 100, status.message
+        assert status.level == (DiagnosticStatus.WARN if late > 0.010 else
+                                DiagnosticStatus.OK), status.message
+        assert values['rate'] == '1', status.message
+    assert any(s.level == DiagnosticStatus.OK for s, _ in playing)
     assert float(playing[0][1]['bag time (s from its start)']) < 1.0
     paused = play(suite_bag, '/p9', '--start-paused', *period)
     try:

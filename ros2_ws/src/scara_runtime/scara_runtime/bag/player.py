@@ -31,8 +31,8 @@ the latched topics' last message before it first); ``play_next`` and ``seek`` as
 before the first message are answered once playing begins, as rosbag2's are. On
 /diagnostics (``bag_player: playback``, each ``diagnostics.period``): waiting, playing
 or paused, the rate, where in the bag, the messages played in the period, and the
-largest delay of one of them behind the time its bag stamp was due (WARN beyond
-LATE_WARN_NS).
+largest delay of one of them behind the time its bag stamp was due, or of the next
+one, not played yet (WARN beyond LATE_WARN_NS).
 """
 from __future__ import annotations
 
@@ -280,11 +280,15 @@ class BagPlayer(Node):
             values['state'] = 'waiting'
             return OK, ('waiting: the delay, then a subscriber on each topic '
                         f'(--wait-for-subscribers {self.args.wait_for_subscribers:g} s)'), values
-        at = (playback.bag_ns(time.monotonic_ns()) - self.bag.start_ns) * 1e-9
+        now = time.monotonic_ns()
+        at = (playback.bag_ns(now) - self.bag.start_ns) * 1e-9
         values.update({'state': 'paused' if playback.paused else 'playing',
                        'rate': playback.rate, 'bag time (s from its start)': at})
         if playback.paused:
             return OK, f'paused at {at:.3f} s of the bag', values
+        if self.pending is not None:  # a stalled player: the next message is late already
+            late = max(late, (now - playback.due_ns(self.pending[0])) * 1e-6)
+            values['late at worst (ms)'] = late
         said = (f'playing at rate {playback.rate:g}, {at:.3f} s into the bag: {played} '
                 f'messages in the period, at worst {late:.2f} ms late')
         if late * 1e6 > LATE_WARN_NS:
