@@ -9,7 +9,8 @@ last ``trail_seconds``, at most ``rate_hz`` (30) times a second. The page is
 http://127.0.0.1:7000/static/); the viewer prints the URL. meshcat 0.3.2's own
 server listens on every interface whatever it prints: this one serves meshcat's
 page from a server process of the viewer's, bound to ``host`` only (127.0.0.1 by
-default, a warning for anything else), and stopped with the viewer. Every
+default, a warning for anything else), and stopped with the viewer (killed, the
+viewer leaves it orphaned: it sees that and exits within ORPHAN_POLL_S). Every
 parameter is read-only. On /diagnostics (``viewer: scene``, each
 ``diagnostics.period``): the joint states received and dropped and the scene updates
 drawn in the period, with the time each took (WARN when a state was dropped, or none
