@@ -90,8 +90,13 @@ def test_a_step_of_n_publishes_exactly_n_states_and_answers_with_the_time(ros_cl
 def test_lockstep_runs_one_tick_per_answer_and_waits_for_a_missing_one(ros_client,
                                                                        start_node, capture):
     node, _ = ros_client
+    # command_timeout 30 s: an answer the middleware delivers more than command_timeout
+    # (0.1 s by default) later than the fastest is refused as a cut link's backlog
+    # (core.command_age), and this test answers each tick once: a stall of a busy machine
+    # would leave the simulation waiting (a controller answers the repeated joint state)
     sim = start_node('scara_dynamics', 'joint_state_simulator', '-p', 'clock.publish:=true',
                      '-p', 'lockstep:=true', '-p', 'lockstep_timeout:=0.2',
+                     '-p', 'command_timeout:=30.0',
                      '-p', 'clock.real_time_factor:=0.0', namespace='/lockstep')
     rx = capture({'/lockstep/joint_states': JointState})
     rx.wait_for_publishers()
@@ -110,7 +115,7 @@ def test_lockstep_runs_one_tick_per_answer_and_waits_for_a_missing_one(ros_clien
         answers.publish(Float64MultiArray(data=HOLD))
         deadline = time.monotonic() + 20.0
         while len(ticks()) < k + 1:
-            assert time.monotonic() < deadline, f'tick {k} never came'
+            assert time.monotonic() < deadline, f'tick {k} never came:\n{sim.output()}'
             time.sleep(0.005)
     before = rx.count('/lockstep/joint_states')
     time.sleep(0.6)  # no answer: the simulation waits (at "as fast as it goes"), warning

@@ -3,15 +3,15 @@
 rclpy's take of a message converts it twice: CDR into a C struct, then the C struct
 into a Python object, through the class's constructor and a property setter per
 field. For the 1 kHz topics that is most of a node's CPU in a process of its own
-(~60 us a JointState here, a controller answering over DDS taking three messages a
-tick). ``reader(msg_type)`` compiles, once per type, a function that reads the
-XCDR1 little-endian payload (after its 4-byte encapsulation header, as a raw
-subscription takes it) straight into a new message of that class: its slots are
-filled as rclpy fills them (numeric sequences as array.array, strings as str,
-nested messages as their classes), without the constructor and the setters. The
-result equals rclpy's (test/core/test_cdr_reader.py: random messages of every type
-the suite subscribes to). Trailing bytes are ignored; bytes too short raise
-struct.error.
+(~20 us a JointState here, against ~6 us read below; a controller answering over DDS
+takes three messages a tick). ``reader(msg_type)`` compiles, once per type, a
+function that reads the XCDR1 little-endian payload (after its 4-byte encapsulation
+header, as a raw subscription takes it) straight into a new message of that class:
+its slots are filled as rclpy fills them (numeric sequences as array.array, strings
+as str, nested messages as their classes), without the constructor and the setters.
+The result equals rclpy's (test/nodes/test_cdr.py: random messages of eight types
+the suite subscribes to, against rclpy's own take). Trailing bytes are ignored;
+bytes too short raise struct.error.
 
 Not read here (``reader`` returns None: rclpy's own take is used): fixed-size arrays
 (rclpy holds them as numpy arrays), octet, char and wstring fields. No rclpy import.
@@ -19,18 +19,16 @@ Not read here (``reader`` returns None: rclpy's own take is used): fixed-size ar
 from __future__ import annotations
 
 import array
-import importlib
-import re
 import struct
 from typing import Callable
+
+from .cdr import _SEQUENCE, _STRING, _message_type
 
 #: type: (struct code, size); array.array uses the same codes (but for boolean)
 _NUMBERS = {
     'boolean': ('?', 1), 'uint8': ('B', 1), 'int8': ('b', 1), 'int16': ('h', 2),
     'uint16': ('H', 2), 'int32': ('i', 4), 'uint32': ('I', 4), 'int64': ('q', 8),
     'uint64': ('Q', 8), 'float': ('f', 4), 'double': ('d', 8)}
-_SEQUENCE = re.compile(r'sequence<([^,>]+(?:<[^>]*>)?)(?:, *\d+)?>$')
-_STRING = re.compile(r'string(<\d+>)?$')
 
 _readers: dict[type, Callable | None] = {}
 
@@ -116,8 +114,3 @@ def _field(target: str, kind: str, k: int, names: dict) -> list[str]:
         names[name] = _compile(_message_type(kind))
         return [f'{target}, o = {name}(data, o)']
     raise _Unsupported(kind)
-
-
-def _message_type(kind: str) -> type:
-    package, name = kind.split('/')[0], kind.split('/')[-1]
-    return getattr(importlib.import_module(f'{package}.msg'), name)
