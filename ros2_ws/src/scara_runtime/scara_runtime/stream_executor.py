@@ -43,6 +43,12 @@ are coroutines stepped after every wake until they finish; while one is
 pending the wait lasts at most TASK_POLL_NS. Clients and guard conditions are
 not waited on: nodes with clients use the SingleThreadedExecutor; QoS event
 handlers (also waitables) are skipped.
+Canceled timers are not waited on. rcl wakes a wait on a timer of the ROS clock
+whenever the clock is set past the timer's next call, and a canceled timer is never
+called: under /clock at 1 kHz the controller's canceled action monitor ended 2 000
+waits a second that found nothing ready, and a lockstep container ran 1.4x slower
+(``scripts/bench.sh time``: 12.3x under the simulator core, 16.6x before). A timer
+reset from the spinning thread is waited on from the wait thread's next wake.
 A subscription with a ``batch_callback`` attribute gets every message ready at once in
 one call, oldest first (the controller answers the newest joint states of a backlog
 and skips the stale ones). A callback that raises is logged with its traceback
@@ -287,8 +293,9 @@ class StreamExecutor:
                 wait_set.clear_entities()
                 for sub, _ in subscriptions:
                     wait_set.add_subscription(sub.handle)
-                for timer, _ in timers:
-                    wait_set.add_timer(timer.handle)
+                for timer, _ in timers:  # a canceled one is left out (module docstring)
+                    if not timer.handle.is_timer_canceled():
+                        wait_set.add_timer(timer.handle)
                 for service, _ in waiting:
                     wait_set.add_service(service.handle)
                 for waitable, _ in waitables:
