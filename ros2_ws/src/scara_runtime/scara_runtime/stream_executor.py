@@ -47,9 +47,9 @@ Canceled timers are not waited on. rcl wakes a wait on a timer of the ROS clock
 whenever the clock is set past the timer's next call, and a canceled timer is never
 called, so its next call stays in the past: under /clock at 1 kHz the controller's
 canceled action monitor ended 2 000 waits a second that found nothing ready, and a
-lockstep container ran 1.4x slower (``scripts/bench.sh time``: 12.3x under the
-simulator core, 16.6x before). A timer reset from the spinning thread is waited on
-from the wait thread's next wake.
+lockstep container ran a quarter slower (runs alternated: 2.6-3.1x real time against
+3.4-3.9x). A timer reset from the spinning thread is waited on from the wait
+thread's next wake.
 A subscription with a ``batch_callback`` attribute gets every message ready at once in
 one call, oldest first (the controller answers the newest joint states of a backlog
 and skips the stale ones). A callback that raises is logged with its traceback
