@@ -1,5 +1,6 @@
 """bag_recorder over DDS: 1 kHz for 30 s with nothing lost, bags finished by SIGINT and
 SIGTERM, and a SIGKILLed bag recovered; all read by rosbags and by the mcap reader."""
+import copy
 import signal
 import time
 
@@ -9,7 +10,7 @@ from mcap_ros2.decoder import DecoderFactory
 from ros_support import NodeProcess
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from scara_runtime.qos import PUBLISH_QOS
 from sensor_msgs.msg import JointState
 
 pytestmark = pytest.mark.ros
@@ -23,9 +24,8 @@ def record(ros_client, tmp_path, namespace, count, rate=1000.0, stop=signal.SIGI
     # the writers keep 1 s (the suite's own keep 0.1 s, PUBLISH_QOS): on one core the
     # recorder once fell more than 0.1 s behind in 30 s, and the writer's history dropped
     # a message it had not yet sent (the CI run of 0cbf5d2: 1 of 60 000)
-    qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1000,
-                     reliability=ReliabilityPolicy.RELIABLE,
-                     durability=DurabilityPolicy.VOLATILE)
+    qos = copy.copy(PUBLISH_QOS)
+    qos.depth = 1000
     publishers = [node.create_publisher(JointState, f'{namespace}/{name}', qos)
                   for name in ('joint_states', 'other')]
     bag = tmp_path / namespace.strip('/')

@@ -4,6 +4,7 @@ camera frames the workspace (its reachable tool positions, by Pinocchio here, pr
 with the camera and scene matrices three.js renders with). The screenshots stay in
 log/ as test output."""
 import os
+import signal
 import subprocess
 import time
 
@@ -139,7 +140,6 @@ def test_diagnostics_say_the_scene_is_drawn_and_a_dead_page_server_is_an_error(
     """'viewer: scene' on /diagnostics: OK while it draws the arm (30 Hz asked: about 15
     updates in each 0.5 s period, from 1 kHz joint states); the page's server killed,
     ERROR within 3 s, and the viewer lives on."""
-    import signal
 
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
@@ -190,7 +190,6 @@ def test_a_killed_viewer_leaves_no_page_server_behind(start_node):
     """SIGKILL gives the viewer no time to stop its page's server: the server sees it is
     orphaned and exits (a CI run's launch, stopped while the viewer was starting, once
     left one holding its port for the next test)."""
-    import signal
 
     port = PORT + 2
     viewer = start_node('scara_dynamics', 'viewer', '-p', f'port:={port}',
