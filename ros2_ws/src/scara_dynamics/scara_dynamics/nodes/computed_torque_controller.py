@@ -363,7 +363,10 @@ class ComputedTorqueController(ManagedNode):
         now = self._clock_now().nanoseconds
         step = self.supervisor.on_state(stamp, q, qd, now, self._steady_ns())
         self.publish(step)
-        self.health.record(step, time.perf_counter_ns() - begun, now - stamp)
+        # its age once written, as the simulator gets it: a machine that preempts the
+        # controller between its clock reading and its write makes the answer late too
+        answered = self._clock_now().nanoseconds
+        self.health.record(step, time.perf_counter_ns() - begun, answered - stamp)
         if self.active_goal is not None and step.tracking:
             outcome = self.active_goal.monitor.check(stamp, q, qd, step.setpoint.position,
                                                      step.setpoint.velocity)
