@@ -83,6 +83,11 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--lockstep', action='store_true',
                         help='the simulator waits for the controller\'s answer to each tick '
                         'before the next; implies --sim-time')
+    parser.add_argument('--realtime-priority', type=int, metavar='N',
+                        help='on the wall clock, run the loop\'s processes (simulator, '
+                        'reference, controller, state_publisher) under SCHED_FIFO at N (1-99): '
+                        'other work then cannot keep the loop waiting; needs root or an '
+                        'rtprio limit')
     parser.add_argument('--no-autostart', action='store_true',
                         help='the managed nodes (simulator, reference, controller, '
                         'state_publisher) start unconfigured and wait for a lifecycle manager '
@@ -118,6 +123,13 @@ def parse(argv: list[str]) -> argparse.Namespace:
     args.nodes = subset(parser, args.nodes)
     args.real_time_factor = real_time_factor(parser, args.real_time_factor)
     args.sim_time = args.sim_time or args.lockstep or args.real_time_factor is not None
+    if args.realtime_priority is not None:
+        if not 1 <= args.realtime_priority <= 99:
+            parser.error(f'--realtime-priority {args.realtime_priority}: SCHED_FIFO takes '
+                         '1..99')
+        if args.sim_time:
+            parser.error('--realtime-priority is for the wall clock: under --sim-time and '
+                         '--lockstep the simulation waits for the loop\'s answers instead')
     replay(parser, args, argv)
     if args.record and pathlib.Path(args.record).exists() and any(
             pathlib.Path(args.record).iterdir()):
@@ -128,6 +140,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
 #: What --replay runs beside the player: the display nodes, state_publisher only where
 #: the bag has no /tf of its own; never these options, which simulate or record.
 REPLAY_REFUSES = ('--nodes', '--record', '--lockstep', '--real-time-factor', '--sim-time',
+                  '--realtime-priority',
                   '--mode', '--profile', '--print-params', '--no-autostart')
 
 
@@ -211,6 +224,8 @@ def ros_arguments(args) -> list[str]:
         return ros + ['-p', 'use_sim_time:=true']
     if args.no_autostart:
         ros += ['-p', 'autostart:=false']
+    if args.realtime_priority is not None:
+        ros += ['-p', f'realtime_priority:={args.realtime_priority}']
     return ros + ['-p', f'mode:={args.mode}', '-p', f'profile:={args.profile}',
                   *time_arguments(args)]
 

@@ -1,9 +1,11 @@
 """The 1 kHz loop on a loaded machine: how it degrades, and what /diagnostics says.
 
-Each deployment (one scara_container; four processes) runs the loop with the state
-publisher, on the wall clock, beside 0, 1 and 2 busy processes (``while True``, one
-per core at 2), ``seconds`` (60) each after a warm-up, with an observer process-side
-capture of joint_states, controller_state and /diagnostics. Over the window:
+Each deployment (one scara_container; four processes), and the four processes again
+at real-time priority (``realtime_priority`` 50: SCHED_FIFO, runtime.realtime), runs
+the loop with the state publisher, on the wall clock, beside 0, 1 and 2 busy
+processes (``while True``, one per core at 2), ``seconds`` (60) each after a
+warm-up, with an observer process-side capture of joint_states, controller_state
+and /diagnostics. Over the window:
 - answers lost: joint states with no controller_state of their stamp, less the
   ones the controller skipped as stale (it answers the newest of a backlog: counted
   apart, from its 'loop' status);
@@ -23,6 +25,7 @@ offline, at 1 kHz.
 """
 from __future__ import annotations
 
+import os
 import signal
 import subprocess
 import sys
@@ -38,11 +41,27 @@ PROCESSES = ('reference_generator', 'joint_state_simulator', 'computed_torque_co
 LOOP_STATUS = 'computed_torque_controller: loop'
 
 
-def _suite(deployment: str) -> dict:
+#: The SCHED_FIFO priority of the real-time runs (ros2_control's thread_priority).
+REALTIME_PRIORITY = 50
+
+
+def _suite(deployment: str, realtime: int = 0) -> dict:
+    extra = ('--ros-args', '-p', f'realtime_priority:={realtime}') if realtime else ()
     if deployment == 'container':
         return {'scara_container': _start('scara_container', '--nodes',
-                                          'reference,simulator,controller,state')}
-    return {name: _start(name) for name in PROCESSES}
+                                          'reference,simulator,controller,state', *extra)}
+    return {name: _start(name, *extra) for name in PROCESSES}
+
+
+def _scheduling(processes: dict) -> str:
+    """What the kernel runs the suite's processes under (their main threads)."""
+    found = set()
+    for process in processes.values():
+        policy = os.sched_getscheduler(process.pid)
+        found.add(f'SCHED_FIFO {os.sched_getparam(process.pid).sched_priority}'
+                  if policy == os.SCHED_FIFO else 'SCHED_OTHER' if policy == os.SCHED_OTHER
+                  else f'policy {policy}')
+    return ', '.join(sorted(found))
 
 
 def _stop(processes: dict) -> dict:
@@ -55,7 +74,7 @@ def _hogs(count: int) -> list:
     return [subprocess.Popen([sys.executable, '-c', 'while True: pass']) for _ in range(count)]
 
 
-def measure(deployment: str, hogs: int, seconds: float) -> dict:
+def measure(deployment: str, hogs: int, seconds: float, realtime: int = 0) -> dict:
     sys.path.insert(0, str(ROOT / 'test'))
     from diagnostic_msgs.msg import DiagnosticArray
     from ros_support import Capture
@@ -67,10 +86,11 @@ def measure(deployment: str, hogs: int, seconds: float) -> dict:
                        '/scara/controller_state': ControllerState,
                        '/diagnostics': DiagnosticArray}, f'bench_load_{deployment}_{hogs}',
                       source_time=True)
-    processes, busy = _suite(deployment), []
+    processes, busy = _suite(deployment, realtime), []
     try:
         capture.wait_for_publishers(30.0)
         capture.wait_for('/scara/controller_state', 1, 30.0)
+        scheduling = _scheduling(processes)
         time.sleep(3.0)  # the transient and discovery settle, then the hogs start
         loaded = time.time_ns()
         busy = _hogs(hogs)
@@ -110,6 +130,7 @@ def measure(deployment: str, hogs: int, seconds: float) -> dict:
     grid = (stamps - stamps[0]) // TICK_NS
     return {
         'deployment': deployment, 'hogs': hogs, 'seconds': (ended - began) * 1e-9,
+        'scheduling': scheduling,
         'joint_states': len(stamps),
         'joint_states_lost': int(grid[-1] + 1 - len(set(grid.tolist()))),
         'answers_missing': unanswered, 'skipped_stale': skipped,
@@ -204,8 +225,9 @@ def _suite_cost(period: str) -> dict:
 
 
 def bench_load(seconds: float = 60.0) -> dict:
-    runs = [measure(deployment, hogs, seconds)
-            for deployment in ('container', 'processes') for hogs in HOGS]
+    runs = [measure(deployment, hogs, seconds, realtime)
+            for deployment, realtime in (('container', 0), ('processes', 0),
+                                         ('processes', REALTIME_PRIORITY)) for hogs in HOGS]
     return {'runs': runs, 'diagnostics_cost': diagnostics_cost()}
 
 
@@ -213,7 +235,8 @@ def show(result: dict) -> None:
     for run in result['runs']:
         rms = (np.array2string(np.array(run['tracking_rms']), precision=1)
                if run['tracking_rms'] is not None else 'none')
-        print(f"  [{run['deployment']}, {run['hogs']} hogs] {run['seconds']:.0f} s, "
+        print(f"  [{run['deployment']}, {run['hogs']} hogs, {run['scheduling']}] "
+              f"{run['seconds']:.0f} s, "
               f"{run['joint_states']} joint states ({run['joint_states_lost']} lost): "
               f"answers lost {run['answers_lost']}, skipped as stale {run['skipped_stale']}; "
               f"safe output {run['safe_output_s']:.2f} s; tracking RMS {rms}")

@@ -199,7 +199,7 @@ def test_the_launch_file_names_what_exists():
         code = (ROOT / f'ros2_ws/src/scara_dynamics/scara_dynamics/nodes/{module}.py').read_text()
         assert f"'{parameter}'" in code
     for argument in ('params_file', 'default_params', 'namespace', 'mode', 'profile', 'record',
-                     'deployment', 'use_sim_time', 'lockstep'):
+                     'deployment', 'use_sim_time', 'lockstep', 'autostart', 'realtime_priority'):
         assert f"DeclareLaunchArgument('{argument}'" in source
     # simulated time: the simulator declares what the launch file sets
     simulator = (ROOT / 'ros2_ws/src/scara_dynamics/scara_dynamics/nodes/'
@@ -236,3 +236,4 @@ def test_a_loop_the_machine_cannot_keep_is_said_in_one_line(tmp_path, start_laun
     assert len(late) == 1, launch.output()
     assert 'computed_torque_controller answered' in late[0] and 'older than 2 periods' in \
         late[0] and '--lockstep' in late[0] and 'load' in late[0], late[0]
+    assert '--realtime-priority' in late[0], late[0]

@@ -5,6 +5,7 @@
         [mode:=dynamic|kinematic] [profile:=sine|quintic|cartesian|hold]
         [record:=DIR] [deployment:=container|processes]
         [use_sim_time:=true|false] [lockstep:=true|false] [autostart:=true|false]
+        [realtime_priority:=0..99]
 
 ``params_file`` layers files on top of the installed config/scara.yaml (later
 files win, as several --params-file do); ``default_params:=false`` starts from
@@ -17,6 +18,8 @@ is scripts/launch.sh --sim-time (the simulator publishes /clock, every node runs
 it, the bag records /clock with --use-sim-time); ``lockstep:=true`` is --lockstep
 (and implies use_sim_time). ``autostart:=false`` is --no-autostart: the managed nodes
 wait, unconfigured, for a lifecycle manager (Nav2's lifecycle_manager, ros2 lifecycle).
+``realtime_priority:=N`` is --realtime-priority N: the managed nodes' processes under
+SCHED_FIFO at N on the wall clock (0, the default: the normal scheduler).
 """
 import os
 
@@ -43,7 +46,9 @@ def _suite(context):
                            'use_sim_time': sim_time, 'clock.publish': sim_time,
                            'lockstep': lockstep,
                            'autostart': LaunchConfiguration('autostart').perform(
-                               context).lower() == 'true'}]
+                               context).lower() == 'true',
+                           'realtime_priority': int(
+                               LaunchConfiguration('realtime_priority').perform(context))}]
     separate = [Node(package=node.package, executable=node.executable, output='screen',
                      parameters=parameters)
                 for node in SUITE]
@@ -90,6 +95,8 @@ def generate_launch_description():
                               choices=['true', 'false']),
         DeclareLaunchArgument('lockstep', default_value='false', choices=['true', 'false']),
         DeclareLaunchArgument('autostart', default_value='true', choices=['true', 'false']),
+        DeclareLaunchArgument('realtime_priority', default_value='0',
+                              choices=[str(n) for n in range(100)]),
         OpaqueFunction(function=_suite),
         OpaqueFunction(function=_record),
     ])

@@ -29,7 +29,8 @@ from lifecycle_msgs.msg import Transition
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 
 from .diagnostics import ERROR, OK, WARN
-from .parameters import declare_bool
+from .parameters import declare_bool, declare_int
+from .realtime import MAX_PRIORITY, scheduling
 
 SUCCESS = TransitionCallbackReturn.SUCCESS
 FAILURE = TransitionCallbackReturn.FAILURE
@@ -53,6 +54,11 @@ class ManagedNode(LifecycleNode):
         self.autostart = declare_bool(
             self, 'autostart', True, 'configure and activate at start; false: wait, '
             'unconfigured, for a lifecycle manager')
+        self.realtime_priority = declare_int(
+            self, 'realtime_priority', 0, 'SCHED_FIFO priority (1-99) of this node\'s '
+            'process on the wall clock, so that a loop split over processes is not kept '
+            'waiting by other work; 0: the normal scheduler. Needs CAP_SYS_NICE (root) or '
+            'an rtprio limit; not applied under use_sim_time', 0, MAX_PRIORITY)
 
     # -- what a node does in each transition (override; raise TransitionRefused to fail) --
 
@@ -158,7 +164,7 @@ class ManagedNode(LifecycleNode):
         """The /diagnostics task of every managed node: its lifecycle state."""
         label = self.state_label
         values = {'state': label, 'refused transitions': self.transitions_refused,
-                  'autostart': self.autostart}
+                  'autostart': self.autostart, 'scheduling': scheduling()}
         if label == 'active':
             return OK, 'active', values
         if label == 'finalized':

@@ -9,7 +9,8 @@ measured against its target, the machine's load, and what to do (``--lockstep``,
 a lower ``rate_hz``), once per stream: /diagnostics and scripts/status.sh go on
 saying how it fares. The controller's loop status says ERROR when it cannot keep up
 (more than 10 % of its answers from joint states older than 2 periods): two of those
-in a row give one line too, with the share late and the way out.
+in a row give one line too, with the share late and the ways out (among them
+``--realtime-priority``: SCHED_FIFO, runtime.realtime).
 """
 from __future__ import annotations
 
@@ -44,7 +45,8 @@ def late_line(name: str, message: str, reports: int, period: float) -> str:
     late = message.split(': the controller')[0]
     return (f'the loop cannot keep up: {name} answered {late}, for {reports * period:.0f} s '
             f'(load {load:.1f} on {cores} core(s)). Run the container deployment (the '
-            'default), --lockstep to simulate correctly at this machine\'s speed, or a lower '
+            'default), --realtime-priority 50 (root: other work then cannot keep the loop '
+            'waiting), --lockstep to simulate correctly at this machine\'s speed, or a lower '
             'rate_hz')
 
 

@@ -118,6 +118,7 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
             nodes[0].get_logger().info(f'intra-process delivery of {", ".join(wired)}')
         else:  # each volatile publisher writes runtime.cdr's bytes, and only when matched
             connect(nodes, wire=False)
+        apply_realtime(nodes)
         spinner = make_executor(executor)
         if intra_process and hasattr(spinner, 'after_ticks'):
             from .intra_process import deliver_after_ticks
@@ -139,6 +140,32 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
             node.destroy_node()
         rclpy.try_shutdown()
     return 0
+
+
+def apply_realtime(nodes: Sequence[Node]) -> None:
+    """SCHED_FIFO for the process at the highest ``realtime_priority`` its nodes ask
+    (runtime.lifecycle declares it), on the wall clock only: in lockstep the loop runs
+    flat out, and at real-time priority it spent twice the CPU a tick (measured on the
+    processes deployment, 2026-12-18) while holding the cores from every other process.
+    Refused by the kernel: a warning, and the nodes run on the normal scheduler."""
+    from .realtime import RealtimeError, set_fifo
+    from .stream_executor import uses_sim_time
+    asked = [n for n in nodes if getattr(n, 'realtime_priority', 0) > 0]
+    if not asked:
+        return
+    node = max(asked, key=lambda n: n.realtime_priority)
+    priority, log = node.realtime_priority, node.get_logger()
+    if any(uses_sim_time(n) for n in asked):
+        log.info(f'realtime_priority {priority} not applied: under use_sim_time the loop '
+                 'waits for its answers instead (lockstep), and needs no real-time priority')
+        return
+    try:
+        threads = set_fifo(priority)
+    except RealtimeError as error:
+        log.warning(f'realtime_priority: {error}; running on the normal scheduler')
+        return
+    log.info(f'SCHED_FIFO {priority}: the {threads} threads of this process run at '
+             'real-time priority (realtime_priority)')
 
 
 def parameters_of(node_factories: Sequence[Callable[[], Node]], args: Sequence[str]

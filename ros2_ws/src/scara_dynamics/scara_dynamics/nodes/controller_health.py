@@ -6,12 +6,12 @@ the time the output was safe (on the joint states' stamps) and why, the tracking
 error per joint, the answers with a saturated joint, and which setpoint source is in
 force, the stale joint states skipped (a backlog after a stall: the newest are
 answered), and the answers that came late: from a joint state older than LATE_PERIODS
-periods when answered (its stamp against the node's clock; the period is the
-smallest interval between two stamps). ``check`` reports them and starts the next
-period: ERROR when the output was safe for half the period or more, or more than 10 %
-of the answers came late (the controller cannot keep up); WARN when it was safe at
-all, when more than 1 % of the states were skipped or of the answers came late, or
-none came; OK otherwise.
+periods when answered (its stamp against the node's clock once its effort is written;
+the period is the smallest interval between two stamps). ``check`` reports them and
+starts the next period: ERROR when the output was safe for half the period or more,
+or more than 10 % of the answers came late (the controller cannot keep up); WARN
+when it was safe at all, when more than 1 % of the states were skipped or of the
+answers came late, or none came; OK otherwise.
 """
 from __future__ import annotations
 
@@ -125,7 +125,8 @@ class ControllerHealth:
                     f'{oldest * 1e-6:.1f} ms')
         if late > LATE_ERROR_SHARE * answers:
             return ERROR, (lateness + ': the controller cannot keep up with the loop (the '
-                           'container deployment, --lockstep, or a lower rate_hz)'), values
+                           'container deployment, --realtime-priority, --lockstep, or a lower '
+                           'rate_hz)'), values
         if safe:
             return WARN, f'safe output for {safe * 1e-9:.3f} s: {reason}', values
         said = f'{values["answers"]} answers to {received} joint states'
