@@ -13,7 +13,10 @@ and /diagnostics. Over the window:
 - the tracking RMS (controller_state.error of the tracking answers);
 - an effort's age: its answer's publish time (the DDS source timestamp of its
   controller_state, written just after the effort) less the stamp of the joint state
-  it answers, in periods: the worst, p99, and the share beyond 2 periods;
+  it answers, in periods: the worst, p99, and the share beyond 2 periods; in the
+  real-time runs, beside the stall probe's count (stall_probe.py: a SCHED_FIFO 60
+  thread on a 1 ms grid, woken more than 0.3 ms late) and how many of the answers
+  beyond 2 periods had a stall between their state's stamp and their publication;
 - every status of the suite on /diagnostics: the count of each level; and from the
   hogs' start, the first second in which more than 10 % of the answers were older
   than 2 periods, and how long after its start an ERROR was said;
@@ -74,6 +77,21 @@ def _hogs(count: int) -> list:
     return [subprocess.Popen([sys.executable, '-c', 'while True: pass']) for _ in range(count)]
 
 
+def _stalls(probe) -> list[tuple[int, int]] | None:
+    """The stall probe's (due, late) pairs (ns), None without a probe."""
+    if probe is None:
+        return None
+    out, _ = probe.communicate(timeout=60)
+    return [(int(due), int(late)) for due, late in (line.split() for line in out.splitlines())]
+
+
+def _in_a_stall(answers: list, stalls: list) -> int:
+    """How many of the late ``answers`` ((publish time, age) in ns) had a stall of the
+    probe within the time from their state's stamp to their publication."""
+    return sum(any(due < t and due + late > t - age for due, late in stalls)
+               for t, age in answers)
+
+
 def measure(deployment: str, hogs: int, seconds: float, realtime: int = 0) -> dict:
     sys.path.insert(0, str(ROOT / 'test'))
     from diagnostic_msgs.msg import DiagnosticArray
@@ -86,18 +104,21 @@ def measure(deployment: str, hogs: int, seconds: float, realtime: int = 0) -> di
                        '/scara/controller_state': ControllerState,
                        '/diagnostics': DiagnosticArray}, f'bench_load_{deployment}_{hogs}',
                       source_time=True)
-    processes, busy = _suite(deployment, realtime), []
+    processes, busy, probe = _suite(deployment, realtime), [], None
     try:
         capture.wait_for_publishers(30.0)
         capture.wait_for('/scara/controller_state', 1, 30.0)
-        scheduling = _scheduling(processes)
         time.sleep(3.0)  # the transient and discovery settle, then the hogs start
         loaded = time.time_ns()
         busy = _hogs(hogs)
         time.sleep(2.0)
+        if realtime:  # what the machine itself does to a real-time thread meanwhile
+            probe = subprocess.Popen([sys.executable, str(ROOT / 'scripts/bench/stall_probe.py'),
+                                      str(seconds + 0.5)], stdout=subprocess.PIPE, text=True)
         began = time.time_ns()
         time.sleep(seconds)
         ended = time.time_ns()
+        scheduling = _scheduling(processes)  # (each sets its own once its nodes are built)
         time.sleep(1.5)  # the answers in flight, and the window's last report
         alive = {name: p.poll() is None for name, p in processes.items()}
     finally:
@@ -106,6 +127,7 @@ def measure(deployment: str, hogs: int, seconds: float, realtime: int = 0) -> di
             hog.wait()
         codes = _stop(processes)
         capture.close()
+    stalls = _stalls(probe)
     states = [m for t, m in capture.messages('/scara/joint_states') if began <= t <= ended]
     answers = [(t, m) for t, m in capture.messages('/scara/controller_state')
                if t >= loaded]
@@ -121,6 +143,7 @@ def measure(deployment: str, hogs: int, seconds: float, realtime: int = 0) -> di
     tracking = np.array([m.error for _, m in inside if m.mode == 0])
     # an effort's age: its answer's publish time less the stamp of the state it answers
     age = np.array([(t - _stamp(m)) / TICK_NS for t, m in inside])
+    late = [(t, t - _stamp(m)) for t, m in inside if t - _stamp(m) > 2 * TICK_NS]
     behind = _first_second_behind(answers)
     error_at = next((t for t, s in reports if s.level[0] == 2 and behind is not None
                      and t >= behind), None)
@@ -141,6 +164,10 @@ def measure(deployment: str, hogs: int, seconds: float, realtime: int = 0) -> di
         'effort_age_max_periods': float(age.max()),
         'effort_age_p99_periods': float(np.percentile(age, 99)),
         'beyond_2_periods': float(np.mean(age > 2.0)),
+        'beyond_2_count': len(late),
+        'machine_stalls': None if stalls is None else len(stalls),
+        'machine_stall_max_ms': None if not stalls else max(s[1] for s in stalls) * 1e-6,
+        'beyond_2_in_a_machine_stall': None if stalls is None else _in_a_stall(late, stalls),
         'behind_from_s': None if behind is None else (behind - loaded) * 1e-9,
         'error_said_after_s': (None if behind is None or error_at is None
                                else (error_at - behind) * 1e-9),
@@ -249,6 +276,12 @@ def show(result: dict) -> None:
                    else f"ERROR said {run['error_said_after_s']:.2f} s later (target <= 3)"))
         print(f"    effort age: max {age:.1f} periods, p99 {run['effort_age_p99_periods']:.1f}, "
               f"{run['beyond_2_periods'] * 100:.2f} % of answers beyond 2{said}")
+        if run['machine_stalls'] is not None:
+            print(f"    machine stalls (a SCHED_FIFO 60 thread woken more than 0.3 ms late): "
+                  f"{run['machine_stalls']}, the worst {run['machine_stall_max_ms'] or 0:.2f} ms;"
+                  f" {run['beyond_2_in_a_machine_stall']} of the {run['beyond_2_count']} "
+                  "answers beyond 2 periods had one between their state's stamp and their "
+                  "publication")
         worst = {name: counts for name, counts in run['levels'].items() if any(counts[1:])}
         print('    diagnostics: ' + (', '.join(
             f"{name.split(': ')[0]} {name.split(': ')[1]} "
