@@ -2,9 +2,10 @@
 as the kernel sees each of its threads (/proc), and every case where it is not applied
 said, with the node running on."""
 import os
-import resource
+import signal
 import subprocess
 import time
+import types
 
 import pytest
 from conftest import CONFIG, ROOT
@@ -79,33 +80,27 @@ def test_a_priority_the_kernel_refuses_is_said_and_the_node_runs_on(tmp_path, ca
     """Without CAP_SYS_NICE (dropped from root's bounding set; a user's rtprio limit set
     to 0) the kernel refuses SCHED_FIFO: a warning with the reason, the normal
     scheduler, and the setpoints go on."""
-    def no_rtprio():
-        resource.setrlimit(resource.RLIMIT_RTPRIO, (0, 0))
-    prefix = ['setpriv', '--bounding-set', '-sys_nice'] if os.geteuid() == 0 else []
+    # commands, not a preexec_fn: that is unsafe in a process with threads (DDS's, here)
+    prefix = ['prlimit', '--rtprio=0:0']
+    if os.geteuid() == 0:
+        prefix += ['setpriv', '--bounding-set', '-sys_nice']
     log = open(tmp_path / 'reference.log', 'w+b')
     process = subprocess.Popen(
         [*prefix, str(executable('scara_dynamics', 'reference_generator')), '--ros-args',
          '--params-file', str(CONFIG), '-r', f'__ns:={NAMESPACE}', '-p',
-         'realtime_priority:=7'], stdout=log, stderr=subprocess.STDOUT, preexec_fn=no_rtprio)
+         'realtime_priority:=7'], stdout=log, stderr=subprocess.STDOUT)
 
-    class Node:
-        process = None
-
-        def output(self):
-            log.flush()
-            return (tmp_path / 'reference.log').read_text()
-
-        def alive(self):
-            return process.poll() is None
-    node = Node()
-    node.process = process
+    def output() -> str:
+        log.flush()
+        return (tmp_path / 'reference.log').read_text()
+    node = types.SimpleNamespace(output=output, alive=lambda: process.poll() is None)
     try:
         out = said(node, 'realtime_priority: SCHED_FIFO 7 refused: not permitted')
         assert 'ulimit -r' in out and 'running on the normal scheduler' in out, out
         publishes(capture, 'refused_reference')
         assert policies(process.pid) == {(os.SCHED_OTHER, 0)}
     finally:
-        process.send_signal(2)
+        process.send_signal(signal.SIGINT)
         assert process.wait(15) == 0, node.output()
         log.close()
 
