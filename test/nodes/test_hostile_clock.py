@@ -46,6 +46,7 @@ class HostileClock:
         msg = Clock()
         set_stamp(msg.clock, stamp_ns)
         self.clock.publish(msg)
+        self.now_ns = stamp_ns
         time.sleep(0.03)  # taken by every node before what follows
 
     def step(self, stamp_ns: int, setpoint: bool = True, wait: bool = True):
@@ -91,7 +92,11 @@ def hostile(ros_client, start_node, capture):
 
 def test_a_clock_that_jumps_back_gives_the_safe_output_once_then_tracking(hostile):
     clock, controller, _ = hostile
-    assert clock.step(100 * S + 900_000_000).mode == ControllerState.MODE_TRACKING
+    # a tick after the fixture's last: a step further on would leave the watchdog more
+    # than its timeout of silence (0.1 s, simulated), and its safe output, published at
+    # its next timer tick, could come after this step's count on a slow machine
+    now = clock.now_ns + 1_000_000
+    assert clock.step(now).mode == ControllerState.MODE_TRACKING
     clock.at(50 * S)  # 50 s back
     # the setpoints of the old time are gone: the first state of the new time (its
     # setpoint not in yet) is answered safe, as is any before a fresh setpoint
@@ -99,7 +104,8 @@ def test_a_clock_that_jumps_back_gives_the_safe_output_once_then_tracking(hostil
     assert first.mode == ControllerState.MODE_SAFE
     assert clock.step(50 * S + 2_000_000).mode == ControllerState.MODE_TRACKING
     log = controller.output()
-    assert log.count('the clock jumped back by 50.9') == 1, log[-2000:]
+    assert log.count(f'the clock jumped back by {(now - 50 * S) * 1e-9:.3f}') == 1, \
+        log[-2000:]
     assert controller.alive()
 
 

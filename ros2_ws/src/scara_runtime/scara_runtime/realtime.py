@@ -17,6 +17,7 @@ at least the priority; without, nothing changes and the reason is given.
 from __future__ import annotations
 
 import os
+import resource
 
 #: The highest SCHED_FIFO priority Linux gives.
 MAX_PRIORITY = 99
@@ -40,10 +41,11 @@ def set_fifo(priority: int) -> int:
     if not 1 <= priority <= MAX_PRIORITY:
         raise RealtimeError(f'priority {priority}: SCHED_FIFO takes 1..{MAX_PRIORITY}')
     param = os.sched_param(priority)
-    threads = _threads()
-    for tid in threads:
+    done = 0
+    for tid in _threads():
         try:
             os.sched_setscheduler(tid, os.SCHED_FIFO, param)
+            done += 1
         except ProcessLookupError:  # a thread that ended meanwhile
             continue
         except PermissionError:
@@ -54,11 +56,10 @@ def set_fifo(priority: int) -> int:
                 f'{limit} here)') from None
         except OSError as error:
             raise RealtimeError(f'SCHED_FIFO {priority} refused: {error.strerror}') from None
-    return len(threads)
+    return done
 
 
 def _rtprio_limit() -> str:
-    import resource
     soft, _ = resource.getrlimit(resource.RLIMIT_RTPRIO)
     return 'unlimited' if soft == resource.RLIM_INFINITY else str(soft)
 
