@@ -28,7 +28,6 @@ offline, at 1 kHz.
 """
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
 import sys
@@ -58,13 +57,8 @@ def _suite(deployment: str, realtime: int = 0) -> dict:
 
 def _scheduling(processes: dict) -> str:
     """What the kernel runs the suite's processes under (their main threads)."""
-    found = set()
-    for process in processes.values():
-        policy = os.sched_getscheduler(process.pid)
-        found.add(f'SCHED_FIFO {os.sched_getparam(process.pid).sched_priority}'
-                  if policy == os.SCHED_FIFO else 'SCHED_OTHER' if policy == os.SCHED_OTHER
-                  else f'policy {policy}')
-    return ', '.join(sorted(found))
+    from scara_runtime.realtime import scheduling
+    return ', '.join(sorted({scheduling(p.pid) for p in processes.values()}))
 
 
 def _stop(processes: dict) -> dict:

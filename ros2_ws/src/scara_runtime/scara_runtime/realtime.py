@@ -64,12 +64,12 @@ def _rtprio_limit() -> str:
     return 'unlimited' if soft == resource.RLIM_INFINITY else str(soft)
 
 
-def scheduling() -> str:
-    """The calling thread's policy as a person reads it: ``SCHED_FIFO 50``, ``SCHED_OTHER``."""
-    policy = os.sched_getscheduler(0)
-    if policy == os.SCHED_FIFO:
-        return f'SCHED_FIFO {os.sched_getparam(0).sched_priority}'
-    if policy == os.SCHED_RR:
-        return f'SCHED_RR {os.sched_getparam(0).sched_priority}'
+def scheduling(pid: int = 0) -> str:
+    """A thread's policy as a person reads it (``SCHED_FIFO 50``, ``SCHED_OTHER``): the
+    calling thread's, or that of ``pid`` (a process's main thread)."""
+    policy = os.sched_getscheduler(pid)
+    if policy in (os.SCHED_FIFO, os.SCHED_RR):
+        name = 'SCHED_FIFO' if policy == os.SCHED_FIFO else 'SCHED_RR'
+        return f'{name} {os.sched_getparam(pid).sched_priority}'
     return {os.SCHED_OTHER: 'SCHED_OTHER', os.SCHED_BATCH: 'SCHED_BATCH',
             os.SCHED_IDLE: 'SCHED_IDLE'}.get(policy, f'policy {policy}')
