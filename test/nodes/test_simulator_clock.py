@@ -34,14 +34,22 @@ def test_the_clock_owner_is_not_moved_by_another_clock(ros_client, start_node, c
         set_stamp(msg.clock, 300 * S + k * 10_000_000)
         other.publish(msg)
         time.sleep(0.02)
-    mine = {stamp_ns(m.clock) for _, m in rx.messages('/clock') if stamp_ns(m.clock) < 300 * S}
     # its reports over those 1.2 s are stamped with its own simulated time: instants it
     # published on /clock (the 1 ms grid from 0), rising, never the other clock's 300 s
     stamps = [stamp_ns(a.header.stamp) for _, a in rx.messages('/diagnostics', start)
               if any(s.hardware_id == NAMESPACE for s in a.status)]
     assert len(stamps) >= 3, stamps
     assert all(s < 300 * S and s % 1_000_000 == 0 for s in stamps), stamps
-    assert stamps == sorted(stamps) and set(stamps) <= mine
+
+    def mine():
+        return {stamp_ns(m.clock) for _, m in rx.messages('/clock')
+                if stamp_ns(m.clock) < 300 * S}
+    # the two topics are two readers: a report can be in before its tick's /clock is, so
+    # wait until /clock has passed the last report's instant before comparing
+    deadline = time.monotonic() + 10.0
+    while max(mine(), default=0) < stamps[-1] and time.monotonic() < deadline:
+        time.sleep(0.02)
+    assert stamps == sorted(stamps) and set(stamps) <= mine()
     assert simulator.alive()
     node.destroy_publisher(other)
     assert simulator.stop() == 0
