@@ -39,9 +39,10 @@ def connect_client(deadline: float):
 
 @pytest.fixture(scope='module')
 def server(start_node):
-    start_node('scara_dynamics', 'scara_container', '-p', f'port:={PORT}',
-               arguments=['--nodes', 'reference,simulator,controller,state,foxglove'])
+    container = start_node('scara_dynamics', 'scara_container', '-p', f'port:={PORT}',
+                           arguments=['--nodes', 'reference,simulator,controller,state,foxglove'])
     connect_client(time.monotonic() + 60.0).close()
+    return container
 
 
 @pytest.fixture
@@ -54,7 +55,7 @@ def client(server):
     socket.close()
 
 
-def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(client, capture):
+def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(server, client, capture):
     from scara_interfaces.msg import ControllerState, JointSetpoint
     from sensor_msgs.msg import JointState
 
@@ -93,7 +94,8 @@ def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(client, ca
                for topic, frames in received.items()}
     missing = [t for t in TOPICS if not decoded[t]]
     assert not missing, f'nothing on {missing} in 10 s; ' + ', '.join(
-        f'{t} {len(v)}' for t, v in decoded.items())
+        f'{t} {len(v)}' for t, v in decoded.items()) + '; the bridge said: ' + ' | '.join(
+        line for line in server.output().splitlines() if any(t in line for t in missing))
     assert 'joint4' in decoded['/scara/robot_description'][0].data
     for topic in ('/scara/joint_states', '/scara/controller_state', '/scara/reference'):
         stamps = [m.header.stamp.sec * 10 ** 9 + m.header.stamp.nanosec for m in decoded[topic]]

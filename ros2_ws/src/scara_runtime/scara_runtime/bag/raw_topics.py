@@ -132,7 +132,11 @@ class RawTopics:
                 continue
             self.subscriptions[topic] = node.create_subscription(
                 message_type, topic, callback, qos, raw=True)
-            node.get_logger().info(f'{self.doing} {topic} ({type_name})')
+            offers = ', '.join(f'{p.node_namespace.rstrip("/")}/{p.node_name} '
+                               f'{p.qos_profile.reliability.name.lower()} '
+                               f'{p.qos_profile.durability.name.lower()}' for p in publishers)
+            node.get_logger().info(f'{self.doing} {topic} ({type_name}), '
+                                   f'{"latched" if durable else "volatile"}: offered by {offers}')
 
 
 #: An action X's generated messages (pkg/action/X_<part>) as rclpy reaches them from X.
