@@ -198,3 +198,39 @@ def test_messages_dropped_on_the_way_are_counted_on_diagnostics(ros_client, tmp_
     stamps = read_stamps(bag, '/recdrop/joint_states')
     assert stamps == sorted(set(stamps)) and stamps[0] == 0 and stamps[-1] == count - 1
     assert dropped > 100 and dropped == count - len(stamps), (dropped, len(stamps))
+
+
+def test_topics_are_found_while_simulated_time_stands_still(ros_client, tmp_path):
+    """On use_sim_time with no /clock at all, the ROS clock stands at 0: the recorder
+    still finds a topic that appears (it looks at the graph on the steady clock; on the
+    ROS clock it never looked) and records it, stamped with that simulated time, 0, as
+    ros2 bag record --use-sim-time does."""
+    node, executor = ros_client
+    namespace = '/standstill'
+    bag = tmp_path / 'bag'
+    recorder = NodeProcess('scara_runtime', 'bag_recorder', '-p', 'use_sim_time:=true',
+                           namespace=namespace, params_file=None, log_dir=tmp_path,
+                           arguments=[str(bag)])
+    publisher = node.create_publisher(JointState, f'{namespace}/joint_states', PUBLISH_QOS)
+    try:
+        time.sleep(2.0)  # the recorder is up, and the topic appears after it
+        deadline = time.monotonic() + 20.0
+        sent = 0
+        while f'recording {namespace}/joint_states' not in recorder.output():
+            assert time.monotonic() < deadline, recorder.output()
+            publisher.publish(JointState(name=['joint1'], position=[0.0]))
+            time.sleep(0.1)
+        time.sleep(0.5)  # its subscription matched
+        for k in range(20):
+            publisher.publish(JointState(name=['joint1'], position=[float(k)]))
+            sent += 1
+            time.sleep(0.01)
+        time.sleep(1.0)
+    finally:
+        assert recorder.stop() == 0, recorder.output()
+        node.destroy_publisher(publisher)
+    with open(next(bag.glob('*.mcap')), 'rb') as f:
+        recorded = [(m.log_time, m.data) for s, c, m in make_reader(f).iter_messages(
+            topics=[f'{namespace}/joint_states'])]
+    assert len(recorded) >= sent, (len(recorded), sent)
+    assert {log_time for log_time, _ in recorded} == {0}

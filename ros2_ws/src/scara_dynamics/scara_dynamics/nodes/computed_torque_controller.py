@@ -173,8 +173,11 @@ class ComputedTorqueController(ManagedNode):
             'only slows the run), answer anyway')
         self.pending = None  # lockstep: (stamp, q, qd, monotonic ns) waiting for its setpoint
         self.reference_due = True  # lockstep waits for setpoints (until one is overdue)
-        if self.lockstep:
-            self.create_timer(0.01, self.on_pending, clock=Clock(clock_type=ClockType.STEADY_TIME))
+        self.pending_timer = None
+        if self.lockstep:  # looked at as often as the watchdog: its waits are of that order
+            self.pending_timer = self.create_timer(
+                settings.timeout / 2.0, self.on_pending,
+                clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.declare_action_parameters()
         self.active_goal: ActiveGoal | None = None
         self.feedback = FollowJointTrajectory.Feedback(joint_names=self.joint_names)
@@ -268,6 +271,8 @@ class ComputedTorqueController(ManagedNode):
     def on_settings(self, settings: ControllerSettings) -> None:
         self.supervisor.apply(settings)
         self.watchdog_timer.timer_period_ns = settings.timeout_ns // 2
+        if self.pending_timer is not None:
+            self.pending_timer.timer_period_ns = settings.timeout_ns // 2
 
     # -- inputs ---------------------------------------------------------------------------
 

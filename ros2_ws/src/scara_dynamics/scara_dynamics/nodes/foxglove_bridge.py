@@ -10,8 +10,8 @@ draws the arm from ``robot_description`` and its plots show the topics. The URDF
 also served through the server's asset
 handler (``package://scara_dynamics/urdf/scara.urdf``), so the 3D panel needs no
 file path. Latched topics (transient-local: robot_description, /tf_static) are
-sent again every second, so a client that connects late gets them too. The server
-listens on ``host``:``port`` (127.0.0.1:8765) and speaks
+sent again every second of the steady clock, so a client that connects late gets them
+too. The server listens on ``host``:``port`` (127.0.0.1:8765) and speaks
 subprotocol foxglove.sdk.v1 (clients built for foxglove.websocket.v1 connect when
 they offer both).
 
@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import foxglove
 from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from foxglove.websocket import ServerListener
 from scara_kinematics.robot_parameters import declare_robot
@@ -92,7 +93,8 @@ class FoxgloveBridge(Node):
         # /diagnostics too: the layout's health panel reads it
         self.topics = RawTopics(self, default_topics(self, extra=('/diagnostics',)),
                                 self.channel_of, 'bridging')
-        self.create_timer(1.0, self.repeat_latched)
+        # a client connects on the wall clock: repeated also while simulated time stands
+        self.create_timer(1.0, self.repeat_latched, clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.url = f'ws://{host}:{port}'
         self.diagnostics = Diagnostics(self)
         self.diagnostics.add('server', self.check)

@@ -20,6 +20,7 @@ import dataclasses
 import os
 from typing import Callable
 
+from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
 from ..intra_process import attach_raw
@@ -83,8 +84,8 @@ def default_topics(node: Node, include_hidden: bool = False,
 
 class RawTopics:
     """Subscribes ``node`` raw to each topic ``wants`` accepts once it has publishers
-    (checked every 0.2 s); ``on_topic(topic)`` returns the callback of its messages,
-    ``(data: bytes, info: dict)`` with rmw's timestamps and sequence numbers."""
+    (checked every 0.2 s of the steady clock); ``on_topic(topic)`` returns the callback of
+    its messages, ``(data: bytes, info: dict)`` with rmw's timestamps and sequence numbers."""
 
     def __init__(self, node: Node, wants: Callable[[str], bool],
                  on_topic: Callable[[RawTopic], Callable[[bytes, dict], None]],
@@ -93,7 +94,9 @@ class RawTopics:
         self.refused: set[str] = set()  # named once, never looked at again
         self.read_msg = share_msg_reader(os.environ.get('AMENT_PREFIX_PATH', '').split(':'))
         self.subscriptions: dict[str, object] = {}
-        node.create_timer(0.2, self.discover)
+        # the graph is looked at on the steady clock: under simulated time a paused clock
+        # would hide new topics, and one flat out would ask the graph many times a second
+        node.create_timer(0.2, self.discover, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
     def discover(self) -> None:
         node = self.node
