@@ -20,6 +20,11 @@ checked over a whole period first (refused, with the time and the joint, if the
 new sine would leave the limits) and followed from the next tick, on the same
 clock (so the reference moves to the new curve at once). Every other
 parameter is read-only.
+With ``lockstep`` (under use_sim_time) the first setpoint waits for a subscriber, and
+while the clock stands still (a simulation in lockstep waiting for its controller) a
+subscriber that matches late gets the setpoints of that instant again, looked at every
+second of the steady clock: a controller that matched after the recorder has not missed
+the setpoints its answer waits for.
 Managed (scara_runtime.lifecycle; ``autostart`` true: configured and active at once):
 unless active it publishes nothing; its grid and profile clock go on meanwhile, so
 once active again it publishes the setpoint of the time it is.
@@ -29,6 +34,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from rclpy.clock import Clock, ClockType
 from scara_interfaces.msg import JointSetpoint
 from scara_kinematics.core.checks import float_array
 from scara_kinematics.core.stamps import set_stamp
@@ -116,11 +122,20 @@ class ReferenceGenerator(ManagedNode):
                                 'first setpoint only once a subscriber is matched (a '
                                 'simulation in lockstep then loses none)')
         self.diagnostics = Diagnostics(self)
-        rate_stats = RateStats(self.period_ns, ros_clock_ns(self))
+        self.ros_now = ros_clock_ns(self)
+        rate_stats = RateStats(self.period_ns, self.ros_now)
         self.schedule = add_schedule(self, self.period_ns, self.on_tick, int(lead * 1e9),
                                      ready=self.subscribed if lockstep else None,
                                      stats=rate_stats)
         self.diagnostics.add('rate', rate_stats.check)
+        # lockstep: the setpoints published at the clock's current instant, re-sent while
+        # it stands still when a subscriber matches that may have missed them
+        self.window: list[tuple[int, list, list, list]] | None = [] if lockstep else None
+        self.window_at: int | None = None
+        self.window_matched = 0
+        if lockstep:
+            self.create_timer(1.0, self.resend_window,
+                              clock=Clock(clock_type=ClockType.STEADY_TIME))
         self.diagnostics.add('lifecycle', self.lifecycle_check)
         duration = self.profile.current.duration
         length = ('periodic' if sine else
@@ -134,9 +149,33 @@ class ReferenceGenerator(ManagedNode):
         self.get_logger().info(f'{name} reference at {rate:g} Hz ({length})')
         self.start()
 
+    def matched(self) -> int:
+        return (self.publisher.get_subscription_count()
+                + local_subscriptions(self.publisher.topic_name))
+
     def subscribed(self) -> bool:
-        topic = self.publisher.topic_name
-        return self.publisher.get_subscription_count() > 0 or local_subscriptions(topic) > 0
+        return self.matched() > 0
+
+    def resend_window(self) -> None:
+        """Lockstep, every second of the steady clock: while the clock stands at the
+        instant the last setpoints were published for, a subscriber matched since gets
+        them again (the others get a copy of what they have: same stamps, same values)."""
+        if not self.window or not self.active:
+            return
+        if self.ros_now() != self.window_at:
+            return  # the clock moved on: nobody waits for these
+        matched = self.matched()
+        if matched <= self.window_matched:
+            return
+        self.window_matched = matched
+        out = JointSetpoint(name=self.out.name)
+        for stamp, position, velocity, acceleration in self.window:
+            set_stamp(out.header.stamp, stamp)
+            out.position, out.velocity, out.acceleration = position, velocity, acceleration
+            self.publisher.publish(out)
+        self.get_logger().info(f'lockstep: {matched} subscriber(s) now, the clock still at '
+                               f't = {self.window_at * 1e-9:.3f} s: its {len(self.window)} '
+                               'setpoints sent again')
 
     def on_tick(self, k: int) -> None:  # the executor stops ticking at shutdown
         if not self.active:
@@ -150,11 +189,17 @@ class ReferenceGenerator(ManagedNode):
                 return
             q, qd, qdd = self.last, ZERO, ZERO
         out = self.out
-        set_stamp(out.header.stamp, self.schedule.stamp_ns(k))
-        out.position = q.tolist()
-        out.velocity = qd.tolist()
-        out.acceleration = qdd.tolist()
+        stamp = self.schedule.stamp_ns(k)
+        set_stamp(out.header.stamp, stamp)
+        position, velocity, acceleration = q.tolist(), qd.tolist(), qdd.tolist()
+        out.position, out.velocity, out.acceleration = position, velocity, acceleration
         self.publisher.publish(out)
+        if self.window is not None:
+            now = self.ros_now()
+            if now != self.window_at:
+                self.window.clear()
+                self.window_at, self.window_matched = now, self.matched()
+            self.window.append((stamp, position, velocity, acceleration))
 
 
 def main(args=None) -> int:
