@@ -20,10 +20,13 @@ bag.raw_topics) are fed the same way, ``attach_raw``: a topic whose every
 publisher is hosted is serialized once per message, in Python (runtime.cdr:
 rmw's exact bytes), and the bytes go to each raw consumer and, when an outside
 subscriber is matched, to DDS as a serialized publish; no DDS write or take
-is spent on the hosted consumers. Latched (transient-local) topics keep their
-DDS subscriptions: their history is what a late subscriber needs. As with the
-subscriptions above, a publisher that appears outside the process later, on a
-topic already fed in-process, is not heard by the hosted consumers.
+is spent on the hosted consumers. A latched (transient-local) publisher's fan-out
+always writes to DDS (its history serves the late subscribers outside) and keeps its
+newest message's bytes, which a raw consumer attaching later gets at once: Fast DDS
+does not always hand a writer's history to a late reader of the same participant
+(eProsima/Fast-DDS#3822), and the bridge's /tf_static never came on a one-core run.
+As with the subscriptions above, a publisher that appears outside the process later,
+on a topic already fed in-process, is not heard by the hosted consumers.
 
 Callbacks get the publisher's message object: they must not keep or modify it
 (the suite's nodes copy what they keep into arrays). A callback that raises is
@@ -41,7 +44,7 @@ from rclpy.subscription import Subscription
 from .cdr import encoder
 from .throttled_log import ThrottledLog
 
-#: topic: the fan-outs of its hosted volatile publishers (one process, one container)
+#: topic: the fan-outs of its hosted publishers (one process, one container)
 _HOSTED: dict[str, list['Fanout']] = {}
 #: raw deliveries held until the executor's tick is over (see deliver_after_ticks)
 _deferred: list | None = None
@@ -108,26 +111,45 @@ class Fanout:
         self._dds_publish = publisher.publish
         self._dds_publish_bytes = handle.publish_raw
         self._matched = handle.get_subscription_count
-        publisher.publish = self.publish
+        self.latched = publisher.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
+        self.last = None  # latched: the newest (bytes, info), for raw consumers to come
+        publisher.publish = self._publish_latched if self.latched else self.publish
 
     def add_raw(self, node: Node, callback) -> bool:
         """Feed ``callback(data, info)`` (info as rclpy gives a raw subscription: rmw's
         timestamps and sequence numbers); False if the type cannot be encoded here."""
         if self.encode is None:
             return False
-        self.raw.append(_local_callback(node, callback))
+        deliver = _local_callback(node, callback)
+        self.raw.append(deliver)
+        if self.last is not None:  # latched: what DDS's history gives a late subscriber
+            deliver(*self.last)
         return True
+
+    def _info(self) -> dict:
+        now = time.time_ns()
+        self.sequence += 1
+        return {'source_timestamp': now, 'received_timestamp': now,
+                'publication_sequence_number': self.sequence,
+                'reception_sequence_number': self.sequence}
+
+    def _publish_latched(self, msg) -> None:
+        """A latched topic (seldom published): to DDS whoever is matched, for its history,
+        and its bytes kept for the raw consumers that attach later."""
+        self._dds_publish(msg)
+        if self.encode is not None:
+            self.last = (self.encode(msg), self._info())
+            for deliver in self.raw:
+                deliver(*self.last)
+        for deliver in self.local:
+            deliver(msg)
 
     def publish(self, msg) -> None:
         if self.raw:
             data = self.encode(msg)
             if self._matched():  # someone outside the process listens
                 self._dds_publish_bytes(data)
-            now = time.time_ns()
-            self.sequence += 1
-            info = {'source_timestamp': now, 'received_timestamp': now,
-                    'publication_sequence_number': self.sequence,
-                    'reception_sequence_number': self.sequence}
+            info = self._info()
             if _deferred is not None:
                 _deferred.append((data, info, self.raw))
             else:
@@ -160,8 +182,8 @@ def connect(nodes: list[Node], wire: bool = True) -> list[str]:
                         other.destroy_subscription(sub)
             if local:
                 wired.append(publisher.topic_name)
-            if local or publisher.qos_profile.durability == DurabilityPolicy.VOLATILE:
-                # latched publishers keep writing to DDS: their history serves late joiners
+            if local or publisher.qos_profile.durability in (DurabilityPolicy.VOLATILE,
+                                                             DurabilityPolicy.TRANSIENT_LOCAL):
                 _HOSTED.setdefault(publisher.topic_name, []).append(
                     Fanout(node, publisher, local))
     return wired
@@ -175,8 +197,9 @@ def local_subscriptions(topic: str) -> int:
 
 def attach_raw(node: Node, topic: str, msg_type, publishers, callback) -> bool:
     """Feed ``callback(data, info)`` the bytes of ``topic`` in-process if every one of its
-    ``publishers`` (rclpy's TopicEndpointInfo) is a hosted volatile publisher of
-    ``msg_type``; False (subscribe over DDS instead) otherwise."""
+    ``publishers`` (rclpy's TopicEndpointInfo) is a hosted publisher of ``msg_type`` (a
+    latched one's newest message comes at once); False (subscribe over DDS instead)
+    otherwise."""
     fanouts = _HOSTED.get(topic, [])
     if (not fanouts or len(publishers) != len(fanouts)
             or any(f.msg_type is not msg_type for f in fanouts)

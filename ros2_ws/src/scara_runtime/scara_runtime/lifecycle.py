@@ -15,7 +15,11 @@ drive it) with:
   it was, and the reason is said;
 - ``autostart`` (true, read-only): ``start()``, called at the end of the node's
   constructor, configures and activates it, so a launch without a manager behaves as
-  before; false: it waits, unconfigured, for a manager.
+  before; false: it waits, unconfigured, for a manager. ``runtime.startup`` holds the
+  starts of a process's nodes (``hold_autostart``) until they are all built and wired
+  in-process (``release_autostart``), so what a node publishes as it activates (the
+  state publisher's latched topics) goes through the process's intra-process
+  delivery too.
 Only publishers are managed by rclpy, and the suite's nodes use none of its
 lifecycle publishers: each node gates its own timers, schedules and callbacks on
 ``self.active`` / ``self.configured``, set here after every transition. Subclasses
@@ -34,6 +38,23 @@ from .realtime import MAX_PRIORITY, scheduling
 
 SUCCESS = TransitionCallbackReturn.SUCCESS
 FAILURE = TransitionCallbackReturn.FAILURE
+#: nodes whose autostart waits for release_autostart (None: nothing held)
+_held: list | None = None
+
+
+def hold_autostart() -> None:
+    """From here on a node's ``start()`` waits for ``release_autostart``."""
+    global _held
+    _held = []
+
+
+def release_autostart(start: bool = True) -> None:
+    """Start the held nodes, in the order they were built (``start`` false: forget
+    them, the process is not going on)."""
+    global _held
+    held, _held = _held or [], None
+    for node in held if start else ():
+        node.start()
 
 
 class TransitionRefused(Exception):
@@ -81,6 +102,9 @@ class ManagedNode(LifecycleNode):
 
     def start(self) -> None:
         """With ``autostart``: configure, then activate (the end of the constructor)."""
+        if _held is not None:
+            _held.append(self)
+            return
         if not self.autostart:
             self.get_logger().info('unconfigured: waiting for a lifecycle manager '
                                    '(autostart false)')

@@ -110,14 +110,21 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
         return report(argv, rcl_error_line(error))
     nodes: list[Node] = []
     try:
-        for factory in factories:
-            nodes.append(factory())
         from .intra_process import connect
-        if intra_process:
-            wired = connect(nodes)
-            nodes[0].get_logger().info(f'intra-process delivery of {", ".join(wired)}')
-        else:  # each volatile publisher writes runtime.cdr's bytes, and only when matched
-            connect(nodes, wire=False)
+        from .lifecycle import hold_autostart, release_autostart
+        hold_autostart()  # a node activates once its process is wired (lifecycle)
+        try:
+            for factory in factories:
+                nodes.append(factory())
+            if intra_process:
+                wired = connect(nodes)
+                nodes[0].get_logger().info(f'intra-process delivery of {", ".join(wired)}')
+            else:  # each volatile publisher writes runtime.cdr's bytes, only when matched
+                connect(nodes, wire=False)
+        except BaseException:
+            release_autostart(start=False)  # a node failed: none of them starts
+            raise
+        release_autostart()
         apply_realtime(nodes)
         spinner = make_executor(executor)
         if intra_process and hasattr(spinner, 'after_ticks'):
