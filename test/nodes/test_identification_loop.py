@@ -66,7 +66,14 @@ def test_identified_model_tracks_within_twice_the_perfect_model(loop, tmp_path):
     loop.settle(1.0)
     recorder = NodeProcess('scara_runtime', 'bag_recorder', log_dir=tmp_path,
                            arguments=[str(bag), 'joint_states'])
-    time.sleep(1.0)  # the recorder's discovery
+    # the recorder's discovery: its subscription made, then a moment to match (a fixed
+    # 1 s was too short on one core, and the record came out 8 % short of what identify
+    # needs)
+    deadline = time.monotonic() + 30.0
+    while 'recording /scara/joint_states' not in recorder.output():
+        assert time.monotonic() < deadline, recorder.output()
+        time.sleep(0.05)
+    time.sleep(0.5)
     loop.settle(2.0 / BASE_FREQUENCY + 1.0)  # two periods and more (simulated)
     assert recorder.stop() == 0, recorder.output()
 
