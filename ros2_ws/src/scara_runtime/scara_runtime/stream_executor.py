@@ -139,6 +139,8 @@ class StreamExecutor:
         self._event_driven = False
         self._schedules: list = []
         self._serve_waiting = False  # the wait thread wants the lock
+        self._sleep_until: int | None = None  # the spinning thread's next deadline
+        self._asleep = False  # it waits for that deadline (it ticks next otherwise)
 
     def add_node(self, node: Node) -> None:
         if node in self.nodes:
@@ -210,15 +212,24 @@ class StreamExecutor:
         finally:
             server.join(2 * self.poll_ns * 1e-9 + 1.0)
 
+    def _earliest(self, schedules) -> int | None:
+        """The earliest deadline of the schedules (monotonic ns), None if every one waits
+        for a message."""
+        deadlines = [d for d in (s.next_deadline() for s in schedules) if d is not None]
+        return min(deadlines) if deadlines else None
+
     def _run_schedules(self, context, schedules) -> None:
         lock, handled = self._lock, self._handled
+        with lock:
+            until = self._sleep_until = self._earliest(schedules)
+            self._asleep = until is None or until > time.monotonic_ns()
         while True:
-            deadlines = [d for d in (s.next_deadline() for s in schedules) if d is not None]
-            pause = (min(deadlines) - time.monotonic_ns()) if deadlines else self.poll_ns
+            pause = (until - time.monotonic_ns()) if until is not None else self.poll_ns
             if pause > 0:
-                if self._event_driven:  # a message may make a schedule due: wake for it
-                    handled.wait(pause * 1e-9)
+                if self._event_driven:  # a message may make a schedule due earlier: the
+                    handled.wait(pause * 1e-9)  # wait thread says so (_tick_if_due)
                     handled.clear()
+                    self._asleep = False
                 else:
                     time.sleep(pause * 1e-9)
             # simulated time flat out never sleeps, nor does a schedule that is behind (an
@@ -230,6 +241,10 @@ class StreamExecutor:
                 if not context.ok():
                     return
                 self._tick(schedules, time.monotonic_ns())
+                # what this thread sleeps until, under the lock: the wait thread wakes it
+                # only for a deadline earlier than that
+                until = self._sleep_until = self._earliest(schedules)
+                self._asleep = until is None or until > time.monotonic_ns()
 
     def _tick(self, schedules, now_ns: int) -> None:
         """The schedules' due ticks, then the raw subscriptions and the after-tick hooks
@@ -327,16 +342,27 @@ class StreamExecutor:
         """What came made an event-driven schedule due (a controller's answer, a /clock):
         its tick runs here, at once, with no hand-over to the spinning thread (a wake of
         it, and the GIL passed, at each tick). Whether that thread must look again: a
-        deadline is left (the lock held)."""
+        deadline is now earlier than the one it sleeps until (the lock held). A lockstep
+        simulator in a process of its own, whose ticks all run here, so no longer wakes
+        that thread at each tick to find its deadline (the lockstep warning's) unchanged."""
         schedules = self._schedules
+        # That thread awake runs the due ticks as soon as it has the lock: a container
+        # flat out, where this thread came for a timer and a tick it ran cost twice one
+        # run there (the GIL passed back and forth).
+        if not self._asleep:
+            for hook in self.after_ticks:
+                hook()
+            return False
         now = time.monotonic_ns()
-        deadlines = [d for d in (s.next_deadline() for s in schedules) if d is not None]
-        if deadlines and min(deadlines) <= now:
+        earliest = self._earliest(schedules)
+        if earliest is not None and earliest <= now:
             self._tick(schedules, now)
-            return any(s.next_deadline() is not None for s in schedules)
-        for hook in self.after_ticks:
-            hook()
-        return True
+            earliest = self._earliest(schedules)
+        else:
+            for hook in self.after_ticks:
+                hook()
+        asleep = self._sleep_until
+        return earliest is not None and (asleep is None or earliest < asleep)
 
     def _handle(self, wait_set, subscriptions, timers, waiting, waitables) -> None:
         """Everything the wait found ready, then the pending tasks."""
