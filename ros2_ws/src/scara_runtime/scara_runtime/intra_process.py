@@ -25,8 +25,10 @@ always writes to DDS (its history serves the late subscribers outside) and keeps
 newest message's bytes, which a raw consumer attaching later gets at once: Fast DDS
 does not always hand a writer's history to a late reader of the same participant
 (eProsima/Fast-DDS#3822), and the bridge's /tf_static never came on a one-core run.
-As with the subscriptions above, a publisher that appears outside the process later,
-on a topic already fed in-process, is not heard by the hosted consumers.
+The TimeSources of the hosted nodes (use_sim_time) hear the simulator's /clock as one
+call that sets all their clocks (runtime.clock_setter). As with the subscriptions
+above, a publisher that appears outside the process later, on a topic already fed
+in-process, is not heard by the hosted consumers.
 
 Callbacks get the publisher's message object: they must not keep or modify it
 (the suite's nodes copy what they keep into arrays). A callback that raises is
@@ -42,6 +44,7 @@ from rclpy.qos import DurabilityPolicy
 from rclpy.subscription import Subscription
 
 from .cdr import encoder
+from .clock_setter import set_from_clock, time_source_of
 from .throttled_log import ThrottledLog
 
 #: topic: the fan-outs of its hosted publishers (one process, one container)
@@ -173,13 +176,19 @@ def connect(nodes: list[Node], wire: bool = True) -> list[str]:
     _HOSTED.clear()
     for node in nodes:
         for publisher in list(node.publishers):
-            local = []
+            local, clocks = [], []
             for other in nodes if wire else ():
                 for sub in list(other.subscriptions):
                     if (sub.topic_name == publisher.topic_name
                             and sub.msg_type is publisher.msg_type and not sub.raw):
-                        local.append(_local_callback(other, _with_info(sub)))
+                        source = time_source_of(sub)
+                        if source is not None:  # a node's TimeSource: set with the others
+                            clocks.append(source)
+                        else:
+                            local.append(_local_callback(other, _with_info(sub)))
                         other.destroy_subscription(sub)
+            if clocks:  # every hosted clock set at once, before any other consumer
+                local.insert(0, _local_callback(node, set_from_clock(clocks)))
             if local:
                 wired.append(publisher.topic_name)
             if local or publisher.qos_profile.durability in (DurabilityPolicy.VOLATILE,

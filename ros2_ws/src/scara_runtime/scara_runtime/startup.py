@@ -110,6 +110,7 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
         return report(argv, rcl_error_line(error))
     nodes: list[Node] = []
     try:
+        from .clock_setter import lean_time_sources
         from .intra_process import connect
         from .lifecycle import hold_autostart, release_autostart
         hold_autostart()  # a node activates once its process is wired (lifecycle)
@@ -121,6 +122,7 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
                 nodes[0].get_logger().info(f'intra-process delivery of {", ".join(wired)}')
             else:  # each volatile publisher writes runtime.cdr's bytes, only when matched
                 connect(nodes, wire=False)
+            lean_time_sources(nodes)  # the /clock subscriptions left (runtime.clock_setter)
         except BaseException:
             release_autostart(start=False)  # a node failed: none of them starts
             raise
