@@ -68,6 +68,7 @@ from scara_kinematics.core.checks import InputError
 from scara_kinematics.core.joint_state import JointStateReader, read_setpoint
 from scara_kinematics.core.stamps import set_stamp, stamp_ns
 from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.clock_setter import set_from_clock
 from scara_runtime.diagnostics import Diagnostics, RateStats
 from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.intra_process import local_subscriptions
@@ -187,7 +188,7 @@ class JointStateSimulator(ManagedNode):
                 # DDS: no wake of its own per tick (no /clock subscription), and another
                 # /clock publisher cannot move it
                 self._time_source.detach_node()
-                self.own_time = self._time_source.clock_callback
+                self.own_time = set_from_clock([self._time_source])
             self.schedule = SimulationClock(
                 period_ns, self.on_tick, real_time_factor=factor, lockstep=lockstep,
                 lockstep_timeout_ns=int(lockstep_timeout * 1e9), on_wait=self.on_wait,
