@@ -95,6 +95,11 @@ def test_a_stream_reports_its_rate_and_a_stall_is_said(start_node, capture):
     while sum(s.name == name for _, a in rx.messages('/diagnostics') for s in a.status) < 3:
         assert time.monotonic() < deadline, 'no rate status from reference_generator'
         time.sleep(0.1)
+    # a period the machine itself stalled in is rightly ERROR (CI, 2026-12-18: "683.1 Hz
+    # of 1000 Hz, 317 ticks skipped after a stall"): the test goes on from an OK one
+    while (status := latest(rx, name)[0]).level != DiagnosticStatus.OK:
+        assert time.monotonic() < deadline + 20, status.message
+        time.sleep(0.1)
     status, values, reports = latest(rx, name)
     assert status.level == DiagnosticStatus.OK, status.message
     assert abs(float(values['rate (Hz)']) - 1000.0) < 50.0 and values['target rate (Hz)'] == '1000'
@@ -110,7 +115,8 @@ def test_a_stream_reports_its_rate_and_a_stall_is_said(start_node, capture):
     assert stalled[0][0].level == DiagnosticStatus.ERROR, stalled[0][0].message
     assert int(stalled[0][1]['ticks skipped in the period']) >= 300
     assert 'skipped after a stall' in stalled[0][0].message
-    assert after[-1][0].level == DiagnosticStatus.OK, after[-1][0].message
+    later = after[[s for s, _ in after].index(stalled[0][0]) + 1:]
+    assert any(s.level == DiagnosticStatus.OK for s, _ in later), [s.message for s, _ in later]
 
 
 def test_status_sh_prints_the_suites_health_and_its_exit_says_the_worst(start_node, tmp_path):

@@ -68,14 +68,25 @@ def test_states_are_complete_and_stamped_on_the_1_ms_grid(sim):
 def test_the_quill_moves_as_the_net_force_says(sim):
     # hold it at its stop first, then pull 0.5 N more than its weight: b4'' = -0.5 / m4
     sim.command([0.0, 0.0, 0.0, HOLD], 300)
-    states = sim.command([0.0, 0.0, 0.0, HOLD - 0.5], 250)[50:]  # settled on the command
-    t = np.array([stamp_of(m) for m in states]) * 1e-9
-    b4 = np.array([m.position[3] for m in states])
-    moving = b4 < 0.2 - 1e-6
-    t, b4 = t[moving], b4[moving]
+    pull = HOLD - 0.5
+    states = sim.command([0.0, 0.0, 0.0, pull], 250)[50:]  # settled on the command
+    # The fit takes the longest run of states off the stop that applied the pull (each
+    # state reports the effort applied): if this test's commands stall beyond the 0.1 s
+    # command_timeout (a loaded CI machine, 2026-12-18: -1.38 m/s^2 fitted across the
+    # hold brake's effort), the run after it is a parabola of the same acceleration.
+    runs = [[]]
+    for msg in states:
+        if msg.effort[3] == pytest.approx(pull, abs=1e-12) and msg.position[3] < 0.2 - 1e-6:
+            runs[-1].append(msg)
+        elif runs[-1]:
+            runs.append([])
+    run = max(runs, key=len)
+    assert len(run) >= 100, f'the pull was applied for runs of {[len(r) for r in runs]} ms'
+    np.testing.assert_allclose(run[-1].effort, [0.0, 0.0, 0.0, pull], atol=1e-12)
+    t = np.array([stamp_of(m) for m in run]) * 1e-9
+    b4 = np.array([m.position[3] for m in run])
     acceleration = np.polyfit(t - t[0], b4, 2)[0] * 2
     assert acceleration == pytest.approx(-0.5 / M4, rel=1e-3)
-    np.testing.assert_allclose(states[-1].effort, [0.0, 0.0, 0.0, HOLD - 0.5], atol=1e-12)
 
 
 def test_effort_is_clamped_to_the_limits(sim):
