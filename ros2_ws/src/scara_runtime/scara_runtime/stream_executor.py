@@ -218,11 +218,17 @@ class StreamExecutor:
         deadlines = [d for d in (s.next_deadline() for s in schedules) if d is not None]
         return min(deadlines) if deadlines else None
 
+    def _plan_sleep(self, schedules) -> int | None:
+        """What this thread sleeps until (the lock held): the wait thread wakes it only for
+        a deadline earlier than that, and runs no tick while it is awake."""
+        until = self._sleep_until = self._earliest(schedules)
+        self._asleep = until is None or until > time.monotonic_ns()
+        return until
+
     def _run_schedules(self, context, schedules) -> None:
         lock, handled = self._lock, self._handled
         with lock:
-            until = self._sleep_until = self._earliest(schedules)
-            self._asleep = until is None or until > time.monotonic_ns()
+            until = self._plan_sleep(schedules)
         while True:
             pause = (until - time.monotonic_ns()) if until is not None else self.poll_ns
             if pause > 0:
@@ -241,10 +247,7 @@ class StreamExecutor:
                 if not context.ok():
                     return
                 self._tick(schedules, time.monotonic_ns())
-                # what this thread sleeps until, under the lock: the wait thread wakes it
-                # only for a deadline earlier than that
-                until = self._sleep_until = self._earliest(schedules)
-                self._asleep = until is None or until > time.monotonic_ns()
+                until = self._plan_sleep(schedules)
 
     def _tick(self, schedules, now_ns: int) -> None:
         """The schedules' due ticks, then the raw subscriptions and the after-tick hooks
@@ -349,12 +352,8 @@ class StreamExecutor:
         # That thread awake runs the due ticks as soon as it has the lock: a container
         # flat out, where this thread came for a timer and a tick it ran cost twice one
         # run there (the GIL passed back and forth).
-        if not self._asleep:
-            for hook in self.after_ticks:
-                hook()
-            return False
+        earliest = self._earliest(schedules) if self._asleep else None
         now = time.monotonic_ns()
-        earliest = self._earliest(schedules)
         if earliest is not None and earliest <= now:
             self._tick(schedules, now)
             earliest = self._earliest(schedules)
