@@ -10,8 +10,8 @@ held-out random states against the truth (RMS error / RMS truth, worst joint), a
 each base parameter's distance from the truth in its standard deviations. Then the
 workspace maps over 10^6 configurations, timed.
 ``bench.sh identify --sim-time | --lockstep [--real-time-factor R|max]`` records on the
-simulator's clock. Targets: noise-free <= 1e-4; noisy <= 2 % and every |z| <= 3; identification of a
-60 s bag < 5 s; maps < 10 s.
+simulator's clock. Targets: noise-free <= 1e-4; noisy <= 2 % and every |z| <= 3;
+identification of a 60 s bag < 5 s; maps < 10 s.
 """
 from __future__ import annotations
 

@@ -10,8 +10,6 @@ import json
 import os
 import pathlib
 import platform
-import signal
-import subprocess
 import sys
 import time
 import timeit

@@ -12,7 +12,12 @@ its publish time (the wall clock where it was published), from the first /clock 
 to the last, so start-up and discovery do not count; the tracking RMS is the joint
 states against the reference of the same stamp (both on the simulator's grid) after
 TRANSIENT simulated seconds. The offline real-time factor of the simulator core, timed
-in the same run, is the baseline: the ratio of the two is what ROS costs.
+in the same run, is the baseline: the ratio of the two is what ROS costs. Two floors,
+timed in the same run too (lockstep_floors.py), say what bounds each figure: the work a
+tick cannot do without (the core's step, the reference's sample, the law, the tick's
+five messages encoded and written to the bag), and the processes deployment's DDS
+traffic of a tick alone, in four processes doing nothing else (both on the quiet
+machine, before the runs).
 """
 from __future__ import annotations
 
@@ -120,11 +125,13 @@ def run_case(deployment: str, factor: str, seconds: float, hogs: int,
 
 
 def bench_time(seconds: float | None = None) -> dict:
+    from lockstep_floors import middleware_floor, work_floor
     from loop import realtime_factor
 
     seconds = seconds or float(os.environ.get('SCARA_BENCH_TIME_SECONDS', 30.0))
     real_seconds = 2.0 * seconds  # 60 s at the default
     offline = realtime_factor('rk4')
+    floors = {'work': work_floor(), 'middleware': middleware_floor(int(seconds * 1000))}
     runs = []
     with tempfile.TemporaryDirectory(prefix='bench-time-') as workdir:
         for hogs in (0, 2):
@@ -132,19 +139,34 @@ def bench_time(seconds: float | None = None) -> dict:
                                                ('processes', 'max', seconds),
                                                ('container', '1', real_seconds)):
                 runs.append(run_case(deployment, factor, length, hogs, pathlib.Path(workdir)))
-    return {'offline_real_time_factor': offline, 'runs': runs}
+    return {'offline_real_time_factor': offline, 'floors': floors, 'runs': runs}
 
 
 def show(result: dict) -> None:
     offline = result['offline_real_time_factor']
     print(f"  simulator core alone (RK4, no ROS): {offline:.1f}x real time")
+    work, middleware = result['floors']['work'], result['floors']['middleware']
+    print(f"  work floor, a tick's unavoidable work timed offline: {work['tick_us']:.1f} us "
+          f"(RK4 step {work['rk4_step_us']:.1f}, reference sample "
+          f"{work['reference_sample_us']:.1f}, law {work['control_law_us']:.1f}, CDR of the "
+          f"5 recorded messages {work['cdr_encode_5_us']:.1f}, their MCAP writes "
+          f"{work['mcap_write_5_us']:.1f}): at most {work['real_time_factor']:.1f}x real time")
+    cpu = middleware['cpu_us_per_tick']
+    print(f"  middleware floor, the processes' 10 DDS deliveries a tick and no work: "
+          f"{middleware['real_time_factor']:.2f}x real time, "
+          f"{middleware['cpu_us_per_tick_total']:.0f} us of CPU a tick ("
+          + ', '.join(f'{role} {us:.0f}' for role, us in cpu.items()) + ')')
     for run in result['runs']:
         target = ('(target 1.00 +- 0.01)' if run['pace'] == '1' else
                   '(target >= 10 here, >= 3 on a machine 2.5x slower)'
                   if run['deployment'] == 'container' else '(target >= 2)')
         rms = max(run['tracking_rms'])
+        which = 'middleware' if run['deployment'] == 'processes' else 'work'
+        floor = (middleware if which == 'middleware' else work)['real_time_factor']
+        under_floor = ('' if run['pace'] == '1' else
+                       f", {floor / run['real_time_factor']:4.1f}x under the {which} floor")
         print(f"  {run['deployment']:<10} lockstep, pace {run['pace']:<3}, {run['hogs']} hogs: "
               f"{run['real_time_factor']:6.3f}x real time {target}, "
-              f"{offline / run['real_time_factor']:5.1f}x under the core; "
+              f"{offline / run['real_time_factor']:5.1f}x under the core{under_floor}; "
               f"{run['simulated_s']:.1f} simulated s in {run['wall_s']:.1f} s; tracking RMS "
               f"{rms:.2e} (target <= 1e-3); exits {run['exit_codes']}")
