@@ -170,9 +170,15 @@ def test_the_inactive_controller_holds_and_an_activated_one_starts_from_where_th
     rx.wait_for(f'{NS}/controller_state', 1)
     time.sleep(1.5)
     states = [m for _, m in rx.messages(f'{NS}/controller_state')]
-    held = np.array(states[0].reference)
-    assert all(np.array_equal(m.reference, held) for m in states)
-    assert all(list(m.reference_velocity) == [0.0] * 4 for m in states)
+    # the hold's answers: a stream stalled on the wall clock gets the watchdog's safe
+    # ones, whose reference is the measured q (a one-core CI run, 2026-12-18, fell 346 ms
+    # behind just after the configure: "joint state is 346.1 ms old"); the hold outlives
+    # them, and they are the watchdog's subject, not this test's
+    holding = [m for m in states if m.mode == ControllerState.MODE_TRACKING]
+    assert len(holding) >= 200, f'{len(holding)} hold answers of {len(states)}'
+    held = np.array(holding[0].reference)
+    assert all(np.array_equal(m.reference, held) for m in holding)
+    assert all(list(m.reference_velocity) == [0.0] * 4 for m in holding)
     q = np.array(rx.messages(f'{NS}/joint_states')[-1][1].position)
     assert np.abs(q - held).max() < 1e-3
     assert np.abs(np.array(states[-1].commanded_effort) - gravity(q)).max() < 0.05
