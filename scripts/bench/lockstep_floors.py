@@ -36,16 +36,6 @@ WAIT_NS = 1_000_000_000  # a process that hears nothing for this long is done
 START_S = 60.0  # discovery's limit
 
 
-def _best_us(function, number: int = 5000, repeat: int = 5) -> float:
-    best = float('inf')
-    for _ in range(repeat):
-        start = time.perf_counter()
-        for k in range(number):
-            function(k)
-        best = min(best, time.perf_counter() - start)
-    return best / number * 1e6
-
-
 def _tick_messages(description):
     """The five messages a tick records, filled as the nodes fill them (4 joints)."""
     from rosgraph_msgs.msg import Clock
@@ -68,8 +58,12 @@ def _tick_messages(description):
 
 
 def work_floor() -> dict:
-    """Microseconds of each piece of a tick's unavoidable work, best of five runs."""
+    """Microseconds of each piece of a tick's unavoidable work (run.per_call_us: the best
+    of several runs); the pieces that depend on time take the next tick's."""
+    import itertools
+
     import numpy as np
+    from run import per_call_us
     from scara_dynamics.core.backends import make_dynamics
     from scara_dynamics.core.control_law import ComputedTorqueLaw
     from scara_dynamics.core.profiles import SineProfile
@@ -89,21 +83,23 @@ def work_floor() -> dict:
     messages = _tick_messages(description)
     encoders = [(encoder(type(msg)), msg) for msg in messages.values()]
     data = [(topic, encode(msg)) for topic, (encode, msg) in zip(messages, encoders)]
+    ticks = itertools.count()
     pieces = {
-        'rk4_step_us': _best_us(lambda k: simulator.step(1e-3)),
-        'reference_sample_us': _best_us(lambda k: profile.sample(k * 1e-3)),
-        'control_law_us': _best_us(lambda k: law.compute(q, qd, q, qd, qd)),
-        'cdr_encode_5_us': _best_us(lambda k: [encode(msg) for encode, msg in encoders]),
+        'rk4_step_us': per_call_us(lambda: simulator.step(1e-3)),
+        'reference_sample_us': per_call_us(lambda: profile.sample(next(ticks) * 1e-3)),
+        'control_law_us': per_call_us(lambda: law.compute(q, qd, q, qd, qd)),
+        'cdr_encode_5_us': per_call_us(lambda: [encode(msg) for encode, msg in encoders]),
     }
     with tempfile.TemporaryDirectory(prefix='bench-floor-') as workdir:
         bag = BagWriter(pathlib.Path(workdir) / 'bag')
         for topic, msg in messages.items():
             bag.add_topic(topic, type(msg).__name__, '', [])
 
-        def write(k: int) -> None:
+        def write() -> None:
+            stamp = next(ticks) * 1000
             for topic, payload in data:
-                bag.write(topic, payload, k * 1000, k * 1000)
-        pieces['mcap_write_5_us'] = _best_us(write)
+                bag.write(topic, payload, stamp, stamp)
+        pieces['mcap_write_5_us'] = per_call_us(write)
         bag.close()
     total = sum(pieces.values())
     return {**pieces, 'tick_us': total, 'real_time_factor': 1e3 / total}
