@@ -94,6 +94,22 @@ def test_no_setpoint_and_a_stale_setpoint_are_said_apart():
     assert stale.reason == 'setpoint is 120.0 ms old' and not stale.tracking
 
 
+def test_a_state_in_a_gap_of_the_setpoint_stream_is_said_to_be_so():
+    # a reference that stalled and skipped ahead (bench and CI logs, 2026-12-18: "fell 333
+    # periods behind: skipped ahead"): setpoints at 0 ms and 300 ms, a state at 150 ms is
+    # 150 ms from both, beyond the 100 ms timeout; the newest is ahead of it, not old
+    sup = make()
+    sup.add_setpoint(T0, Q, ZERO, ZERO)
+    sup.add_setpoint(T0 + 300 * MS, Q, ZERO, ZERO)
+    gap = sup.on_state(T0 + 150 * MS, Q, ZERO, now_ns=T0 + 150 * MS, monotonic_ns=MS)
+    assert not gap.tracking
+    assert gap.reason == ('no setpoint within 100 ms of the joint state (a gap in the '
+                          'setpoint stream)')
+    # the states of the later setpoints are tracked again
+    assert sup.on_state(T0 + 300 * MS, Q, ZERO, now_ns=T0 + 300 * MS,
+                        monotonic_ns=2 * MS).tracking
+
+
 def test_a_non_finite_state_holds_the_last_good_position():
     sup = make()
     sup.add_setpoint(T0, Q, ZERO, ZERO)

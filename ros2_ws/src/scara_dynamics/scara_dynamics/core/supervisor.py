@@ -225,13 +225,22 @@ class ControllerSupervisor:
             return self._safe(stamp_ns, q, f'joint state is {age * 1e3:.1f} ms old')
         setpoint = self.setpoint_at(stamp_ns)
         if setpoint is None:
-            newest = self.setpoints.newest_stamp()
-            return self._safe(stamp_ns, q, 'no setpoint received yet' if newest is None else
-                              f'setpoint is {(stamp_ns - newest) * 1e-6:.1f} ms old')
+            return self._safe(stamp_ns, q, self._no_setpoint(stamp_ns))
         out = self.law.compute(q, qd, *setpoint)
         ended, self.safe_reason = self.safe_reason, None
         return ControlStep(stamp_ns, out.commanded, setpoint, out, ended,
                            None if ended is None else 'tracking')
+
+    def _no_setpoint(self, stamp_ns: int) -> str:
+        """Why no setpoint matches the state stamped ``stamp_ns``."""
+        newest = self.setpoints.newest_stamp()
+        if newest is None:
+            return 'no setpoint received yet'
+        if newest < stamp_ns:
+            return f'setpoint is {(stamp_ns - newest) * 1e-6:.1f} ms old'
+        # newer ones came, none near this stamp: the reference skipped ahead (a stall)
+        return (f'no setpoint within {self.settings.timeout * 1e3:.0f} ms of the joint '
+                'state (a gap in the setpoint stream)')
 
     def on_nonfinite_state(self, stamp_ns: int, error: str) -> ControlStep:
         """The answer to a joint state holding NaN or inf: safe, at the last good q."""
