@@ -237,8 +237,17 @@ def test_the_controller_reports_its_loop_and_a_lost_reference_is_an_error(start_
         return [(s, {v.key: v.value for v in s.values}) for _, a in rx.messages('/diagnostics')
                 for s in a.status if s.name == 'computed_torque_controller: loop'
                 and s.hardware_id == '/health']
+
+    def settled() -> bool:
+        # a period with safe output is the machine's, not the loop's: in a run of
+        # 2026-12-18 (two cores) the reference process fell 333 ms behind, skipped ahead,
+        # and the controller was safe for 0.198 s for want of a setpoint; the period judged
+        # is a later one, with none
+        found = reports()
+        return (len(found) >= 6 and int(found[-1][1]['answers']) >= 400
+                and 'safe output' not in found[-1][0].message)
     deadline = time.monotonic() + 30
-    while len(reports()) < 6 or int(reports()[-1][1]['answers']) < 400:
+    while not settled():
         assert time.monotonic() < deadline, [s.message for s, _ in reports()]
         time.sleep(0.1)
     status, values = reports()[-1]
