@@ -24,7 +24,10 @@ and the cost of diagnostics: the container loop (reference, simulator, controlle
 with ``diagnostics.period`` 1 s against 60 s (reports 60 times rarer), alternated
 three times, CPU from /proc; beside it the per-answer bookkeeping every answer pays
 whatever the period (the controller's ControllerHealth and the rate counters), timed
-offline, at 1 kHz.
+offline, at 1 kHz. Before all that the stall probe runs ``seconds`` alone, with
+nothing of the suite running: how often the machine itself wakes a real-time thread
+that has nothing else to do more than 2 periods late. Each such wake is a deadline of
+2 periods that no loop, in any deployment or scheduling, could have kept then.
 """
 from __future__ import annotations
 
@@ -71,11 +74,16 @@ def _hogs(count: int) -> list:
     return [subprocess.Popen([sys.executable, '-c', 'while True: pass']) for _ in range(count)]
 
 
-def _stalls(probe) -> list[tuple[int, int]] | None:
+def _probe(seconds: float) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, str(ROOT / 'scripts/bench/stall_probe.py'),
+                             str(seconds)], stdout=subprocess.PIPE, text=True)
+
+
+def _stalls(probe, timeout: float = 60.0) -> list[tuple[int, int]] | None:
     """The stall probe's (due, late) pairs (ns), None without a probe."""
     if probe is None:
         return None
-    out, _ = probe.communicate(timeout=60)
+    out, _ = probe.communicate(timeout=timeout)
     return [(int(due), int(late)) for due, late in (line.split() for line in out.splitlines())]
 
 
@@ -107,8 +115,7 @@ def measure(deployment: str, hogs: int, seconds: float, realtime: int = 0) -> di
         busy = _hogs(hogs)
         time.sleep(2.0)
         if realtime:  # what the machine itself does to a real-time thread meanwhile
-            probe = subprocess.Popen([sys.executable, str(ROOT / 'scripts/bench/stall_probe.py'),
-                                      str(seconds + 0.5)], stdout=subprocess.PIPE, text=True)
+            probe = _probe(seconds + 0.5)
         began = time.time_ns()
         time.sleep(seconds)
         ended = time.time_ns()
@@ -245,14 +252,33 @@ def _suite_cost(period: str) -> dict:
         stderr=subprocess.DEVNULL)}
 
 
+def machine_alone(seconds: float) -> dict:
+    """The stall probe with nothing of the suite running: how late the machine itself
+    wakes a real-time thread that has nothing else to do. A wake more than 2 periods
+    late is a deadline that no loop on this machine could have kept then, in any
+    deployment or scheduling."""
+    late = [late for _, late in _stalls(_probe(seconds), timeout=seconds + 30.0)]
+    return {'seconds': seconds, 'stalls': len(late),
+            'beyond_2_periods': sum(ns > 2 * TICK_NS for ns in late),
+            'worst_ms': max(late, default=0) * 1e-6}
+
+
 def bench_load(seconds: float = 60.0) -> dict:
+    alone = machine_alone(seconds)
     runs = [measure(deployment, hogs, seconds, realtime)
             for deployment, realtime in (('container', 0), ('processes', 0),
                                          ('processes', REALTIME_PRIORITY)) for hogs in HOGS]
-    return {'runs': runs, 'diagnostics_cost': diagnostics_cost()}
+    return {'machine_alone': alone, 'runs': runs, 'diagnostics_cost': diagnostics_cost()}
 
 
 def show(result: dict) -> None:
+    alone = result['machine_alone']
+    missed = (': each a deadline of 2 periods that no loop here could have kept then'
+              if alone['beyond_2_periods'] else '')
+    print(f"  the machine alone (the stall probe, nothing of the suite running, "
+          f"{alone['seconds']:.0f} s): {alone['stalls']} wakes more than 0.3 ms late, "
+          f"{alone['beyond_2_periods']} more than 2 periods late (the worst "
+          f"{alone['worst_ms']:.2f} ms){missed}")
     for run in result['runs']:
         rms = (np.array2string(np.array(run['tracking_rms']), precision=1)
                if run['tracking_rms'] is not None else 'none')
