@@ -31,6 +31,7 @@ that has nothing else to do more than 2 periods late. Each such wake is a deadli
 """
 from __future__ import annotations
 
+import os
 import signal
 import subprocess
 import sys
@@ -252,6 +253,50 @@ def _suite_cost(period: str) -> dict:
         stderr=subprocess.DEVNULL)}
 
 
+#: How long (ms) the container is stopped (SIGSTOP) in the stall runs, 3 s apart: within
+#: and beyond the schedules' 100-period lag and the 100 ms timeouts.
+STALLS_MS = (30, 60, 95, 150, 400)
+
+
+def container_stalls() -> list[dict]:
+    """The quiet container loop (wall clock) stopped whole for each of STALLS_MS, as a
+    stall of the machine stops it: per stall, from 0.5 s before to 2.5 s after, the
+    answers that were not tracking and the tracking error, worst and RMS, against the
+    quiet half second before the first stall."""
+    sys.path.insert(0, str(ROOT / 'test'))
+    from ros_support import Capture
+    from scara_interfaces.msg import ControllerState
+
+    capture = Capture({'/scara/controller_state': ControllerState}, 'bench_load_stalls')
+    processes = _suite('container')
+    marks = []
+    try:
+        capture.wait_for('/scara/controller_state', 1, 30.0)
+        time.sleep(4.0)  # past the transient
+        pid = processes['scara_container'].pid
+        for ms in STALLS_MS:
+            marks.append((ms, time.time_ns()))
+            os.kill(pid, signal.SIGSTOP)
+            time.sleep(ms * 1e-3)
+            os.kill(pid, signal.SIGCONT)
+            time.sleep(3.0)
+    finally:
+        codes = _stop(processes)
+        answers = [m for _, m in capture.messages('/scara/controller_state')]
+        capture.close()
+    runs = []
+    for ms, began in [(0, marks[0][1] - 1_000_000_000), *marks]:
+        near = [m for m in answers if began - 500_000_000 <= _stamp(m) <= began + (
+            500_000_000 if ms == 0 else 2_500_000_000)]
+        error = np.array([m.error for m in near if m.mode == 0])
+        runs.append({'stall_ms': ms, 'answers': len(near),
+                     'not_tracking': sum(m.mode != 0 for m in near),
+                     'error_max': float(np.abs(error).max()) if len(error) else None,
+                     'error_rms': float(np.sqrt(np.mean(error ** 2))) if len(error) else None,
+                     'exit_codes': codes})
+    return runs
+
+
 def machine_alone(seconds: float) -> dict:
     """The stall probe with nothing of the suite running: how late the machine itself
     wakes a real-time thread that has nothing else to do. A wake more than 2 periods
@@ -268,7 +313,8 @@ def bench_load(seconds: float = 60.0) -> dict:
     runs = [measure(deployment, hogs, seconds, realtime)
             for deployment, realtime in (('container', 0), ('processes', 0),
                                          ('processes', REALTIME_PRIORITY)) for hogs in HOGS]
-    return {'machine_alone': alone, 'runs': runs, 'diagnostics_cost': diagnostics_cost()}
+    return {'machine_alone': alone, 'runs': runs, 'stalls': container_stalls(),
+            'diagnostics_cost': diagnostics_cost()}
 
 
 def show(result: dict) -> None:
@@ -309,6 +355,13 @@ def show(result: dict) -> None:
             for name, counts in sorted(worst.items())) or
             f"all {sum(sum(c) for c in run['levels'].values())} reports OK")
             + f"; exit codes {run['exit_codes']}")
+    for stall in result['stalls']:
+        what = ('quiet, before the first stall' if stall['stall_ms'] == 0 else
+                f"stopped {stall['stall_ms']} ms (SIGSTOP), from 0.5 s before to 2.5 s after")
+        worst = ('none tracking' if stall['error_max'] is None else
+                 f"tracking error max {stall['error_max']:.1e}, RMS {stall['error_rms']:.1e}")
+        print(f"  container, {what}: {stall['answers']} answers, {stall['not_tracking']} not "
+              f"tracking; {worst}")
     cost = result['diagnostics_cost']
     print(f"  diagnostics: container loop {np.mean(cost['with']) * 100:.1f} % of a core with "
           f"reports each 1 s, {np.mean(cost['without']) * 100:.1f} % each 60 s (3 rounds): "
