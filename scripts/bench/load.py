@@ -14,9 +14,10 @@ and /diagnostics. Over the window:
 - an effort's age: its answer's publish time (the DDS source timestamp of its
   controller_state, written just after the effort) less the stamp of the joint state
   it answers, in periods: the worst, p99, and the share beyond 2 periods; in the
-  real-time runs, beside the stall probe's count (stall_probe.py: a SCHED_FIFO 60
-  thread on a 1 ms grid, woken more than 0.3 ms late) and how many of the answers
-  beyond 2 periods had a stall between their state's stamp and their publication;
+  real-time runs, beside the stall probes' count (stall_probe.py: a SCHED_FIFO 60
+  thread on a 1 ms grid pinned to each CPU, woken more than 0.3 ms late) and how many
+  of the answers beyond 2 periods had a stall (on either CPU) between their state's
+  stamp and their publication;
 - every status of the suite on /diagnostics: the count of each level; and from the
   hogs' start, the first second in which more than 10 % of the answers were older
   than 2 periods, and how long after its start an ERROR was said;
@@ -24,7 +25,7 @@ and the cost of diagnostics: the container loop (reference, simulator, controlle
 with ``diagnostics.period`` 1 s against 60 s (reports 60 times rarer), alternated
 three times, CPU from /proc; beside it the per-answer bookkeeping every answer pays
 whatever the period (the controller's ControllerHealth and the rate counters), timed
-offline, at 1 kHz. Before all that the stall probe runs ``seconds`` alone, with
+offline, at 1 kHz. Before all that the stall probes run ``seconds`` alone, with
 nothing of the suite running: how often the machine itself wakes a real-time thread
 that has nothing else to do more than 2 periods late. Each such wake is a deadline of
 2 periods that no loop, in any deployment or scheduling, could have kept then.
@@ -75,17 +76,24 @@ def _hogs(count: int) -> list:
     return [subprocess.Popen([sys.executable, '-c', 'while True: pass']) for _ in range(count)]
 
 
-def _probe(seconds: float) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, str(ROOT / 'scripts/bench/stall_probe.py'),
-                             str(seconds)], stdout=subprocess.PIPE, text=True)
+def _probe(seconds: float) -> list[subprocess.Popen]:
+    """A stall probe pinned to each CPU the suite may run on."""
+    return [subprocess.Popen([sys.executable, str(ROOT / 'scripts/bench/stall_probe.py'),
+                              str(seconds), '60', str(cpu)], stdout=subprocess.PIPE, text=True)
+            for cpu in sorted(os.sched_getaffinity(0))]
 
 
-def _stalls(probe, timeout: float = 60.0) -> list[tuple[int, int]] | None:
-    """The stall probe's (due, late) pairs (ns), None without a probe."""
-    if probe is None:
+def _stalls(probes, timeout: float = 60.0) -> list[tuple[int, int]] | None:
+    """The stall probes' (due, late) pairs (ns), every CPU's, in time order; None without
+    probes."""
+    if probes is None:
         return None
-    out, _ = probe.communicate(timeout=timeout)
-    return [(int(due), int(late)) for due, late in (line.split() for line in out.splitlines())]
+    stalls = []
+    for probe in probes:
+        out, _ = probe.communicate(timeout=timeout)
+        stalls += [(int(due), int(late))
+                   for due, late in (line.split() for line in out.splitlines())]
+    return sorted(stalls)
 
 
 def _in_a_stall(answers: list, stalls: list) -> int:
@@ -321,12 +329,12 @@ def show(result: dict) -> None:
     alone = result['machine_alone']
     missed = (': each a deadline of 2 periods that no loop here could have kept then'
               if alone['beyond_2_periods'] else '')
-    print(f"  the machine alone (the stall probe, nothing of the suite running, "
+    print(f"  the machine alone (the stall probe on each CPU, nothing of the suite running, "
           f"{alone['seconds']:.0f} s): {alone['stalls']} wakes more than 0.3 ms late, "
           f"{alone['beyond_2_periods']} more than 2 periods late (the worst "
           f"{alone['worst_ms']:.2f} ms){missed}")
     for run in result['runs']:
-        rms = (np.array2string(np.array(run['tracking_rms']), precision=1)
+        rms = ('[' + ' '.join(f'{x:.1e}' for x in run['tracking_rms']) + ']'
                if run['tracking_rms'] is not None else 'none')
         print(f"  [{run['deployment']}, {run['hogs']} hogs, {run['scheduling']}] "
               f"{run['seconds']:.0f} s, "
@@ -343,7 +351,8 @@ def show(result: dict) -> None:
         print(f"    effort age: max {age:.1f} periods, p99 {run['effort_age_p99_periods']:.1f}, "
               f"{run['beyond_2_periods'] * 100:.2f} % of answers beyond 2{said}")
         if run['machine_stalls'] is not None:
-            print(f"    machine stalls (a SCHED_FIFO 60 thread woken more than 0.3 ms late): "
+            print(f"    machine stalls (a SCHED_FIFO 60 thread on each CPU woken more than "
+                  f"0.3 ms late): "
                   f"{run['machine_stalls']}, the worst {run['machine_stall_max_ms'] or 0:.2f} ms;"
                   f" {run['beyond_2_in_a_machine_stall']} of the {run['beyond_2_count']} "
                   "answers beyond 2 periods had one between their state's stamp and their "
