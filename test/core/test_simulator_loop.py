@@ -127,6 +127,21 @@ def test_a_stall_is_integrated_period_by_period():
     np.testing.assert_allclose(tick.q, stepped(EFFORT, 51).q, rtol=0, atol=1e-15)
 
 
+def test_a_stall_with_the_brake_on_is_braked_period_by_period():
+    """The schedule skipped 149 ticks of a moving arm whose stream was lost: the one tick
+    that catches up must brake at each of the 150 periods, as 150 ticks one by one do
+    (the second route). One brake effort held for all of them ended 0.2 rad away."""
+    caught_up, one_by_one = moving('hold'), moving('hold')
+    late = TIMEOUT + 1  # every command is that old: the stream is lost at tick 401
+    jump = caught_up.tick(550, stamp_ns=550 * MS, monotonic_ns=550 * MS + late)
+    ticks = [one_by_one.tick(k, stamp_ns=k * MS, monotonic_ns=k * MS + late)
+             for k in range(401, 551)]
+    assert jump.stream == ticks[0].stream == 'lost'
+    np.testing.assert_array_equal(jump.effort, ticks[0].effort)  # applied first
+    np.testing.assert_allclose(jump.q, ticks[-1].q, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(jump.qd, ticks[-1].qd, rtol=0, atol=1e-12)
+
+
 def test_a_stall_beyond_the_limit_says_how_much_was_not_simulated():
     sim = loop()
     tick = sim.tick(CATCH_UP_LIMIT + 7, 0, 0)

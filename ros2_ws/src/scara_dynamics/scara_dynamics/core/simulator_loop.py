@@ -10,8 +10,9 @@
   HOLD_OMEGA), like a drive's holding brake; ``zero`` applies zero effort (the quill
   drops onto its stop). Before the first command the effort is zero. After a
   stall the schedule skips ahead and the periods it skipped are integrated too
-  (at most CATCH_UP_LIMIT of them), under the effort of the tick that catches up:
-  the state published is always the state at its stamp.
+  (at most CATCH_UP_LIMIT of them), under the effort of the tick that catches up
+  (the brake, a loop of the drive's own, acts at each of them): the state published
+  is always the state at its stamp.
 - mode ``kinematic``: the state is the setpoint of the tick's stamp (carried by
   its own velocity and acceleration when it came late, core.setpoints), or rest
   where the arm is when there is none within ``command_timeout``; the effort
@@ -135,10 +136,16 @@ class SimulatorLoop:
                 self.held = sim.q.copy()
             effort = sim.set_effort(self._brake() if self.lost and self.timeout_action ==
                                     'hold' else np.zeros(4))
+        # the brake is the drive's own loop: after a stall it acts at every period
+        # integrated, as it does tick by tick (one brake effort held for 150 periods of a
+        # moving arm ended 0.2 rad from where the ticks one by one end: test_simulator_loop)
+        braking = not fresh and self.lost and self.timeout_action == 'hold'
         steps = k - self.integrated_k
         skipped = max(0, steps - CATCH_UP_LIMIT)
         diverged = False
-        for _ in range(steps - skipped):
+        for i in range(steps - skipped):
+            if braking and i:
+                sim.set_effort(self._brake())
             if not sim.step(self.dt):
                 diverged = True
                 break

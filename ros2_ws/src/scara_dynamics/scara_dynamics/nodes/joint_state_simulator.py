@@ -17,7 +17,8 @@ absolute deadlines run by its executor.
   reports the effort applied. After a
   stall of the process (its schedule skips ahead, with a throttled warning) the
   periods skipped are integrated too (up to 10 000 of them), under the effort of
-  the tick that catches up: a state is always the state at its stamp.
+  the tick that catches up (the holding brake, when on, acts at each of them): a
+  state is always the state at its stamp.
 - mode ``kinematic``: follows ``reference`` (scara_interfaces/JointSetpoint)
   exactly: each tick publishes the setpoint of its stamp (the reference ticks
   on the same grid, two periods ahead; one that came late is carried by its
