@@ -10,9 +10,9 @@
 # SCARA_BENCH_TIME_SECONDS simulated seconds, 30 by default, and real time over twice that;
 # hosts runs the loop split over two network namespaces (root) and on one host, 60 s each,
 # SCARA_BENCH_HOSTS_SECONDS); play plays a 60 s bag of five 1 kHz topics at rates 1 and 5
-# (SCARA_BENCH_PLAY_SECONDS); load runs the stall probe alone, then the loop in each
-# deployment beside 0, 1 and 2 busy processes, 60 s each (SCARA_BENCH_LOAD_SECONDS), and
-# the cost of /diagnostics.
+# (SCARA_BENCH_PLAY_SECONDS); load runs the stall probes alone, then the loop in each
+# deployment beside 0, 1 and 2 busy processes, 60 s each (SCARA_BENCH_LOAD_SECONDS), the
+# container loop stopped 30-400 ms, and the cost of /diagnostics.
 # scripts/soak.sh is the load and soak run.
 # Prints a table and writes bench/results.json.
 set -euo pipefail

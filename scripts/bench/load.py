@@ -269,8 +269,8 @@ STALLS_MS = (30, 60, 95, 150, 400)
 def container_stalls() -> list[dict]:
     """The quiet container loop (wall clock) stopped whole for each of STALLS_MS, as a
     stall of the machine stops it: per stall, from 0.5 s before to 2.5 s after, the
-    answers that were not tracking and the tracking error, worst and RMS, against the
-    quiet half second before the first stall."""
+    answers that were not tracking and the tracking error, worst and RMS; first the same
+    of a quiet second, 0.5 to 1.5 s before the first stall."""
     sys.path.insert(0, str(ROOT / 'test'))
     from ros_support import Capture
     from scara_interfaces.msg import ControllerState
@@ -306,7 +306,7 @@ def container_stalls() -> list[dict]:
 
 
 def machine_alone(seconds: float) -> dict:
-    """The stall probe with nothing of the suite running: how late the machine itself
+    """The stall probes with nothing of the suite running: how late the machine itself
     wakes a real-time thread that has nothing else to do. A wake more than 2 periods
     late is a deadline that no loop on this machine could have kept then, in any
     deployment or scheduling."""
