@@ -11,8 +11,8 @@ import time
 
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
+from scara_description.core.rotations import arm_quaternion
 from scara_interfaces.srv import ComputeFK, ComputeIK, ComputeJacobian
-from scara_kinematics.core.rotations import arm_quaternion
 from scara_runtime.cli import ArgumentParser
 from scara_runtime.services import ServiceTimeout, call, wait_for_service
 
@@ -164,7 +164,7 @@ def follow(args) -> int:
     from control_msgs.action import FollowJointTrajectory
     from rclpy.action import ActionClient
     from rclpy.signals import SignalHandlerOptions
-    from scara_kinematics.core.stamps import set_stamp
+    from scara_runtime.messages.stamps import set_stamp
     from trajectory_msgs.msg import JointTrajectoryPoint
 
     goal = FollowJointTrajectory.Goal()

@@ -5,8 +5,8 @@
 import pathlib
 import sys
 
-from scara_dynamics.core.urdf import urdf_text
-from scara_kinematics.core.description import ConfigError, load_description
+from scara_description.core.description import ConfigError, load_description
+from scara_description.core.urdf import urdf_text
 from scara_runtime.cli import ArgumentParser
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]

@@ -37,7 +37,7 @@ def read_joint_states(bag: pathlib.Path, topic: str, names) -> tuple[np.ndarray,
     """(stamps ns, position, velocity, effort) of ``topic`` in joint order."""
     from rclpy.serialization import deserialize_message
     from rosbags.rosbag2 import Reader
-    from scara_kinematics.core.stamps import stamp_ns
+    from scara_runtime.messages.stamps import stamp_ns
     from sensor_msgs.msg import JointState
 
     if not bag.exists():
@@ -128,7 +128,7 @@ def main(argv: list[str]) -> int:
     from scara_dynamics.core.identification import IdentificationError, identify
     from scara_dynamics.core.physical_parameters import ConsistencyError, complete
     from scara_dynamics.core.regressor import Regressor
-    from scara_kinematics.core.description import ConfigError, load_description
+    from scara_description.core.description import ConfigError, load_description
     from scara_runtime.parameter_files import robot_parameter_file
 
     topic = args.namespace.rstrip('/') + '/joint_states'

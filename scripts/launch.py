@@ -21,10 +21,10 @@ import sys
 import time
 
 import yaml
-from scara_dynamics.core.profiles import PROFILES
-from scara_dynamics.nodes import BRIDGE, SUITE, VIEWER, layered_parameter_files
-from scara_runtime.parameter_files import ParameterFileError, check_readable
+from scara_bringup.suite import BRIDGE, SUITE, VIEWER, layered_parameter_files
+from scara_control.core.profiles import PROFILES
 from scara_runtime.cli import ArgumentParser
+from scara_runtime.parameter_files import ParameterFileError, check_readable
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 INSTALL = ROOT / 'ros2_ws' / 'install'
@@ -282,7 +282,7 @@ def commands(args) -> list[tuple[str, list[str]]]:
         return started
     if args.deployment == 'container':  # the recorder is hosted too
         record = ['--record', str(pathlib.Path(args.record).resolve())] if args.record else []
-        started += [('scara_container', [executable('scara_dynamics', 'scara_container'),
+        started += [('scara_container', [executable('scara_bringup', 'scara_container'),
                                          '--nodes', ','.join(n.key for n in suite(args)),
                                          *record, *ros])]
     else:

@@ -6,7 +6,7 @@
 # --deployment, --nodes, --view, --foxglove; --replay BAG [--rate R] [--loop] plays a bag
 # instead of simulating). Ctrl-C or SIGTERM stops everything it started; exit 0 when all
 # stopped cleanly, 1 if a node died (it says which). On a full ROS 2 install:
-#   ros2 launch scara_dynamics scara.launch.py
+#   ros2 launch scara_bringup scara.launch.py
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 case " $* " in

@@ -34,7 +34,7 @@ def read_bag(bag: pathlib.Path, namespace: str = '/scara') -> dict:
     from rclpy.serialization import deserialize_message
     from rosbags.rosbag2 import Reader
     from scara_interfaces.msg import ControllerState, JointSetpoint
-    from scara_kinematics.core.stamps import stamp_ns
+    from scara_runtime.messages.stamps import stamp_ns
     from sensor_msgs.msg import JointState
 
     types = {f'{namespace}/joint_states': JointState, f'{namespace}/reference': JointSetpoint,
@@ -52,7 +52,7 @@ def effort_figures(data: dict) -> dict | None:
     """Matched (t, simulator effort, closed form, Pinocchio, q, q_ref) or None."""
     from scara_dynamics.core.closed_form import ClosedFormDynamics
     from scara_dynamics.core.pinocchio_dynamics import PinocchioDynamics
-    from scara_kinematics.core.description import load_description
+    from scara_description.core.description import load_description
 
     refs = {stamp: msg for stamp, msg in data['reference']}
     pairs = [(stamp, state, refs[stamp]) for stamp, state in data['joint_states']

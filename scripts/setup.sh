@@ -72,7 +72,7 @@ for pkg in control_msgs rosbag2_interfaces tf2_msgs; do
 done
 sources="$( (cd ros2_ws/src && find . -type f ! -name '*.pyc' ! -path '*/__pycache__/*' \
   -print0 | sort -z | xargs -0 sha256sum) | sha256sum | cut -d' ' -f1)"
-# config/scara.yaml is installed too (share/scara_dynamics/config, for the launch file)
+# config/scara.yaml is installed too (share/scara_description/config, for the launch file)
 sources="$sources $(sha256sum config/scara.yaml | cut -d' ' -f1)"
 want="$sources $(python -c 'import sys; print(sys.executable)') $SCARA_ROS skip:${skip[*]:-}"
 mkdir -p ros2_ws/log

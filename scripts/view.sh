@@ -9,5 +9,5 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh" >&2
 # shellcheck disable=SC1091
 . "$root/scripts/env.sh"
-exec "$root/ros2_ws/install/scara_dynamics/lib/scara_dynamics/viewer" --ros-args \
+exec "$root/ros2_ws/install/scara_viz/lib/scara_viz/viewer" --ros-args \
     --params-file "$root/config/scara.yaml" -r "__ns:=${SCARA_NAMESPACE:-/scara}" "$@"

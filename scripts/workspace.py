@@ -104,7 +104,7 @@ def main(argv: list[str]) -> int:
     if not 10 <= args.bins <= 2000:
         parser.error(f'--bins {args.bins}: expected 10 to 2000')
 
-    from scara_kinematics.core.description import ConfigError, load_description
+    from scara_description.core.description import ConfigError, load_description
     from scara_kinematics.core.model import kinematic_model
     from scara_kinematics.core.workspace import workspace_maps
 

@@ -9,8 +9,8 @@ controller node's supervisor and law, for tests (and benchmarks) of what it repo
 from __future__ import annotations
 
 import numpy as np
+from scara_control.core.control_law import ComputedTorqueLaw, critically_damped
 from scara_dynamics.core.closed_form import ClosedFormDynamics
-from scara_dynamics.core.control_law import ComputedTorqueLaw, critically_damped
 from scara_dynamics.core.simulator import JointSimulator, SimulatorSettings
 
 
@@ -18,7 +18,7 @@ def supervised_law(robot, timeout: float = 0.1):
     """A ControllerSupervisor over the computed-torque law as the controller node builds
     it (kp 400, kd 40, a gravity-compensated safe output after ``timeout`` s)."""
     from scara_dynamics.core.backends import make_dynamics
-    from scara_dynamics.core.supervisor import ControllerSettings, ControllerSupervisor
+    from scara_control.core.supervisor import ControllerSettings, ControllerSupervisor
 
     settings = ControllerSettings.from_values({
         'gains.kp': [400.0] * 4, 'gains.kd': [40.0] * 4, 'watchdog.timeout': timeout,

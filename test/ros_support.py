@@ -255,7 +255,7 @@ def capture():
 
 def stamp_of(msg) -> int:
     """header.stamp in integer nanoseconds."""
-    from scara_kinematics.core.stamps import stamp_ns
+    from scara_runtime.messages.stamps import stamp_ns
 
     return stamp_ns(msg.header.stamp)
 

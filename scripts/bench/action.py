@@ -29,7 +29,7 @@ def _spin_until(executor, done, timeout: float) -> None:
 def _goal(points, tolerance: float = 0.0):
     from control_msgs.action import FollowJointTrajectory
     from control_msgs.msg import JointTolerance
-    from scara_kinematics.core.stamps import set_stamp
+    from scara_runtime.messages.stamps import set_stamp
     from trajectory_msgs.msg import JointTrajectoryPoint
 
     goal = FollowJointTrajectory.Goal()

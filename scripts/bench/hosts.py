@@ -37,7 +37,7 @@ import numpy as np
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CONFIG = ROOT / 'config' / 'scara.yaml'
 INSTALL = ROOT / 'ros2_ws' / 'install'
-CONTAINER = INSTALL / 'scara_dynamics' / 'lib' / 'scara_dynamics' / 'scara_container'
+CONTAINER = INSTALL / 'scara_bringup' / 'lib' / 'scara_bringup' / 'scara_container'
 NODES = {'robot': 'simulator,state', 'control': 'reference,controller'}
 WARM_UP = 10.0
 MS = 1_000_000

@@ -88,7 +88,7 @@ def _evaluate(bag: pathlib.Path, prior, truth) -> dict:
 def bench_identify(launch_options=()) -> dict:
     """``launch_options``: launch.sh's time options for the records (bench.sh identify
     --lockstep: 60 simulated seconds each, in whatever wall time they take)."""
-    from scara_kinematics.core.description import load_description
+    from scara_description.core.description import load_description
     from scara_kinematics.core.model import kinematic_model
     from scara_kinematics.core.workspace import workspace_maps
 

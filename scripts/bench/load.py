@@ -207,8 +207,8 @@ def bookkeeping_us() -> float:
     """Microseconds a 1 kHz answer pays for diagnostics whatever the period: the
     controller's received_state + record, and a stream's RateStats.tick."""
     sys.path.insert(0, str(ROOT / 'test'))
-    from scara_dynamics.nodes.controller_health import ControllerHealth
-    from scara_kinematics.core.description import load_description
+    from scara_control.nodes.controller_health import ControllerHealth
+    from scara_description.core.description import load_description
     from scara_runtime.diagnostics import RateStats
     from offline_run import supervised_law
 

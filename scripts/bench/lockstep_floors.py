@@ -65,10 +65,10 @@ def work_floor() -> dict:
     import numpy as np
     from run import per_call_us
     from scara_dynamics.core.backends import make_dynamics
-    from scara_dynamics.core.control_law import ComputedTorqueLaw
-    from scara_dynamics.core.profiles import SineProfile
+    from scara_control.core.control_law import ComputedTorqueLaw
+    from scara_control.core.profiles import SineProfile
     from scara_dynamics.core.simulator import JointSimulator, SimulatorSettings
-    from scara_kinematics.core.description import load_description
+    from scara_description.core.description import load_description
     from scara_runtime.bag.mcap_writer import BagWriter
     from scara_runtime.cdr import encoder
 
@@ -138,7 +138,7 @@ def _role(role: str, ticks: int) -> int:
     """One middleware-floor process: its DDS traffic, then its CPU over the timed ticks."""
     import rclpy
     from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
-    from scara_kinematics.core.description import load_description
+    from scara_description.core.description import load_description
     from scara_runtime.cdr import encoder
     from scara_runtime.qos import ANSWERED_QOS, PUBLISH_QOS, STREAM_QOS
 

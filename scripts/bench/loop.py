@@ -25,6 +25,7 @@ import sys
 import time
 
 import numpy as np
+from scara_bringup.suite import PACKAGE_OF
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CONFIG = ROOT / 'config' / 'scara.yaml'
@@ -33,7 +34,8 @@ TICK_NS = 1_000_000
 
 
 def _executable(name: str) -> str:
-    return str(INSTALL / 'scara_dynamics' / 'lib' / 'scara_dynamics' / name)
+    package = PACKAGE_OF[name]
+    return str(INSTALL / package / 'lib' / package / name)
 
 
 def _start(name: str, *args: str) -> subprocess.Popen:
@@ -51,7 +53,7 @@ def realtime_factor(integrator: str, seconds: float = 2.0, repeat: int = 5) -> f
     """Simulated seconds per wall second of the simulator core at 1 kHz (no ROS):
     the best of ``repeat`` runs of ``seconds`` simulated (as timeit does)."""
     from scara_dynamics.core.simulator import JointSimulator, SimulatorSettings
-    from scara_kinematics.core.description import load_description
+    from scara_description.core.description import load_description
 
     sim = JointSimulator(load_description(str(CONFIG)), SimulatorSettings(integrator))
     best = float('inf')
@@ -87,7 +89,7 @@ class Observer:
 
 
 def _stamp(msg) -> int:
-    from scara_kinematics.core.stamps import stamp_ns
+    from scara_runtime.messages.stamps import stamp_ns
 
     return stamp_ns(msg.header.stamp)
 

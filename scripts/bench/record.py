@@ -15,7 +15,7 @@ import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 HERE = pathlib.Path(__file__).resolve().parent
-RECORDER = ROOT / 'ros2_ws/install/scara_dynamics/lib/scara_dynamics/bag_recorder'
+RECORDER = ROOT / 'ros2_ws/install/scara_runtime/lib/scara_runtime/bag_recorder'
 #: (topics, rate of each in Hz)
 CASES = ((1, 1000.0), (1, 5000.0), (5, 1000.0))
 

@@ -46,7 +46,7 @@ def bench_kinematics() -> dict:
     import pinocchio as pin
     from scara_kinematics.core import inverse as ik
     from scara_kinematics.core.batch import forward_batch, inverse_batch, jacobian_batch
-    from scara_kinematics.core.description import load_description
+    from scara_description.core.description import load_description
     from scara_kinematics.core.forward import forward
     from scara_kinematics.core.jacobian import jacobian
     from scara_kinematics.core.model import kinematic_model
@@ -139,7 +139,7 @@ def show(group: str, result: dict) -> None:
 def bench_dynamics() -> dict:
     import pinocchio as pin
     from scara_dynamics.core.closed_form import ClosedFormDynamics
-    from scara_kinematics.core.description import load_description
+    from scara_description.core.description import load_description
     from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 
     robot = load_description(str(CONFIG))

@@ -23,7 +23,7 @@ def requests():
     from scara_interfaces.srv import ComputeDynamics, ComputeFK, ComputeIK, ComputeJacobian
     from std_srvs.srv import Trigger
 
-    from scara_kinematics.core.rotations import arm_quaternion
+    from scara_description.core.rotations import arm_quaternion
 
     pose = Pose()  # the tool pose at Q (DESIGN §1 sanity figures), gamma = 0.5
     pose.position.x, pose.position.y, pose.position.z = 0.601530, -0.307700, 0.318064

@@ -30,6 +30,7 @@ import tempfile
 import time
 
 import numpy as np
+from scara_bringup.suite import PACKAGE_OF
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CONFIG = ROOT / 'config' / 'scara.yaml'
@@ -100,13 +101,13 @@ def run_case(deployment: str, factor: str, seconds: float, hogs: int,
     busy = [_start([sys.executable, '-c', 'while True: pass']) for _ in range(hogs)]
     clock = LatestClock('bench_clock')
     if deployment == 'container':
-        processes = [_start([_executable('scara_dynamics', 'scara_container'), '--nodes',
+        processes = [_start([_executable('scara_bringup', 'scara_container'), '--nodes',
                              'reference,simulator,controller', '--record', str(bag),
                              *_ros(*overrides)])]
     else:
         processes = [_start([_executable('scara_runtime', 'bag_recorder'), str(bag),
                              *_ros('use_sim_time:=true')])]
-        processes += [_start([_executable('scara_dynamics', name), *_ros(*overrides)])
+        processes += [_start([_executable(PACKAGE_OF[name], name), *_ros(*overrides)])
                       for name in LOOP]
     try:
         deadline = time.monotonic() + 60.0 + seconds * 10.0

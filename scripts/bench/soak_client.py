@@ -19,8 +19,8 @@ import numpy as np
 import pinocchio as pin
 import rclpy
 from rclpy.executors import SingleThreadedExecutor
+from scara_description.core.description import load_description
 from scara_interfaces.srv import ComputeIK
-from scara_kinematics.core.description import load_description
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 from scara_runtime.services import ServiceTimeout, call, wait_for_service
 

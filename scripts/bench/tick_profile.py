@@ -26,19 +26,19 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 HOT = (
     ('scara_runtime.fixed_rate', 'FixedRate', 'run_due',
      'every tick of both schedules (all below)'),
-    ('scara_dynamics.nodes.reference_generator', 'ReferenceGenerator', 'on_tick',
+    ('scara_control.nodes.reference_generator', 'ReferenceGenerator', 'on_tick',
      'reference: sample, JointSetpoint, deliver to the controller'),
     ('scara_dynamics.nodes.joint_state_simulator', 'JointStateSimulator', 'on_tick',
      'simulator tick, incl. the deliveries of its JointState'),
     ('scara_dynamics.core.simulator', 'JointSimulator', 'step', '  RK4 step'),
-    ('scara_dynamics.nodes.computed_torque_controller', 'ComputedTorqueController',
+    ('scara_control.nodes.computed_torque_controller', 'ComputedTorqueController',
      'on_state', '  controller, incl. its publishes'),
-    ('scara_dynamics.core.supervisor', 'ControllerSupervisor', 'on_state',
+    ('scara_control.core.supervisor', 'ControllerSupervisor', 'on_state',
      '    supervisor + law'),
-    ('scara_dynamics.core.control_law', 'ComputedTorqueLaw', 'compute', '      law'),
-    ('scara_dynamics.nodes.computed_torque_controller', 'ComputedTorqueController',
+    ('scara_control.core.control_law', 'ComputedTorqueLaw', 'compute', '      law'),
+    ('scara_control.nodes.computed_torque_controller', 'ComputedTorqueController',
      'publish', '    effort_command + controller_state'),
-    ('scara_dynamics.nodes.state_publisher', 'StatePublisher', 'on_state',
+    ('scara_description.nodes.state_publisher', 'StatePublisher', 'on_state',
      '  state publisher (reads; /tf at 20 Hz)'),
     ('rclpy.publisher', 'Publisher', 'publish', 'rclpy publish (DDS write), any node'),
     ('scara_runtime.intra_process', 'Fanout', 'dds',
@@ -105,7 +105,7 @@ def main(argv: list[str]) -> int:
         import os
         os.kill(os.getpid(), signal.SIGINT)
     threading.Thread(target=report, daemon=True).start()
-    from scara_dynamics.nodes.container import main as container
+    from scara_bringup.container import main as container
     try:
         return container(['scara_container', '--nodes', 'reference,simulator,controller,state',
                           '--ros-args', '--params-file', str(ROOT / 'config' / 'scara.yaml'),

@@ -3,9 +3,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import CONFIG
+from scara_control.core.control_law import ComputedTorqueLaw, critically_damped
+from scara_description.core.description import load_description
 from scara_dynamics.core.backends import make_dynamics
-from scara_dynamics.core.control_law import ComputedTorqueLaw, critically_damped
-from scara_kinematics.core.description import load_description
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 from test_dynamics import random_robot, random_state
 

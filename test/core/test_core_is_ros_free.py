@@ -13,7 +13,8 @@ import sys
 from conftest import ROOT
 
 SRC = ROOT / 'ros2_ws' / 'src'
-PACKAGES = ('scara_runtime', 'scara_kinematics', 'scara_dynamics')
+PACKAGES = ('scara_runtime', 'scara_description', 'scara_kinematics', 'scara_dynamics',
+            'scara_control', 'scara_viz', 'scara_bringup')
 
 
 def _module(path) -> str:
@@ -29,15 +30,17 @@ def ros_free_modules() -> list[str]:
     # writer, reader (and its chunk reading) and playback schedule, the process's scheduling
     paths += [SRC / 'scara_runtime/scara_runtime' / name for name in (
         'fixed_rate.py', 'parameter_files.py', 'sim_time.py', 'realtime.py', 'bag/mcap_writer.py',
-        'bag/reader.py', 'bag/chunks.py', 'bag/playback.py')]
+        'bag/reader.py', 'bag/chunks.py', 'bag/playback.py', 'messages/checks.py',
+        'messages/joint_state.py', 'messages/stamps.py')]
     return [_module(p) for p in paths if p.name != '__init__.py']
 
 
 def test_every_core_module_is_found():
     found = ros_free_modules()
     # one module of each room's known members, so a broken discovery cannot pass
-    assert 'scara_kinematics.core.description' in found
-    assert 'scara_dynamics.core.supervisor' in found
+    assert 'scara_description.core.description' in found
+    assert 'scara_control.core.supervisor' in found
+    assert 'scara_runtime.messages.joint_state' in found
     assert len(found) >= 20
 
 
@@ -62,6 +65,7 @@ def test_every_entry_point_is_a_nodes_module_with_main():
             module, function = target.split(':')
             room = module.split('.')[1]
             assert room == 'nodes' or module in ('scara_runtime.bag.recorder',
-                                                 'scara_runtime.bag.player'), script
+                                                 'scara_runtime.bag.player',
+                                                 'scara_bringup.container'), script
             path = SRC / package / (module.replace('.', '/') + '.py')
             assert f'def {function}(' in path.read_text(), script

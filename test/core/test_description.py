@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 from conftest import CONFIG
-from scara_kinematics.core.description import (
-    ConfigError, from_parameters, load_description, parameters_from_yaml)
+from scara_description.core.description import (ConfigError, from_parameters, load_description,
+                                                parameters_from_yaml)
 
 
 @pytest.fixture(scope='module')

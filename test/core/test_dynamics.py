@@ -5,10 +5,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import CONFIG
+from scara_description.core.description import from_parameters, load_description
 from scara_dynamics.core.backends import make_dynamics
 from scara_dynamics.core.closed_form import ClosedFormDynamics
 from scara_dynamics.core.pinocchio_dynamics import PinocchioDynamics
-from scara_kinematics.core.description import from_parameters, load_description
 
 ROBOT = load_description(str(CONFIG))
 SEED = 4242

@@ -8,15 +8,14 @@ import numpy as np
 import pytest
 from conftest import CONFIG
 from offline_run import closed_loop
+from scara_control.core.excitation import condition_number
+from scara_control.core.profiles import ProfileError, checked_profile
+from scara_description.core.description import load_description
 from scara_dynamics.core.base_parameters import base_parameters
 from scara_dynamics.core.closed_form import ClosedFormDynamics
-from scara_dynamics.core.excitation import condition_number
 from scara_dynamics.core.identification import IdentificationError, identify, prepare
 from scara_dynamics.core.physical_parameters import complete, lowest_eigenvalues
-from scara_dynamics.core.profiles import ProfileError, checked_profile
-from scara_dynamics.core.regressor import (Regressor, pinocchio_regressor,
-                                           standard_parameters)
-from scara_kinematics.core.description import load_description
+from scara_dynamics.core.regressor import (Regressor, pinocchio_regressor, standard_parameters)
 
 PRIOR = load_description(str(CONFIG))
 TRUTH = PRIOR.replace(**{

@@ -3,8 +3,8 @@ from array import array
 
 import numpy as np
 import pytest
-from scara_kinematics.core.checks import InputError, NonFiniteInput
-from scara_kinematics.core.joint_state import JointStateReader, read_setpoint
+from scara_runtime.messages.checks import InputError, NonFiniteInput
+from scara_runtime.messages.joint_state import JointStateReader, read_setpoint
 
 JOINTS = ('joint_1', 'joint_2', 'joint_3', 'joint_4')
 

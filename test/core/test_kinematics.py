@@ -7,16 +7,16 @@ import pytest
 from conftest import CONFIG
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scara_description.core.description import load_description
+from scara_description.core.rotations import arm_rotation, quaternion_to_rotation
 from scara_kinematics.core import inverse as ik
 from scara_kinematics.core.batch import forward_batch, inverse_batch, jacobian_batch
-from scara_kinematics.core.description import load_description
 from scara_kinematics.core.dh import dh_chain
 from scara_kinematics.core.forward import forward, frames
 from scara_kinematics.core.jacobian import (condition_number, jacobian, jacobian_dot,
                                             jacobian_tool, manipulability, near_singular)
 from scara_kinematics.core.model import kinematic_model
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
-from scara_kinematics.core.rotations import arm_rotation, quaternion_to_rotation
 
 ROBOT = load_description(str(CONFIG))
 MODEL = kinematic_model(ROBOT)

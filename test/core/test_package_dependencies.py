@@ -28,7 +28,9 @@ def imported_top_levels(package: str) -> set[str]:
     return names - set(sys.stdlib_module_names) - {package, '__future__'}
 
 
-@pytest.mark.parametrize('package', ['scara_runtime', 'scara_kinematics', 'scara_dynamics'])
+@pytest.mark.parametrize('package', ['scara_runtime', 'scara_description', 'scara_kinematics',
+                                     'scara_dynamics', 'scara_control', 'scara_viz',
+                                     'scara_bringup'])
 def test_every_import_is_declared(package):
     declared = set(re.findall(r'<(?:exec_)?depend>([\w-]+)</', (SRC / package / 'package.xml')
                               .read_text()))

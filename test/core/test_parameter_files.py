@@ -2,7 +2,7 @@
 was set, and rcl's error text as one line (the strings below are rcl's, as printed by the
 Jazzy wheels)."""
 import pytest
-from scara_dynamics.nodes import layered_parameter_files
+from scara_bringup.suite import layered_parameter_files
 from scara_runtime.parameter_files import (ParameterFileError, applies, check_readable,
                                            located_parameters, params_file_arguments,
                                            rcl_error_line, where_set)

@@ -4,8 +4,8 @@ import math
 import numpy as np
 import pytest
 from conftest import CONFIG
-from scara_dynamics.core.profiles import ProfileError, check_profile, make_profile
-from scara_kinematics.core.description import load_description
+from scara_control.core.profiles import ProfileError, check_profile, make_profile
+from scara_description.core.description import load_description
 from scara_kinematics.core.forward import forward
 from scara_kinematics.core.model import kinematic_model
 

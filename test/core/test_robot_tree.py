@@ -2,11 +2,11 @@
 FK; rpy quaternions equal URDF's rotation Rz(yaw) Ry(pitch) Rx(roll)."""
 import numpy as np
 from conftest import CONFIG
-from scara_dynamics.core.robot_tree import joint_transform, tree_joints
-from scara_kinematics.core.description import load_description, rpy_matrix
+from scara_description.core.description import load_description, rpy_matrix
+from scara_description.core.robot_tree import joint_transform, tree_joints
+from scara_description.core.rotations import quaternion_to_rotation, rpy_quaternion
 from scara_kinematics.core.forward import forward, frames
 from scara_kinematics.core.model import kinematic_model
-from scara_kinematics.core.rotations import quaternion_to_rotation, rpy_quaternion
 
 ROBOT = load_description(str(CONFIG))
 MODEL = kinematic_model(ROBOT)

@@ -2,7 +2,7 @@
 import math
 
 import numpy as np
-from scara_dynamics.core.setpoints import SetpointBuffer
+from scara_kinematics.core.setpoints import SetpointBuffer
 
 W = 2 * math.pi * 0.5
 A = np.array([0.05, 0.5, 0.5, 0.02])

@@ -4,9 +4,9 @@ import math
 import numpy as np
 import pytest
 from conftest import CONFIG
+from scara_description.core.description import load_description
 from scara_dynamics.core.closed_form import ClosedFormDynamics
 from scara_dynamics.core.simulator import JointSimulator, SimulatorSettings
-from scara_kinematics.core.description import load_description
 
 ROBOT = load_description(str(CONFIG))
 G = 9.80665

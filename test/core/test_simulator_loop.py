@@ -7,12 +7,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import CONFIG
-from scara_dynamics.core.profiles import make_profile
+from scara_control.core.profiles import make_profile
+from scara_description.core.description import load_description
 from scara_dynamics.core.simulator import JointSimulator
 from scara_dynamics.core.simulator_loop import CATCH_UP_LIMIT, SimulatorLoop
-from scara_kinematics.core.checks import InputError
-from scara_kinematics.core.description import load_description
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
+from scara_runtime.messages.checks import InputError
 
 ROBOT = load_description(str(CONFIG))
 MS = 1_000_000

@@ -5,13 +5,13 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import CONFIG
+from scara_control.core.control_law import ComputedTorqueLaw
+from scara_control.core.supervisor import ControllerSettings, ControllerSupervisor
+from scara_control.core.trajectory import TrajectoryError
+from scara_description.core.description import load_description
 from scara_dynamics.core.backends import make_dynamics
-from scara_dynamics.core.control_law import ComputedTorqueLaw
-from scara_dynamics.core.supervisor import ControllerSettings, ControllerSupervisor
-from scara_dynamics.core.trajectory import TrajectoryError
-from scara_kinematics.core.checks import InputError
-from scara_kinematics.core.description import load_description
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
+from scara_runtime.messages.checks import InputError
 
 ROBOT = load_description(str(CONFIG))
 MODEL = build_pinocchio_model(ROBOT)

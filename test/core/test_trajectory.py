@@ -1,7 +1,7 @@
 """Joint-trajectory splines: boundary conditions of each degree, continuity, the hold."""
 import numpy as np
 import pytest
-from scara_dynamics.core.trajectory import JointTrajectorySpline, TrajectoryError
+from scara_control.core.trajectory import JointTrajectorySpline, TrajectoryError
 
 START = (np.array([0.1, 0.2, -0.3, 0.05]), np.array([0.05, -0.2, 0.1, 0.0]),
          np.array([0.0, 0.5, -0.4, 0.0]))

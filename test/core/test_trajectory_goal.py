@@ -5,12 +5,11 @@ import math
 import numpy as np
 import pytest
 from conftest import CONFIG
-from scara_dynamics.core.trajectory_goal import (GOAL_TOLERANCE_VIOLATED, INVALID_GOAL,
-                                                 INVALID_JOINTS, OLD_HEADER_TIMESTAMP,
-                                                 PATH_TOLERANCE_VIOLATED, SUCCESSFUL, GoalError,
-                                                 GoalMonitor, JointPoint, Tolerances,
-                                                 check_goal)
-from scara_kinematics.core.description import load_description
+from scara_control.core.trajectory_goal import (GOAL_TOLERANCE_VIOLATED, INVALID_GOAL,
+                                                INVALID_JOINTS, OLD_HEADER_TIMESTAMP,
+                                                PATH_TOLERANCE_VIOLATED, SUCCESSFUL, GoalError,
+                                                GoalMonitor, JointPoint, Tolerances, check_goal)
+from scara_description.core.description import load_description
 
 ROBOT = load_description(str(CONFIG))
 NAMES = list(ROBOT.joint_names)

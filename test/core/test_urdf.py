@@ -6,8 +6,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from conftest import CONFIG, ROOT
+from scara_description.core.description import load_description
 from scara_dynamics.core.pinocchio_dynamics import PinocchioDynamics
-from scara_kinematics.core.description import load_description
 
 URDF = ROOT / 'config' / 'scara.urdf'
 

@@ -6,7 +6,7 @@ import sys
 
 import numpy as np
 from conftest import CONFIG, ROOT
-from scara_kinematics.core.description import load_description
+from scara_description.core.description import load_description
 from scara_kinematics.core.model import kinematic_model
 from scara_kinematics.core.workspace import task_measures, workspace_maps
 

@@ -17,11 +17,11 @@ EXECUTABLES = [('scara_kinematics', 'kinematics_server'),
                ('scara_kinematics', 'jacobian_publisher'),
                ('scara_dynamics', 'dynamics_server'),
                ('scara_dynamics', 'joint_state_simulator'),
-               ('scara_dynamics', 'reference_generator'),
-               ('scara_dynamics', 'computed_torque_controller'),
-               ('scara_dynamics', 'state_publisher'),
-               ('scara_dynamics', 'viewer'),
-               ('scara_dynamics', 'scara_container'),
+               ('scara_control', 'reference_generator'),
+               ('scara_control', 'computed_torque_controller'),
+               ('scara_description', 'state_publisher'),
+               ('scara_viz', 'viewer'),
+               ('scara_bringup', 'scara_container'),
                ('scara_runtime', 'bag_recorder')]
 #: A parameter of each node set to a string where it takes a number (or a number for a
 #: string), and the words of its answer.
@@ -95,7 +95,7 @@ def test_a_value_of_the_wrong_type_names_its_file_line_and_parameter(tmp_path, p
 def test_a_bad_robot_value_names_its_file_and_line(tmp_path):
     path = params(tmp_path, 'arm.yaml', '/**:\n  ros__parameters:\n    robot:\n      dh:\n'
                   '        a: [0.0, 0.4]\n')
-    line = one_line(run(command('scara_dynamics', 'computed_torque_controller',
+    line = one_line(run(command('scara_control', 'computed_torque_controller',
                                 '--params-file', path)))
     assert f'{path}:5: robot.dh.a = [0.0, 0.4]: expected 4 values, got 2' in line, line
 

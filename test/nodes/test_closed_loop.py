@@ -15,12 +15,13 @@ import pytest
 from builtin_interfaces.msg import Duration
 from conftest import CONFIG
 from ros_support import NodeProcess, stamp_of
+from scara_bringup.suite import PACKAGE_OF
+from scara_control.core.control_law import ComputedTorqueLaw, critically_damped
+from scara_control.core.profiles import make_profile
+from scara_description.core.description import load_description
 from scara_dynamics.core.backends import make_dynamics
-from scara_dynamics.core.control_law import ComputedTorqueLaw, critically_damped
-from scara_dynamics.core.profiles import make_profile
 from scara_dynamics.core.simulator import JointSimulator
 from scara_interfaces.msg import ControllerState, JointSetpoint
-from scara_kinematics.core.description import load_description
 from scara_runtime.qos import STREAM_QOS
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -55,7 +56,7 @@ class Loop:
 
     def start(self, name, *args, params=()):
         extra = [a for p in params for a in ('--params-file', str(p))]
-        process = NodeProcess('scara_dynamics', name, *extra, *LOCKSTEP, log_dir=self.log_dir,
+        process = NodeProcess(PACKAGE_OF[name], name, *extra, *LOCKSTEP, log_dir=self.log_dir,
                               arguments=args)
         self.processes.append(process)
         return process
@@ -296,13 +297,13 @@ def test_with_the_model_20_percent_heavy_tracking_is_bounded_and_reported(loop, 
     (['--frobnicate'], 'unrecognized arguments: --frobnicate'),
 ])
 def test_the_container_refuses_bad_arguments(args, words, tmp_path):
-    node = NodeProcess('scara_dynamics', 'scara_container', log_dir=tmp_path, arguments=args)
+    node = NodeProcess('scara_bringup', 'scara_container', log_dir=tmp_path, arguments=args)
     node.process.wait(30)
     assert node.process.returncode == 2 and words in node.output(), node.output()
 
 
 def test_a_bad_parameter_stops_the_container_naming_it(tmp_path):
-    node = NodeProcess('scara_dynamics', 'scara_container', '-p', 'mode:=flying',
+    node = NodeProcess('scara_bringup', 'scara_container', '-p', 'mode:=flying',
                        log_dir=tmp_path, arguments=['--nodes', 'simulator'])
     node.process.wait(30)
     assert node.process.returncode == 2 and "mode = 'flying'" in node.output(), node.output()

@@ -10,11 +10,11 @@ import pytest
 from builtin_interfaces.msg import Duration
 from conftest import CONFIG
 from ros_support import set_parameters, stamp_of
+from scara_description.core.description import load_description
 from scara_interfaces.msg import ControllerState, JointSetpoint
-from scara_kinematics.core.description import load_description
-from scara_kinematics.core.stamps import set_stamp
-from scara_runtime.qos import STREAM_QOS
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
+from scara_runtime.messages.stamps import set_stamp
+from scara_runtime.qos import STREAM_QOS
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
@@ -104,7 +104,7 @@ class Link:
 
 @pytest.fixture(scope='module')
 def link(ros_client, start_node, capture):
-    controller = start_node('scara_dynamics', 'computed_torque_controller')
+    controller = start_node('scara_control', 'computed_torque_controller')
     link = Link(ros_client, capture)
     link.controller = controller
     return link

@@ -88,7 +88,7 @@ def test_a_stream_reports_its_rate_and_a_stall_is_said(start_node, capture):
     import signal
 
     rx = capture({'/diagnostics': DiagnosticArray}, 'diagnostics_rate')
-    reference = start_node('scara_dynamics', 'reference_generator', '-p',
+    reference = start_node('scara_control', 'reference_generator', '-p',
                            'diagnostics.period:=1.0')
     name = 'reference_generator: rate'
     deadline = time.monotonic() + 20
@@ -149,8 +149,8 @@ def test_the_controllers_loop_report_counts_its_period():
     import numpy as np
     from conftest import CONFIG
     from offline_run import supervised_law
-    from scara_dynamics.nodes.controller_health import ControllerHealth
-    from scara_kinematics.core.description import load_description
+    from scara_control.nodes.controller_health import ControllerHealth
+    from scara_description.core.description import load_description
 
     robot = load_description(str(CONFIG))
     sup = supervised_law(robot)
@@ -197,8 +197,8 @@ def test_answers_from_old_joint_states_are_late_and_many_are_an_error():
     import numpy as np
     from conftest import CONFIG
     from offline_run import supervised_law
-    from scara_dynamics.nodes.controller_health import ControllerHealth
-    from scara_kinematics.core.description import load_description
+    from scara_control.nodes.controller_health import ControllerHealth
+    from scara_description.core.description import load_description
 
     robot = load_description(str(CONFIG))
     sup = supervised_law(robot)
@@ -229,8 +229,8 @@ def test_the_controller_reports_its_loop_and_a_lost_reference_is_an_error(start_
     output goes safe and the status says ERROR, with the reason, within 3 s."""
     rx = capture({'/diagnostics': DiagnosticArray}, 'diagnostics_loop')
     start_node('scara_dynamics', 'joint_state_simulator', namespace='/health')
-    reference = start_node('scara_dynamics', 'reference_generator', namespace='/health')
-    start_node('scara_dynamics', 'computed_torque_controller', '-p', 'diagnostics.period:=0.5',
+    reference = start_node('scara_control', 'reference_generator', namespace='/health')
+    start_node('scara_control', 'computed_torque_controller', '-p', 'diagnostics.period:=0.5',
                namespace='/health')
 
     def reports():

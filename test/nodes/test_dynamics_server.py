@@ -4,9 +4,9 @@ import math
 import numpy as np
 import pytest
 from conftest import CONFIG
+from scara_description.core.description import load_description
 from scara_dynamics.core.pinocchio_dynamics import PinocchioDynamics
 from scara_interfaces.srv import ComputeDynamics
-from scara_kinematics.core.description import load_description
 from ros_support import service_client
 from scara_runtime.services import call
 

@@ -15,10 +15,11 @@ from builtin_interfaces.msg import Duration
 from control_msgs.action import FollowJointTrajectory
 from control_msgs.msg import JointComponentTolerance, JointTolerance
 from conftest import CONFIG
+from scara_bringup.suite import PACKAGE_OF
 from scara_interfaces.msg import ControllerState
 from ros_support import action_client, stamp_of
-from scara_kinematics.core.description import load_description
-from scara_kinematics.core.stamps import set_stamp
+from scara_description.core.description import load_description
+from scara_runtime.messages.stamps import set_stamp
 from scara_runtime.qos import STREAM_QOS
 from sensor_msgs.msg import JointState
 from trajectory_msgs.msg import (JointTrajectory, JointTrajectoryPoint, MultiDOFJointTrajectory,
@@ -78,7 +79,7 @@ class Arm:
 
 @pytest.fixture(scope='module')
 def arm(ros_client, start_node, capture):
-    start_node('scara_dynamics', 'scara_container', '-p', 'use_sim_time:=true',
+    start_node('scara_bringup', 'scara_container', '-p', 'use_sim_time:=true',
                '-p', 'clock.publish:=true', '-p', 'lockstep:=true',
                arguments=['--nodes', 'reference,simulator,controller'])
     return Arm(ros_client, capture)
@@ -328,7 +329,7 @@ def test_a_trajectory_message_preempts_the_active_goal(arm):
 def test_the_processes_deployment_serves_the_action_too(ros_client, start_node):
     # the controller in a process of its own, on the suite's executor as in the container
     for name in ('reference_generator', 'joint_state_simulator', 'computed_torque_controller'):
-        start_node('scara_dynamics', name, namespace='/fjt_processes')
+        start_node(PACKAGE_OF[name], name, namespace='/fjt_processes')
     node, executor = ros_client
     client = action_client(ros_client, FollowJointTrajectory,
                            '/fjt_processes/computed_torque_controller/follow_joint_trajectory',

@@ -39,7 +39,7 @@ def connect_client(deadline: float):
 
 @pytest.fixture(scope='module')
 def server(start_node):
-    container = start_node('scara_dynamics', 'scara_container', '-p', f'port:={PORT}',
+    container = start_node('scara_bringup', 'scara_container', '-p', f'port:={PORT}',
                            arguments=['--nodes', 'reference,simulator,controller,state,foxglove'])
     connect_client(time.monotonic() + 60.0).close()
     return container
@@ -120,7 +120,7 @@ def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(server, cl
 
 
 def test_the_urdf_is_served_as_an_asset(client):
-    client.send(json.dumps({'op': 'fetchAsset', 'uri': 'package://scara_dynamics/urdf/'
+    client.send(json.dumps({'op': 'fetchAsset', 'uri': 'package://scara_description/urdf/'
                             'scara.urdf', 'requestId': 7}))
     deadline = time.monotonic() + 10.0
     while True:

@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from conftest import CONFIG
 from rosgraph_msgs.msg import Clock
+from scara_description.core.description import load_description
 from scara_interfaces.msg import ControllerState, JointSetpoint
-from scara_kinematics.core.description import load_description
-from scara_kinematics.core.stamps import set_stamp
+from scara_runtime.messages.stamps import set_stamp
 from scara_runtime.qos import STREAM_QOS
 from sensor_msgs.msg import JointState
 
@@ -72,9 +72,9 @@ class HostileClock:
 
 @pytest.fixture(scope='module')
 def hostile(ros_client, start_node, capture):
-    controller = start_node('scara_dynamics', 'computed_torque_controller', *SIM,
+    controller = start_node('scara_control', 'computed_torque_controller', *SIM,
                             namespace='/hostile')
-    reference = start_node('scara_dynamics', 'reference_generator', *SIM,
+    reference = start_node('scara_control', 'reference_generator', *SIM,
                            namespace='/reference_under_test')
     clock = HostileClock(ros_client, capture)
     # discovery completes on each side in its own time (an answer can be lost while the

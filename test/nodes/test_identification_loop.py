@@ -13,7 +13,7 @@ import pytest
 import yaml
 from conftest import ROOT
 from ros_support import NodeProcess
-from scara_kinematics.core.description import flatten, from_parameters
+from scara_description.core.description import flatten, from_parameters
 from test_closed_loop import TRANSIENT, Loop
 
 pytestmark = pytest.mark.ros

@@ -10,9 +10,9 @@ import pytest
 from conftest import CONFIG, ROOT
 from offline_run import closed_loop
 from rosbags.typesys import Stores, get_typestore
+from scara_control.core.profiles import checked_profile
+from scara_description.core.description import load_description
 from scara_runtime.bag.mcap_writer import BagWriter, message_definition, share_msg_reader
-from scara_dynamics.core.profiles import checked_profile
-from scara_kinematics.core.description import load_description
 
 TYPESTORE = get_typestore(Stores.ROS2_JAZZY)
 JOINT_STATE = 'sensor_msgs/msg/JointState'

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from conftest import CONFIG
 from rclpy.qos import QoSProfile, ReliabilityPolicy
+from scara_description.core.description import load_description
 from scara_interfaces.msg import JacobianStamped
-from scara_kinematics.core.description import load_description
 from scara_kinematics.core.jacobian import jacobian, jacobian_dot
 from scara_kinematics.core.model import kinematic_model
 from sensor_msgs.msg import JointState

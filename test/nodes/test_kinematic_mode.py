@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 from conftest import CONFIG
 from ros_support import stamp_of
+from scara_description.core.description import load_description
 from scara_dynamics.core.closed_form import ClosedFormDynamics
 from scara_interfaces.msg import JointSetpoint
-from scara_kinematics.core.description import load_description
 from sensor_msgs.msg import JointState
 
 pytestmark = pytest.mark.ros
@@ -37,7 +37,7 @@ def following(rx, timeout=20.0) -> int:
 
 def test_reported_effort_is_the_inverse_dynamics_along_the_reference(start_node, capture):
     start_node('scara_dynamics', 'joint_state_simulator', '-p', 'mode:=kinematic')
-    start_node('scara_dynamics', 'reference_generator')
+    start_node('scara_control', 'reference_generator')
     rx = capture({'/scara/joint_states': JointState, '/scara/reference': JointSetpoint})
     rx.wait_for_publishers()
     rx.wait_for('/scara/joint_states', 10)

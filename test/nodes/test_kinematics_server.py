@@ -4,9 +4,9 @@ import math
 import numpy as np
 import pytest
 from conftest import CONFIG
+from scara_description.core.description import load_description
 from scara_interfaces.srv import ComputeFK, ComputeIK, ComputeJacobian
 from scara_kinematics.core import inverse as ik
-from scara_kinematics.core.description import load_description
 from scara_kinematics.core.forward import forward
 from scara_kinematics.core.jacobian import jacobian
 from scara_kinematics.core.model import kinematic_model

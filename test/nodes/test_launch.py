@@ -176,11 +176,11 @@ def test_print_params_shows_the_subset():
 
 
 def test_the_launch_file_names_what_exists():
-    path = ROOT / 'ros2_ws/src/scara_dynamics/launch/scara.launch.py'
+    path = ROOT / 'ros2_ws/src/scara_bringup/launch/scara.launch.py'
     source = path.read_text()
     # one node table: the launch file, scripts/launch.py and the container all read SUITE
-    from scara_dynamics.nodes import SUITE
-    imports_suite = re.compile(r'^from scara_dynamics\.nodes import [^\n]*\bSUITE\b', re.M)
+    from scara_bringup.suite import SUITE
+    imports_suite = re.compile(r'^from scara_bringup\.suite import [^\n]*\bSUITE\b', re.M)
     assert imports_suite.search(source)
     assert imports_suite.search((ROOT / 'scripts/launch.py').read_text())
     for node in SUITE:
@@ -190,13 +190,14 @@ def test_the_launch_file_names_what_exists():
         setup = (ROOT / 'ros2_ws/src' / node.package / 'setup.py').read_text()
         assert f"'{node.executable} = {module}:main'" in setup, node
         assert node.node_class().__module__ == module
-    assert (INSTALL / 'scara_dynamics/lib/scara_dynamics/scara_container').exists()
+    assert (INSTALL / 'scara_bringup/lib/scara_bringup/scara_container').exists()
     # the parameters it overrides are declared by the nodes
     source = path.read_text()
-    for parameter, module in (('mode', 'joint_state_simulator'),
-                              ('profile', 'reference_generator')):
+    for parameter, module in (('mode', 'scara_dynamics/nodes/joint_state_simulator'),
+                              ('profile', 'scara_control/nodes/reference_generator')):
         assert f"'{parameter}': LaunchConfiguration" in source
-        code = (ROOT / f'ros2_ws/src/scara_dynamics/scara_dynamics/nodes/{module}.py').read_text()
+        package = module.split('/')[0]
+        code = (ROOT / f'ros2_ws/src/{package}/{module}.py').read_text()
         assert f"'{parameter}'" in code
     for argument in ('params_file', 'default_params', 'namespace', 'mode', 'profile', 'record',
                      'deployment', 'use_sim_time', 'lockstep', 'autostart', 'realtime_priority'):
@@ -208,8 +209,8 @@ def test_the_launch_file_names_what_exists():
         assert f"'{parameter}': " in source and f"'{parameter}', " in simulator
     # its files are layered as launch.sh layers them, by the same function
     assert 'layered_parameter_files(' in source
-    assert (INSTALL / 'scara_dynamics/share/scara_dynamics/launch/scara.launch.py').exists()
-    assert (INSTALL / 'scara_dynamics/share/scara_dynamics/config/scara.yaml').exists()
+    assert (INSTALL / 'scara_bringup/share/scara_bringup/launch/scara.launch.py').exists()
+    assert (INSTALL / 'scara_description/share/scara_description/config/scara.yaml').exists()
 
 
 def test_a_loop_the_machine_cannot_keep_is_said_in_one_line(tmp_path, start_launch):

@@ -16,8 +16,8 @@ from lifecycle_msgs.msg import Transition, TransitionEvent
 from lifecycle_msgs.srv import ChangeState, GetState
 from ros_support import service_client, stamp_of
 from rosgraph_msgs.msg import Clock
+from scara_description.core.description import load_description
 from scara_interfaces.msg import ControllerState, JointSetpoint
-from scara_kinematics.core.description import load_description
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool
@@ -89,7 +89,7 @@ def test_each_transition_a_state_does_not_allow_is_refused_and_the_node_lives_on
     name = f'{NS}/reference_generator'
     rx = capture({f'{NS}/reference': JointSetpoint, '/diagnostics': DiagnosticArray,
                   f'{name}/transition_event': TransitionEvent}, 'refusals')
-    node = nodes('scara_dynamics', 'reference_generator', *UNMANAGED,
+    node = nodes('scara_control', 'reference_generator', *UNMANAGED,
                  '-p', 'diagnostics.period:=0.2')
     managed = Lifecycle(ros_client, name)  # (its probe, id 0 with no label, is refused)
     # rcl's transition_event publisher matched with the capture before the first event
@@ -158,8 +158,8 @@ def test_the_inactive_controller_holds_and_an_activated_one_starts_from_where_th
     rx = capture({f'{NS}/joint_states': JointState, f'{NS}/effort_command': Float64MultiArray,
                   f'{NS}/controller_state': ControllerState}, 'holding')
     nodes('scara_dynamics', 'joint_state_simulator')
-    nodes('scara_dynamics', 'reference_generator')
-    controller = nodes('scara_dynamics', 'computed_torque_controller', *UNMANAGED)
+    nodes('scara_control', 'reference_generator')
+    controller = nodes('scara_control', 'computed_torque_controller', *UNMANAGED)
     managed = Lifecycle(ros_client, f'{NS}/computed_torque_controller')
     rx.wait_for(f'{NS}/joint_states', 500)
     time.sleep(0.5)

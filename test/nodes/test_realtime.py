@@ -46,7 +46,7 @@ def publishes(capture, name: str) -> None:
 
 
 def test_every_thread_of_the_process_runs_under_sched_fifo(start_node, capture):
-    node = start_node('scara_dynamics', 'reference_generator', '-p', 'realtime_priority:=7')
+    node = start_node('scara_control', 'reference_generator', '-p', 'realtime_priority:=7')
     said(node, 'SCHED_FIFO 7: the')
     publishes(capture, 'rt_reference')
     # the DDS threads made before the priority was set, and the executor's wait thread
@@ -70,7 +70,7 @@ def test_every_thread_of_the_process_runs_under_sched_fifo(start_node, capture):
 def test_under_simulated_time_it_is_not_applied(start_node):
     """In lockstep the loop runs flat out: at real-time priority it would hold the cores
     (startup.apply_realtime says why it is not applied)."""
-    node = start_node('scara_dynamics', 'reference_generator', '-p', 'realtime_priority:=7',
+    node = start_node('scara_control', 'reference_generator', '-p', 'realtime_priority:=7',
                       '-p', 'use_sim_time:=true')
     said(node, 'realtime_priority 7 not applied: under use_sim_time')
     assert policies(node.process.pid) == {(os.SCHED_OTHER, 0)}
@@ -86,7 +86,7 @@ def test_a_priority_the_kernel_refuses_is_said_and_the_node_runs_on(tmp_path, ca
         prefix += ['setpriv', '--bounding-set', '-sys_nice']
     log = open(tmp_path / 'reference.log', 'w+b')
     process = subprocess.Popen(
-        [*prefix, str(executable('scara_dynamics', 'reference_generator')), '--ros-args',
+        [*prefix, str(executable('scara_control', 'reference_generator')), '--ros-args',
          '--params-file', str(CONFIG), '-r', f'__ns:={NAMESPACE}', '-p',
          'realtime_priority:=7'], stdout=log, stderr=subprocess.STDOUT)
 
@@ -107,7 +107,7 @@ def test_a_priority_the_kernel_refuses_is_said_and_the_node_runs_on(tmp_path, ca
 
 def test_a_priority_out_of_range_is_refused_at_start():
     result = subprocess.run(
-        [str(executable('scara_dynamics', 'reference_generator')), '--ros-args',
+        [str(executable('scara_control', 'reference_generator')), '--ros-args',
          '--params-file', str(CONFIG), '-r', f'__ns:={NAMESPACE}', '-p',
          'realtime_priority:=100'], capture_output=True, text=True, timeout=60)
     assert result.returncode == 2, result.stdout + result.stderr

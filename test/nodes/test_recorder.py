@@ -116,7 +116,7 @@ def test_hidden_topics_only_when_asked_and_what_cannot_be_recorded_is_named_once
     and it is named once over 3 s of discovery polls (every 0.2 s), not each time."""
     import os
     namespace = f'/hidden_{int(hidden)}'
-    controller = NodeProcess('scara_dynamics', 'computed_torque_controller',
+    controller = NodeProcess('scara_control', 'computed_torque_controller',
                              namespace=namespace, log_dir=tmp_path)
     bag = tmp_path / 'bag'
     prefixes = [p for p in os.environ['AMENT_PREFIX_PATH'].split(':')

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from conftest import CONFIG
 from ros_support import NodeProcess, stamp_of
+from scara_description.core.description import load_description
 from scara_interfaces.msg import JointSetpoint
-from scara_kinematics.core.description import load_description
 
 pytestmark = pytest.mark.ros
 ROBOT = load_description(str(CONFIG))
@@ -24,7 +24,7 @@ def collect(capture, seconds, name='ref'):
 
 
 def test_default_sine_is_consistent_and_within_its_swing(start_node, capture):
-    start_node('scara_dynamics', 'reference_generator')
+    start_node('scara_control', 'reference_generator')
     msgs = collect(capture, 0.6)
     assert msgs[0].name == list(ROBOT.joint_names)
     t = np.array([stamp_of(m) for m in msgs])
@@ -45,7 +45,7 @@ def test_default_sine_is_consistent_and_within_its_swing(start_node, capture):
 
 def test_quintic_and_cartesian_defaults_start(tmp_path):
     for profile in ('quintic', 'cartesian'):
-        node = NodeProcess('scara_dynamics', 'reference_generator', '-p', f'profile:={profile}',
+        node = NodeProcess('scara_control', 'reference_generator', '-p', f'profile:={profile}',
                            '-r', f'__ns:=/{profile}_defaults', log_dir=tmp_path)
         started = f'{profile} reference at 1000 Hz (4 s, then holds)'
         deadline = time.monotonic() + 20.0
@@ -59,7 +59,7 @@ def test_quintic_and_cartesian_defaults_start(tmp_path):
 
 def test_a_quintic_from_parameters_ends_at_its_waypoint(start_node, capture):
     waypoint = [0.2, 0.5, -0.5, 0.1]
-    start_node('scara_dynamics', 'reference_generator', '-p', 'profile:=quintic',
+    start_node('scara_control', 'reference_generator', '-p', 'profile:=quintic',
                '-p', f'quintic.waypoints:={waypoint}', '-p', 'quintic.durations:=[0.5]',
                '-r', '__node:=quintic_reference', namespace='/quintic')
     rx_msgs = collect_topic(capture, '/quintic/reference', 3.0)
@@ -87,7 +87,7 @@ def collect_topic(capture, topic, seconds):
     (['-p', 'rate_hz:=0.0'], 'rate_hz'),
 ])
 def test_bad_profiles_stop_the_node_with_the_reason(args, words, tmp_path):
-    node = NodeProcess('scara_dynamics', 'reference_generator', *args, log_dir=tmp_path)
+    node = NodeProcess('scara_control', 'reference_generator', *args, log_dir=tmp_path)
     node.process.wait(30)
     assert node.process.returncode == 2
     assert words in node.output(), node.output()
@@ -97,7 +97,7 @@ def test_the_sine_is_set_live_and_a_sine_that_leaves_the_limits_is_refused(
         start_node, capture, ros_client):
     from ros_support import set_parameters
 
-    start_node('scara_dynamics', 'reference_generator', namespace='/live_ref')
+    start_node('scara_control', 'reference_generator', namespace='/live_ref')
     node = '/live_ref/reference_generator'
     rx = capture({'/live_ref/reference': JointSetpoint}, 'live_ref')
     rx.wait_for_publishers()

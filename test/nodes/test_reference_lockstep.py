@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from rosgraph_msgs.msg import Clock
 from scara_interfaces.msg import JointSetpoint
-from scara_kinematics.core.stamps import set_stamp
+from scara_runtime.messages.stamps import set_stamp
 from ros_support import stamp_of
 
 pytestmark = pytest.mark.ros
@@ -25,7 +25,7 @@ def test_a_late_subscriber_gets_the_setpoints_of_a_clock_that_stands_still(
     clock = node.create_publisher(Clock, '/clock', 10)
     held = Clock()
     set_stamp(held.clock, 0)  # the origin of simulated time, and it stays there
-    reference = start_node('scara_dynamics', 'reference_generator', '-p', 'use_sim_time:=true',
+    reference = start_node('scara_control', 'reference_generator', '-p', 'use_sim_time:=true',
                            '-p', 'lockstep:=true', namespace=NAMESPACE)
     first = capture({TOPIC: JointSetpoint}, 'reflock_first')
     deadline = time.monotonic() + 30.0

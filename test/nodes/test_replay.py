@@ -181,8 +181,8 @@ def test_another_arms_bag_is_seen_through_remap_and_identified(tmp_path, capture
 
     from conftest import CONFIG
     from offline_run import closed_loop
-    from scara_dynamics.core.profiles import checked_profile
-    from scara_kinematics.core.description import load_description
+    from scara_control.core.profiles import checked_profile
+    from scara_description.core.description import load_description
 
     prior = load_description(str(CONFIG))
     arm = tmp_path / 'arm.yaml'

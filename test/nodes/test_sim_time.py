@@ -12,7 +12,7 @@ import pytest
 from ros_support import service_client, stamp_of
 from rosgraph_msgs.msg import Clock
 from scara_interfaces.srv import StepSimulation
-from scara_kinematics.core.stamps import stamp_ns
+from scara_runtime.messages.stamps import stamp_ns
 from scara_runtime.qos import STREAM_QOS
 from scara_runtime.services import call
 from sensor_msgs.msg import JointState

@@ -6,7 +6,7 @@ import time
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from rosgraph_msgs.msg import Clock
-from scara_kinematics.core.stamps import set_stamp, stamp_ns
+from scara_runtime.messages.stamps import set_stamp, stamp_ns
 
 pytestmark = pytest.mark.ros
 S = 1_000_000_000

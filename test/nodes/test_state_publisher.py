@@ -7,10 +7,10 @@ import pytest
 from conftest import CONFIG, ROOT
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from ros_support import set_parameters, stamp_of
-from scara_kinematics.core.description import load_description
+from scara_description.core.description import load_description
+from scara_description.core.rotations import quaternion_to_rotation
 from scara_kinematics.core.forward import forward
 from scara_kinematics.core.model import kinematic_model
-from scara_kinematics.core.rotations import quaternion_to_rotation
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
@@ -33,7 +33,7 @@ def homogeneous(transform) -> np.ndarray:
 @pytest.fixture(scope='module')
 def running(start_node, capture):
     started = time.monotonic()
-    start_node('scara_dynamics', 'scara_container',
+    start_node('scara_bringup', 'scara_container',
                arguments=['--nodes', 'reference,simulator,controller,state'])
     rx = capture({'/tf': TFMessage, '/scara/joint_states': JointState}, 'tf')
     rx.wait_for_publishers(30.0)
@@ -107,7 +107,7 @@ def test_robot_description_is_a_read_only_parameter(running, ros_client):
 
 
 def test_frame_prefix_names_every_frame(start_node, capture):
-    start_node('scara_dynamics', 'state_publisher', '-p', 'frame_prefix:=arm1/',
+    start_node('scara_description', 'state_publisher', '-p', 'frame_prefix:=arm1/',
                namespace='/prefixed')
     node = start_node('scara_dynamics', 'joint_state_simulator', namespace='/prefixed')
     rx = capture({'/tf': TFMessage}, 'prefixed')

@@ -16,7 +16,7 @@ import pinocchio as pin
 import pytest
 from browser import Browser, chromium
 from conftest import CONFIG, ROOT
-from scara_kinematics.core.description import load_description
+from scara_description.core.description import load_description
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 
 pytestmark = pytest.mark.ros
@@ -86,9 +86,9 @@ def test_the_page_draws_the_arm_moving(start_node):
         if os.geteuid() == 0:
             pytest.fail('chromium is missing: scripts/setup.sh installs it for root')
         pytest.skip('no chromium and not root: scripts/setup.sh cannot install it')
-    start_node('scara_dynamics', 'scara_container',
+    start_node('scara_bringup', 'scara_container',
                arguments=['--nodes', 'reference,simulator,controller'])
-    viewer = start_node('scara_dynamics', 'viewer', '-p', f'port:={PORT}')
+    viewer = start_node('scara_viz', 'viewer', '-p', f'port:={PORT}')
     url = f'http://127.0.0.1:{PORT}/static/'
     deadline = time.monotonic() + 60.0
     while url not in viewer.output():
@@ -144,9 +144,9 @@ def test_diagnostics_say_the_scene_is_drawn_and_a_dead_page_server_is_an_error(
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
     rx = capture({'/diagnostics': DiagnosticArray}, 'viewer_diagnostics')
-    loop = start_node('scara_dynamics', 'scara_container', namespace='/viewdiag',
+    loop = start_node('scara_bringup', 'scara_container', namespace='/viewdiag',
                       arguments=['--nodes', 'reference,simulator'])
-    viewer = start_node('scara_dynamics', 'viewer', '-p', f'port:={PORT + 1}', '-p',
+    viewer = start_node('scara_viz', 'viewer', '-p', f'port:={PORT + 1}', '-p',
                         'diagnostics.period:=0.5', namespace='/viewdiag')
     try:
         def reports():
@@ -192,7 +192,7 @@ def test_a_killed_viewer_leaves_no_page_server_behind(start_node):
     left one holding its port for the next test)."""
 
     port = PORT + 2
-    viewer = start_node('scara_dynamics', 'viewer', '-p', f'port:={port}',
+    viewer = start_node('scara_viz', 'viewer', '-p', f'port:={port}',
                         namespace='/viewkill')
     deadline = time.monotonic() + 60.0
     while f'http://127.0.0.1:{port}/static/' not in viewer.output():

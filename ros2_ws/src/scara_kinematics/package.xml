@@ -3,11 +3,12 @@
 <package format="3">
   <name>scara_kinematics</name>
   <version>0.1.0</version>
-  <description>PRRP SCARA kinematics: robot description, exact FK, all-solution IK and Jacobians, served over ROS 2.</description>
+  <description>SCARA kinematics: exact FK, all-solution IK, geometric Jacobians and setpoints in time, served over ROS 2 (kinematics_server, jacobian_publisher).</description>
   <maintainer email="scara-suite@example.org">SCARA suite developers</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>scara_runtime</exec_depend>
+  <exec_depend>scara_description</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>scara_interfaces</exec_depend>

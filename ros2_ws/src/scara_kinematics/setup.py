@@ -14,7 +14,8 @@ setup(
     zip_safe=True,
     maintainer='SCARA suite developers',
     maintainer_email='scara-suite@example.org',
-    description='PRRP SCARA kinematics: FK, IK and Jacobians over ROS 2.',
+    description=('SCARA kinematics: exact FK, all-solution IK, geometric Jacobians and setpoints'
+                 ' in time, served over ROS 2 (kinematics_server, jacobian_publisher).'),
     license='Apache-2.0',
     entry_points={
         'console_scripts': [

@@ -13,6 +13,7 @@
   <exec_depend>rosbag2_interfaces</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>lifecycle_msgs</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-mcap</exec_depend>
   <exec_depend>python3-zstandard</exec_depend>

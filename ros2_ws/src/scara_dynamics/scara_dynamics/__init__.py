@@ -1,1 +1,2 @@
-"""Dynamics of the PRRP SCARA: closed-form Euler-Lagrange model, Pinocchio twin (no rclpy)."""
+"""Dynamics of the SCARA: the closed-form Euler-Lagrange model, its Pinocchio twin,
+identification and the torque-driven simulator (core/, no rclpy), and their nodes."""

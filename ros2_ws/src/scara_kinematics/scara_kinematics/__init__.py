@@ -1,1 +1,2 @@
-"""Kinematics of the PRRP SCARA: robot description, FK, IK, Jacobians (no rclpy)."""
+"""Kinematics of the SCARA: FK, all-solution IK, Jacobians and setpoints in time
+(core/, no rclpy), and the nodes that serve them."""

@@ -1,7 +1,7 @@
 """Choosing a dynamics backend by name: ``closed_form`` or ``pinocchio``."""
 from __future__ import annotations
 
-from scara_kinematics.core.description import RobotDescription
+from scara_description.core.description import RobotDescription
 
 from .closed_form import ClosedFormDynamics
 from .pinocchio_dynamics import PinocchioDynamics

@@ -32,7 +32,7 @@ import dataclasses
 
 import numpy as np
 import scipy.linalg
-from scara_kinematics.core.description import RobotDescription
+from scara_description.core.description import RobotDescription
 
 from .regressor import NUM_STANDARD, STANDARD_NAMES, Regressor
 

@@ -31,7 +31,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scara_kinematics.core.description import RobotDescription
+from scara_description.core.description import RobotDescription
 from scara_kinematics.core.dh import dh_chain
 
 

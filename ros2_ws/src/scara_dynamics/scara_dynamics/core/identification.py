@@ -38,7 +38,7 @@ import math
 
 import numpy as np
 import scipy.signal
-from scara_kinematics.core.description import RobotDescription
+from scara_description.core.description import RobotDescription
 
 from .base_parameters import BaseParameters, base_parameters
 from .regressor import Regressor

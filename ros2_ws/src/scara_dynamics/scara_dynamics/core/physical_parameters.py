@@ -25,7 +25,7 @@ import dataclasses
 import math
 
 import numpy as np
-from scara_kinematics.core.description import RobotDescription
+from scara_description.core.description import RobotDescription
 
 from .base_parameters import BaseParameters
 from .regressor import INERTIAL, split_link, standard_parameters

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-from scara_kinematics.core.description import RobotDescription
+from scara_description.core.description import RobotDescription
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 
 _ZERO = np.zeros(4)

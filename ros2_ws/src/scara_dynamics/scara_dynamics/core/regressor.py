@@ -31,7 +31,7 @@ No rclpy import here.
 from __future__ import annotations
 
 import numpy as np
-from scara_kinematics.core.description import RobotDescription
+from scara_description.core.description import RobotDescription
 
 NUM_STANDARD = 48
 INERTIAL = 40

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 import pinocchio as pin
-from scara_kinematics.core.description import RobotDescription
+from scara_description.core.description import RobotDescription
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 
 INTEGRATORS = ('rk4', 'semi_implicit')

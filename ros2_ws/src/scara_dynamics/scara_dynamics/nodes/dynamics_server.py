@@ -9,10 +9,10 @@ request (closed_form | pinocchio) or from the ``backend`` parameter.
 from __future__ import annotations
 
 from rclpy.node import Node
+from scara_description.robot_parameters import declare_robot
 from scara_interfaces.srv import ComputeDynamics
-from scara_kinematics.core.checks import InputError, joint_vector
-from scara_kinematics.robot_parameters import declare_robot
 from scara_runtime.diagnostics import Diagnostics, ServiceStats
+from scara_runtime.messages.checks import InputError, joint_vector
 from scara_runtime.parameters import declare_choice
 from scara_runtime.services import serve
 from scara_runtime.startup import run

@@ -63,19 +63,19 @@ from __future__ import annotations
 
 import numpy as np
 from rosgraph_msgs.msg import Clock
+from scara_description.robot_parameters import declare_robot
 from scara_interfaces.msg import JointSetpoint
 from scara_interfaces.srv import StepSimulation
-from scara_kinematics.core.checks import InputError
-from scara_kinematics.core.joint_state import JointStateReader, read_setpoint
-from scara_kinematics.core.stamps import set_stamp, stamp_ns
-from scara_kinematics.robot_parameters import declare_robot
 from scara_runtime.clock_setter import set_from_clock
 from scara_runtime.diagnostics import Diagnostics, RateStats
 from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.intra_process import local_subscriptions
 from scara_runtime.lifecycle import ManagedNode
-from scara_runtime.parameters import (declare_bool, declare_choice, declare_float,
-                                      declare_floats, declare_int)
+from scara_runtime.messages.checks import InputError
+from scara_runtime.messages.joint_state import JointStateReader, read_setpoint
+from scara_runtime.messages.stamps import set_stamp, stamp_ns
+from scara_runtime.parameters import (declare_bool, declare_choice, declare_float, declare_floats,
+                                      declare_int)
 from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
 from scara_runtime.services import Deferred
 from scara_runtime.sim_time import SimulationClock

@@ -5,7 +5,7 @@ import math
 
 import numpy as np
 
-from .description import REVOLUTE, RobotDescription
+from scara_description.core.description import REVOLUTE, RobotDescription
 
 
 def dh_transform(theta: float, d: float, a: float, alpha: float) -> np.ndarray:

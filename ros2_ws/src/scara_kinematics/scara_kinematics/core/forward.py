@@ -7,7 +7,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .model import KinematicModel
-from .rotations import R1, arm_quaternion, arm_rotation
+from scara_description.core.rotations import R1, arm_quaternion, arm_rotation
 
 
 class Pose(NamedTuple):

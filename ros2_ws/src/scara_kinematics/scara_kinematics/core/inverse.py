@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from .model import KinematicModel
-from .rotations import wrap_angle
+from scara_description.core.rotations import wrap_angle
 
 #: Failure reasons of an IKResult.
 OK = 'ok'

@@ -9,8 +9,8 @@ import dataclasses
 
 import numpy as np
 
-from .description import RobotDescription
-from .limits import JointLimits
+from scara_description.core.description import RobotDescription
+from scara_description.core.limits import JointLimits
 
 
 @dataclasses.dataclass(frozen=True, eq=False)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from .description import REVOLUTE, RobotDescription
+from scara_description.core.description import REVOLUTE, RobotDescription
 from .dh import dh_transform
 
 

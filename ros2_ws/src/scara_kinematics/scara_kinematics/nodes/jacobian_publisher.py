@@ -22,11 +22,11 @@ from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
 from scara_runtime.startup import run
 from scara_runtime.throttled_log import ThrottledLog
 
-from ..core.checks import InputError
+from scara_runtime.messages.checks import InputError
 from ..core.jacobian import jacobian, jacobian_dot, manipulability, near_singular
-from ..core.joint_state import JointStateReader
+from scara_runtime.messages.joint_state import JointStateReader
 from ..core.model import kinematic_model
-from ..robot_parameters import declare_robot
+from scara_description.robot_parameters import declare_robot
 
 
 class JacobianPublisher(Node):

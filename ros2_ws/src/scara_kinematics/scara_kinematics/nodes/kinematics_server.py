@@ -23,13 +23,13 @@ from scara_runtime.services import serve
 from scara_runtime.startup import run
 
 from ..core import inverse as ik
-from ..core.checks import InputError, finite_vector3, joint_vector, unit_quaternion
+from scara_runtime.messages.checks import InputError, finite_vector3, joint_vector, unit_quaternion
 from ..core.forward import forward, frames
 from ..core.jacobian import condition_number, jacobian, manipulability, near_singular
 from ..core.model import kinematic_model
-from ..core.rotations import quaternion_to_rotation
-from ..core.stamps import copy_stamp
-from ..robot_parameters import declare_robot
+from scara_description.core.rotations import quaternion_to_rotation
+from scara_description.robot_parameters import declare_robot
+from scara_runtime.messages.stamps import copy_stamp
 
 
 @dataclasses.dataclass(frozen=True)

@@ -27,8 +27,8 @@ import math
 from typing import Sequence
 
 import numpy as np
-from scara_kinematics.core.description import RobotDescription
-from scara_kinematics.core.limits import LIMIT_TOLERANCE
+from scara_description.core.description import RobotDescription
+from scara_description.core.limits import LIMIT_TOLERANCE
 
 # FollowJointTrajectory's result codes (control_msgs/action/FollowJointTrajectory)
 SUCCESSFUL = 0

@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scara_kinematics.core.description import RobotDescription
+from .description import RobotDescription
 
 from .robot_tree import tree_joints
 

@@ -1,10 +1,10 @@
 """computed_torque_controller: closes the loop on joint_states with the computed-torque law.
 
-    ros2 run scara_dynamics computed_torque_controller --ros-args \
+    ros2 run scara_control computed_torque_controller --ros-args \
         --params-file config/scara.yaml -r __ns:=/scara
 
 On every ``joint_states`` (sensor_msgs/JointState, mapped by name) it computes
-tau = M(q) (qdd_d + Kd e' + Kp e) + C(q, qd) qd + g(q) (scara_dynamics.core.control_law)
+tau = M(q) (qdd_d + Kd e' + Kp e) + C(q, qd) qd + g(q) (scara_control.core.control_law)
 with the setpoint *at the joint state's stamp* and publishes ``effort_command``
 (std_msgs/Float64MultiArray, joint order) and ``controller_state``
 (scara_interfaces/ControllerState, stamped with the joint state's stamp).
@@ -63,15 +63,15 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.clock import Clock, ClockType, JumpThreshold
 from rclpy.duration import Duration
 from rclpy.task import Future
+from scara_description.robot_parameters import declare_robot
 from scara_interfaces.msg import ControllerState, JointSetpoint
-from scara_kinematics.core.checks import InputError, NonFiniteInput
-from scara_kinematics.core.joint_state import (JointStateReader, read_setpoint,
-                                               read_trajectory_point)
-from scara_kinematics.core.stamps import copy_stamp, set_stamp, stamp_ns
-from scara_kinematics.robot_parameters import declare_robot
 from scara_runtime.diagnostics import Diagnostics
 from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.lifecycle import ManagedNode
+from scara_runtime.messages.checks import InputError, NonFiniteInput
+from scara_runtime.messages.joint_state import (JointStateReader, read_setpoint,
+                                                read_trajectory_point)
+from scara_runtime.messages.stamps import copy_stamp, set_stamp, stamp_ns
 from scara_runtime.parameters import (LiveSettings, declare_bool, declare_choice, declare_float,
                                       declare_floats)
 from scara_runtime.qos import ANSWERED_QOS, PUBLISH_QOS, STREAM_QOS
@@ -82,7 +82,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory
 
-from ..core.backends import BACKENDS, make_dynamics
+from scara_dynamics.core.backends import BACKENDS, make_dynamics
 from ..core.control_law import SAFE_MODES, ComputedTorqueLaw, critically_damped
 from ..core.supervisor import ControllerSettings, ControllerSupervisor, ControlStep
 from ..core.trajectory import TrajectoryError

@@ -1,6 +1,6 @@
 """viewer: the arm live in the browser, with Pinocchio's Meshcat visualizer.
 
-    ros2 run scara_dynamics viewer --ros-args --params-file config/scara.yaml -r __ns:=/scara
+    ros2 run scara_viz viewer --ros-args --params-file config/scara.yaml -r __ns:=/scara
 
 Draws the arm from ``joint_states`` (the URDF's visuals, core.urdf), the
 ``reference`` pose as a translucent ghost, and a trail of the tool's path over the
@@ -30,13 +30,13 @@ import pinocchio as pin
 import zmq
 from pinocchio.visualize import MeshcatVisualizer
 from rclpy.node import Node
+from scara_description.robot_parameters import declare_robot
 from scara_interfaces.msg import JointSetpoint
-from scara_kinematics.core.checks import InputError
 from scara_kinematics.core.forward import forward
-from scara_kinematics.core.joint_state import JointStateReader
 from scara_kinematics.core.model import kinematic_model
-from scara_kinematics.robot_parameters import declare_robot
 from scara_runtime.diagnostics import ERROR, Diagnostics, InputStats
+from scara_runtime.messages.checks import InputError
+from scara_runtime.messages.joint_state import JointStateReader
 from scara_runtime.parameters import declare_float, declare_host, declare_int
 from scara_runtime.qos import STREAM_QOS
 from scara_runtime.startup import StartupError, run
@@ -44,7 +44,7 @@ from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 
 from ..core.camera import framing
-from ..core.urdf import urdf_text
+from scara_description.core.urdf import urdf_text
 
 GHOST_RGBA = [0.35, 0.6, 1.0, 0.35]
 #: How long a scene update waits for the page's server (meshcat's REQ socket would wait
@@ -125,7 +125,7 @@ class Viewer(Node):
 
     def _start_server(self, host: str, port: int):
         server = subprocess.Popen(
-            [sys.executable, '-u', '-m', 'scara_dynamics.nodes.viewer', '--serve-meshcat',
+            [sys.executable, '-u', '-m', 'scara_viz.nodes.viewer', '--serve-meshcat',
              host, str(port)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         found = {}
         deadline = time.monotonic() + 20.0

@@ -21,11 +21,11 @@ import dataclasses
 from typing import Any, Mapping, NamedTuple
 
 import numpy as np
-from scara_kinematics.core.checks import bounded, choice, float_array
-from scara_kinematics.core.description import RobotDescription
+from scara_description.core.description import RobotDescription
+from scara_runtime.messages.checks import bounded, choice, float_array
 
 from .control_law import SAFE_MODES, ComputedTorqueLaw, ControlOutput
-from .setpoints import Setpoint, SetpointBuffer
+from scara_kinematics.core.setpoints import Setpoint, SetpointBuffer
 from .trajectory import JointTrajectorySpline, TrajectoryError
 
 _ZERO = np.zeros(4)

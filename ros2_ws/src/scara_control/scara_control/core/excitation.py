@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scara_kinematics.core.description import RobotDescription
+from scara_description.core.description import RobotDescription
 
 MAX_HARMONICS = 5
 #: alpha_i1..alpha_i5, beta_i1..beta_i5 per joint (before projection and scaling)
@@ -116,8 +116,8 @@ def series_condition(description: RobotDescription, series: FourierSeries,
     """The condition number (``condition_number``) of the base regressor over one period
     of ``series``, sampled ``samples`` times."""
     # imported here: scipy costs every node that samples profiles 0.2 s at start
-    from .base_parameters import base_parameters
-    from .regressor import Regressor
+    from scara_dynamics.core.base_parameters import base_parameters
+    from scara_dynamics.core.regressor import Regressor
 
     t = np.arange(samples) * (2.0 * math.pi / series.omega / samples)
     return condition_number(base_parameters(description), Regressor(description),

@@ -21,11 +21,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scara_kinematics.core.description import RobotDescription
+from scara_description.core.description import RobotDescription
+from scara_description.core.limits import LIMIT_TOLERANCE
 from scara_kinematics.core.forward import forward
 from scara_kinematics.core.inverse import joint_distance, solve_position_gamma
 from scara_kinematics.core.jacobian import TASK_ROWS, jacobian, jacobian_dot
-from scara_kinematics.core.limits import LIMIT_TOLERANCE
 from scara_kinematics.core.model import kinematic_model
 
 from .excitation import DEFAULT_ACCELERATION, ExcitationError, excitation_series

@@ -14,8 +14,8 @@ import dataclasses
 import math
 
 import numpy as np
-from scara_kinematics.core.description import REVOLUTE, RobotDescription
-from scara_kinematics.core.rotations import quaternion_multiply, rpy_quaternion
+from .description import REVOLUTE, RobotDescription
+from .rotations import quaternion_multiply, rpy_quaternion
 
 
 @dataclasses.dataclass(frozen=True)

@@ -1,6 +1,6 @@
 """reference_generator: the joint-space reference the controller tracks.
 
-    ros2 run scara_dynamics reference_generator --ros-args \
+    ros2 run scara_control reference_generator --ros-args \
         --params-file config/scara.yaml -r __ns:=/scara [-p profile:=quintic ...]
 
 Publishes ``reference`` (scara_interfaces/JointSetpoint: position, velocity,
@@ -8,7 +8,7 @@ acceleration; header.stamp = the time the setpoint is for, on the wall clock's g
 of 1 / rate_hz) at ``rate_hz``, each published ``publish_ahead`` before its stamp
 (default two periods: a DDS hop between processes takes ~0.6 ms here, so the
 setpoint is there before the joint state of that stamp).
-Profiles (scara_dynamics.core.profiles): ``sine`` (default, the seed's test),
+Profiles (scara_control.core.profiles): ``sine`` (default, the seed's test),
 ``quintic`` (joint waypoints), ``cartesian`` (tool waypoints x, y, z, gamma by IK),
 ``excitation`` (the finite Fourier series for identification: ``excitation.harmonics``,
 ``excitation.base_frequency``, ``excitation.acceleration`` limits, ``excitation.scale``
@@ -35,17 +35,17 @@ import math
 
 import numpy as np
 from rclpy.clock import Clock, ClockType
+from scara_description.robot_parameters import declare_robot
 from scara_interfaces.msg import JointSetpoint
-from scara_kinematics.core.checks import float_array
-from scara_kinematics.core.stamps import set_stamp
-from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.diagnostics import Diagnostics, RateStats
 from scara_runtime.intra_process import local_subscriptions
 from scara_runtime.lifecycle import ManagedNode
+from scara_runtime.messages.checks import float_array
+from scara_runtime.messages.stamps import set_stamp
 from scara_runtime.parameters import (LiveSettings, declare_bool, declare_choice, declare_float,
                                       declare_floats, declare_int)
 from scara_runtime.qos import PUBLISH_QOS
 from scara_runtime.startup import run
-from scara_runtime.diagnostics import Diagnostics, RateStats
 from scara_runtime.stream_executor import add_schedule, ros_clock_ns
 from scara_runtime.throttled_log import ThrottledLog
 

@@ -1,6 +1,6 @@
 """state_publisher: the arm as a larger ROS stack sees it (robot_state_publisher's role).
 
-    ros2 run scara_dynamics state_publisher --ros-args \
+    ros2 run scara_description state_publisher --ros-args \
         --params-file config/scara.yaml -r __ns:=/scara
 
 Subscribes ``joint_states`` (mapped by name). At ``publish_frequency`` (20 Hz, as
@@ -20,10 +20,10 @@ from __future__ import annotations
 
 from geometry_msgs.msg import TransformStamped
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
-from scara_kinematics.core.checks import InputError
-from scara_kinematics.core.joint_state import JointStateReader
-from scara_kinematics.core.stamps import set_stamp, stamp_ns
-from scara_kinematics.robot_parameters import declare_robot
+from scara_runtime.messages.checks import InputError
+from scara_runtime.messages.joint_state import JointStateReader
+from scara_runtime.messages.stamps import set_stamp, stamp_ns
+from ..robot_parameters import declare_robot
 from scara_runtime.diagnostics import Diagnostics
 from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.lifecycle import ManagedNode

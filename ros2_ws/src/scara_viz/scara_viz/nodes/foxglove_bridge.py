@@ -1,6 +1,6 @@
 """foxglove_bridge: the suite's topics on a Foxglove WebSocket server (foxglove-sdk).
 
-    ros2 run scara_dynamics foxglove_bridge --ros-args --params-file config/scara.yaml \
+    ros2 run scara_viz foxglove_bridge --ros-args --params-file config/scara.yaml \
         -r __ns:=/scara
 
 Forwards every topic of the suite (under the namespace), ``/tf``, ``/tf_static`` and
@@ -8,7 +8,7 @@ Forwards every topic of the suite (under the namespace), ``/tf``, ``/tf_static``
 subscribed raw (bag.raw_topics) and never decoded, so the Foxglove app's 3D panel
 draws the arm from ``robot_description`` and its plots show the topics. The URDF is
 also served through the server's asset
-handler (``package://scara_dynamics/urdf/scara.urdf``), so the 3D panel needs no
+handler (``package://scara_description/urdf/scara.urdf``), so the 3D panel needs no
 file path. Latched topics (transient-local: robot_description, /tf_static) are
 sent again every second of the steady clock, so a client that connects late gets them
 too. The server listens on ``host``:``port`` (127.0.0.1:8765) and speaks
@@ -32,15 +32,15 @@ from rcl_interfaces.msg import ParameterDescriptor, ParameterType
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from foxglove.websocket import ServerListener
-from scara_kinematics.robot_parameters import declare_robot
+from scara_description.robot_parameters import declare_robot
 from scara_runtime.diagnostics import OK, WARN, Diagnostics
 from scara_runtime.parameters import declare_host, declare_int
 from scara_runtime.startup import StartupError, run
 
+from scara_description.core.urdf import urdf_text
 from scara_runtime.bag.raw_topics import RawTopic, RawTopics, default_topics
-from ..core.urdf import urdf_text
 
-URDF_URI = 'package://scara_dynamics/urdf/scara.urdf'
+URDF_URI = 'package://scara_description/urdf/scara.urdf'
 
 
 class Subscriptions(ServerListener):

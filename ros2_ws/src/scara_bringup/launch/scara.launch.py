@@ -1,6 +1,6 @@
 """The SCARA suite for full ROS 2 installs (the pip runtime uses scripts/launch.sh).
 
-    ros2 launch scara_dynamics scara.launch.py [params_file:=MINE.yaml[,MORE.yaml...]]
+    ros2 launch scara_bringup scara.launch.py [params_file:=MINE.yaml[,MORE.yaml...]]
         [default_params:=true|false] [namespace:=/scara]
         [mode:=dynamic|kinematic] [profile:=sine|quintic|cartesian|hold]
         [record:=DIR] [deployment:=container|processes]
@@ -29,12 +29,12 @@ from launch.actions import DeclareLaunchArgument, ExecuteProcess, GroupAction, O
 from launch.conditions import LaunchConfigurationEquals
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node, PushRosNamespace
-from scara_dynamics.nodes import SUITE, layered_parameter_files  # as scripts/launch.py
+from scara_bringup.suite import SUITE, layered_parameter_files  # as scripts/launch.py
 
 
 def _suite(context):
     """The nodes, with the layered parameter files (known only once the arguments are)."""
-    default = os.path.join(get_package_share_directory('scara_dynamics'), 'config',
+    default = os.path.join(get_package_share_directory('scara_description'), 'config',
                            'scara.yaml')
     files = layered_parameter_files(
         default, LaunchConfiguration('params_file').perform(context),
@@ -52,7 +52,7 @@ def _suite(context):
     separate = [Node(package=node.package, executable=node.executable, output='screen',
                      parameters=parameters)
                 for node in SUITE]
-    container = Node(package='scara_dynamics', executable='scara_container', output='screen',
+    container = Node(package='scara_bringup', executable='scara_container', output='screen',
                      arguments=['--nodes', ','.join(node.key for node in SUITE)],
                      parameters=parameters)
     return [GroupAction([

@@ -1,6 +1,6 @@
 """scara_container: several nodes of the suite in one process, on one executor.
 
-    ros2 run scara_dynamics scara_container --nodes simulator,reference,controller \
+    ros2 run scara_bringup scara_container --nodes simulator,reference,controller \
         --ros-args --params-file config/scara.yaml -r __ns:=/scara
 
 The rclpy counterpart of an rclcpp component container (DESIGN §3): each node
@@ -23,7 +23,7 @@ import sys
 from scara_runtime.cli import ArgumentParser
 from scara_runtime.startup import StartupError, plain_arguments, report, run
 
-from . import HOSTABLE, LOOP
+from .suite import HOSTABLE, LOOP
 
 _BY_KEY = {node.key: node for node in HOSTABLE}
 

@@ -1,0 +1,1 @@
+"""The control core: law, supervisor, trajectories, profiles (no rclpy)."""

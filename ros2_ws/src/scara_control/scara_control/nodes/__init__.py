@@ -1,0 +1,1 @@
+"""The executables of scara_control, one module each."""

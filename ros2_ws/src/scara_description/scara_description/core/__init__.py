@@ -1,0 +1,1 @@
+"""The description and its geometry (no rclpy)."""

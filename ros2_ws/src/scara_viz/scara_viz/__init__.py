@@ -1,0 +1,1 @@
+"""Seeing the SCARA: the Meshcat viewer and the Foxglove bridge."""

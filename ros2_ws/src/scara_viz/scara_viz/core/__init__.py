@@ -1,0 +1,1 @@
+"""The viewer's camera and framing (no rclpy)."""
