@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import pathlib
 import re
 import signal
 import sys
@@ -28,8 +29,27 @@ PLAYER = {'pause': ('pause', 'Pause'), 'resume': ('resume', 'Resume'),
 LIFECYCLE = ('get', 'configure', 'activate', 'deactivate', 'cleanup', 'shutdown')
 
 
-def _joints(text: list[str]) -> list[float]:
-    return [float(v) for v in text]
+def _joint_names() -> list[str]:
+    """The joint names of the suite's default description (the installed config/scara.yaml)."""
+    from ament_index_python.packages import get_package_share_directory
+    from scara_description.core.description import load_description
+
+    share = pathlib.Path(get_package_share_directory('scara_description'))
+    return list(load_description(share / 'config' / 'scara.yaml').joint_names)
+
+
+def _numbers(parser: argparse.ArgumentParser, where: str, text: list[str], count: int,
+             what: str) -> list[float]:
+    """``count`` numbers from ``text``, or exit 2 with one line: what ``where`` expected."""
+    if len(text) != count:
+        parser.error(f'{where}: expected {what}, got {len(text)}')
+    values = []
+    for word in text:
+        try:
+            values.append(float(word))
+        except ValueError:
+            parser.error(f'{where}: {word!r} is not a number (expected {what})')
+    return values
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
@@ -40,17 +60,17 @@ def parse(argv: list[str]) -> argparse.Namespace:
                         help='seconds to wait for the service and its answer (default 10)')
     commands = parser.add_subparsers(dest='command', required=True)
     fk = commands.add_parser('fk', help='forward kinematics: b1 theta2 theta3 b4 (m, rad)')
-    fk.add_argument('q', nargs=4, type=float, metavar='Q')
+    fk.add_argument('q', nargs='*', metavar='Q')
     ik = commands.add_parser('ik', help='inverse kinematics: x y z (m) gamma (rad)')
-    ik.add_argument('target', nargs=4, type=float, metavar='X')
-    ik.add_argument('--seed', nargs=4, type=float, metavar='Q', default=None)
+    ik.add_argument('target', nargs='*', metavar='X')
+    ik.add_argument('--seed', nargs='*', metavar='Q', default=None)
     ik.add_argument('--ignore-limits', action='store_true')
     jac = commands.add_parser('jacobian', help='Jacobian: b1 theta2 theta3 b4 (m, rad)')
-    jac.add_argument('q', nargs=4, type=float, metavar='Q')
+    jac.add_argument('q', nargs='*', metavar='Q')
     goal = commands.add_parser(
         'trajectory', help='a follow_joint_trajectory goal through waypoints (Ctrl-C cancels)')
-    goal.add_argument('--point', action='append', nargs=5, type=float, required=True,
-                      metavar=('T', 'B1', 'THETA2', 'THETA3', 'B4'),
+    goal.add_argument('--point', action='append', nargs='*', required=True,
+                      metavar='T Q',
                       help='a waypoint: seconds from the start, then the joint positions '
                       '(m, rad, rad, m); repeat for each')
     goal.add_argument('--goal-tolerance', type=float, default=0.0, metavar='TOL',
@@ -71,6 +91,19 @@ def parse(argv: list[str]) -> argparse.Namespace:
                          'computed_torque_controller) or absolute')
     managed.add_argument('action', nargs='?', default='get', choices=LIFECYCLE)
     args = parser.parse_args(argv)
+    if args.command in ('fk', 'jacobian', 'ik', 'trajectory'):
+        names = _joint_names()
+        joints = f'{len(names)} joint positions ({" ".join(names)})'
+        if args.command in ('fk', 'jacobian'):
+            args.q = _numbers(parser, args.command, args.q, len(names), joints)
+        if args.command == 'ik':
+            args.target = _numbers(parser, 'ik', args.target, 4,
+                                   '4 target values (x y z in m, gamma in rad)')
+            if args.seed is not None:
+                args.seed = _numbers(parser, 'ik --seed', args.seed, len(names), joints)
+        if args.command == 'trajectory':
+            args.point = [_numbers(parser, 'trajectory --point', point, 1 + len(names),
+                                   f'T (s) and {joints}') for point in args.point]
     if args.command == 'player':
         wants = args.action in ('rate', 'seek')
         if wants != (args.value is not None):

@@ -12,8 +12,8 @@ parameter file in the format of config/scara.yaml whose ``robot.links`` and
 ``robot.friction`` are the physically consistent set closest to the prior (the
 config the bag was recorded with, --prior), for every node's --params-file. It
 plots measured against predicted efforts to PNG (default: FILE with .png, or
-identify.png). Exit 2, with one line saying what is missing, for a bag it cannot
-identify from.
+BAG_identify.png beside the bag: a run's output never lands in the working directory).
+Exit 2, with one line saying what is missing, for a bag it cannot identify from.
 """
 from __future__ import annotations
 
@@ -180,8 +180,8 @@ def main(argv: list[str]) -> int:
         args.out.write_text(text, encoding='utf-8')
         print(f'wrote {args.out}: masses {np.round(d.mass, 4).tolist()} kg, viscous '
               f'{np.round(d.viscous, 4).tolist()}, Coulomb {np.round(d.coulomb, 4).tolist()}')
-    image = args.plot or (args.out.with_suffix('.png') if args.out else pathlib.Path(
-        'identify.png'))
+    image = args.plot or (args.out.with_suffix('.png') if args.out else
+                          args.bag.with_name(args.bag.name + '_identify.png'))
     plot(image, runs)
     print(f'wrote {image}')
     return 0

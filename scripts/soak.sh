@@ -8,4 +8,4 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck disable=SC1091
 . "$root/scripts/env.sh"
 scara_private_domain 1 "${SCARA_BENCH_DOMAIN_ID:-}"
-exec python "$root/scripts/bench/soak.py" "$@"
+exec python -m scara_testing.soak "$@"

@@ -6,12 +6,11 @@ import pathlib
 import subprocess
 import sys
 
+from plot_bag import EFFORTS, JOINTS, plot_bag  # scripts/plot_bag.py, beside this script
+from scara_runtime.cli import ArgumentParser
+from scara_runtime.parameter_files import ParameterFileError, check_readable
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / 'scripts'))
-from plot_bag import EFFORTS, JOINTS, plot_bag  # noqa: E402
-from scara_runtime.cli import ArgumentParser  # noqa: E402
-from scara_runtime.parameter_files import ParameterFileError, check_readable  # noqa: E402
 
 TARGET_RMS = 1e-3
 

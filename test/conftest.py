@@ -3,5 +3,7 @@ import pathlib
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CONFIG = ROOT / 'config' / 'scara.yaml'
+#: The workspace's install space (scripts/setup.sh builds it).
+INSTALL = ROOT / 'ros2_ws' / 'install'
 
-pytest_plugins = ['ros_support']
+pytest_plugins = ['scara_testing.ros']

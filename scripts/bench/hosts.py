@@ -28,7 +28,6 @@ from __future__ import annotations
 import pathlib
 import signal
 import subprocess
-import sys
 import tempfile
 import time
 
@@ -60,8 +59,7 @@ def _stamp(msg) -> int:
 
 
 def run_case(where: str, seconds: float, workdir: pathlib.Path) -> dict:
-    sys.path.insert(0, str(ROOT / 'test'))
-    from two_hosts import TwoHosts  # test/two_hosts.py
+    from scara_testing.two_hosts import TwoHosts
 
     hosts = TwoHosts() if where == 'two hosts' else None
     bags = {name: workdir / f'{where.replace(" ", "-")}-{name}' for name in NODES}
@@ -102,7 +100,7 @@ def run_case(where: str, seconds: float, workdir: pathlib.Path) -> dict:
             for process in processes.values():
                 if process.poll() is None:
                     process.kill()
-    from two_hosts import read_bag, tracking_rms
+    from scara_testing.two_hosts import read_bag, tracking_rms
 
     robot, control = read_bag(bags['robot']), read_bag(bags['control'])
     sent = [m for t, m in robot['/scara/joint_states'] if start <= t <= end]
@@ -124,7 +122,7 @@ def run_case(where: str, seconds: float, workdir: pathlib.Path) -> dict:
 def _cut_figures(robot: dict, length: float, cut: int, heal: int, until: int) -> dict:
     """While cut: the arm's spread from 0.4 s on; after the heal: the first 1 s window
     (0.1 s steps) of joint states whose tracking RMS is within BACK_RMS on every joint."""
-    from two_hosts import in_window, tracking_rms
+    from scara_testing.two_hosts import in_window, tracking_rms
 
     held = np.array([m.position for m in in_window(robot['/scara/joint_states'],
                                                    cut + 400 * MS, heal)])

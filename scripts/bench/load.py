@@ -104,9 +104,8 @@ def _in_a_stall(answers: list, stalls: list) -> int:
 
 
 def measure(deployment: str, hogs: int, seconds: float, realtime: int = 0) -> dict:
-    sys.path.insert(0, str(ROOT / 'test'))
     from diagnostic_msgs.msg import DiagnosticArray
-    from ros_support import Capture
+    from scara_testing.ros import Capture
     from scara_interfaces.msg import ControllerState
     from sensor_msgs.msg import JointState
 
@@ -206,11 +205,10 @@ def _first_second_behind(answers: list) -> int | None:
 def bookkeeping_us() -> float:
     """Microseconds a 1 kHz answer pays for diagnostics whatever the period: the
     controller's received_state + record, and a stream's RateStats.tick."""
-    sys.path.insert(0, str(ROOT / 'test'))
     from scara_control.nodes.controller_health import ControllerHealth
     from scara_description.core.description import load_description
     from scara_runtime.diagnostics import RateStats
-    from offline_run import supervised_law
+    from scara_testing.offline_run import supervised_law
 
     robot = load_description(str(CONFIG))
     sup = supervised_law(robot)
@@ -271,8 +269,7 @@ def container_stalls() -> list[dict]:
     stall of the machine stops it: per stall, from 0.5 s before to 2.5 s after, the
     answers that were not tracking and the tracking error, worst and RMS; first the same
     of a quiet second, 0.5 to 1.5 s before the first stall."""
-    sys.path.insert(0, str(ROOT / 'test'))
-    from ros_support import Capture
+    from scara_testing.ros import Capture
     from scara_interfaces.msg import ControllerState
 
     capture = Capture({'/scara/controller_state': ControllerState}, 'bench_load_stalls')

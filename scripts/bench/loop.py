@@ -21,7 +21,6 @@ from __future__ import annotations
 import pathlib
 import signal
 import subprocess
-import sys
 import time
 
 import numpy as np
@@ -71,8 +70,7 @@ class Observer:
     """Raw capture of the loop's topics, with receive times (ns, wall clock)."""
 
     def __init__(self):
-        sys.path.insert(0, str(ROOT / 'test'))
-        from ros_support import Capture
+        from scara_testing.ros import Capture
         from scara_interfaces.msg import ControllerState
         from sensor_msgs.msg import JointState
         from std_msgs.msg import Float64MultiArray

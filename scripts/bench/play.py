@@ -2,7 +2,7 @@
 
 The bag is written here (bag.mcap_writer, JointState bytes from runtime.cdr). It is
 played by bag_player at rate 1 and at rate 5 to a raw subscription in this process
-(test/ros_support.Capture, depth 1000 per topic, reliable). Reported per rate:
+(scara_testing.ros.Capture, depth 1000 per topic, reliable). Reported per rate:
 - messages lost (the bag's count minus those received);
 - the publish-time error against the schedule: each message's publish time (its DDS
   source timestamp, taken by the player's writer) minus its due time, origin + its
@@ -19,7 +19,6 @@ from __future__ import annotations
 import os
 import pathlib
 import subprocess
-import sys
 import tempfile
 import time
 
@@ -78,8 +77,7 @@ def reading_speed(path: pathlib.Path) -> dict:
 
 
 def play(path: pathlib.Path, rate: float, total: int) -> dict:
-    sys.path.insert(0, str(ROOT / 'test'))
-    from ros_support import Capture
+    from scara_testing.ros import Capture
     from sensor_msgs.msg import JointState
 
     capture = Capture({topic: JointState for topic in TOPICS}, f'bench_play_{int(rate)}',

@@ -147,7 +147,6 @@ def _tree_cpu(pids: dict) -> dict:
 
 
 def measure(seconds: float = 60.0, warmup: float = 8.0) -> dict:
-    sys.path.insert(0, str(ROOT / 'scripts' / 'bench'))
     from loop import Observer, _stamp
 
     with tempfile.TemporaryDirectory(prefix='scara-stack-') as tmp:

@@ -80,9 +80,9 @@ def main(argv: list[str]) -> int:
         setattr(owner, method, _wrap(totals, calls, (cls, method), getattr(owner, method)))
     observer = None
     if '--observer' in argv:
-        observer = subprocess.Popen([sys.executable, '-c', (
-            'import sys, time; sys.path.insert(0, %r); from loop import Observer; '
-            'o = Observer(); time.sleep(1e9)') % str(ROOT / 'scripts' / 'bench')],
+        observer = subprocess.Popen(  # run where loop.py is: '-c' imports from the cwd
+            [sys.executable, '-c', 'import time; from loop import Observer; '
+             'o = Observer(); time.sleep(1e9)'], cwd=ROOT / 'scripts' / 'bench',
             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
 
     def report() -> None:

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 from conftest import CONFIG
-from offline_run import closed_loop
+from scara_testing.offline_run import closed_loop
 from scara_control.core.excitation import condition_number
 from scara_control.core.profiles import ProfileError, checked_profile
 from scara_description.core.description import load_description

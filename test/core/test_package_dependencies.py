@@ -12,7 +12,8 @@ SRC = ROOT / 'ros2_ws' / 'src'
 KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'python3-yaml',
         'pinocchio': 'pinocchio', 'mcap': 'python3-mcap', 'meshcat': 'python3-meshcat',
         'foxglove': 'python3-foxglove-sdk', 'zstandard': 'python3-zstandard',
-        'lz4': 'python3-lz4', 'zmq': 'python3-zmq'}
+        'lz4': 'python3-lz4', 'zmq': 'python3-zmq', 'pytest': 'python3-pytest',
+        'matplotlib': 'python3-matplotlib', 'websockets': 'python3-websockets'}
 
 
 def imported_top_levels(package: str) -> set[str]:
@@ -30,7 +31,7 @@ def imported_top_levels(package: str) -> set[str]:
 
 @pytest.mark.parametrize('package', ['scara_runtime', 'scara_description', 'scara_kinematics',
                                      'scara_dynamics', 'scara_control', 'scara_viz',
-                                     'scara_bringup'])
+                                     'scara_bringup', 'scara_testing'])
 def test_every_import_is_declared(package):
     declared = set(re.findall(r'<(?:exec_)?depend>([\w-]+)</', (SRC / package / 'package.xml')
                               .read_text()))

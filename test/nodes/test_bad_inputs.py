@@ -8,8 +8,7 @@ import sys
 
 import pytest
 import yaml
-from conftest import CONFIG, ROOT
-from ros_support import INSTALL
+from conftest import CONFIG, INSTALL, ROOT
 
 pytestmark = pytest.mark.ros
 
@@ -160,6 +159,14 @@ def test_launch_with_a_malformed_file_starts_nothing_and_says_why_in_one_line(fi
     ('verify.sh', [], 'the following arguments are required: OUTDIR'),
     ('call.sh', ['fk', '0', '0', 'nan', '0'], 'every value must be a finite number'),
     ('call.sh', ['--timeout', '-1', 'fk', '0', '0', '0', '0'], 'expected a positive number'),
+    # the default arm's joints are joint1 .. joint4 (config/scara.yaml, DESIGN §1)
+    ('call.sh', ['fk', '1', '2'],
+     'fk: expected 4 joint positions (joint1 joint2 joint3 joint4), got 2'),
+    ('call.sh', ['jacobian', '1', '2', 'x', '4'], "jacobian: 'x' is not a number"),
+    ('call.sh', ['ik', '0.5', '-0.3'], 'ik: expected 4 target values (x y z in m, gamma in rad)'),
+    ('call.sh', ['trajectory', '--point', '1', '0', '0', '0'],
+     'trajectory --point: expected T (s) and 4 joint positions (joint1 joint2 joint3 joint4), '
+     'got 4'),
     ('call.sh', ['player', 'rate'], 'player rate: expected a value'),
     ('call.sh', ['player', 'pause', '1'], 'player pause: takes no value'),
     ('call.sh', ['player', 'seek', 'inf'], 'expected a finite number'),

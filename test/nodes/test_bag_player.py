@@ -269,7 +269,7 @@ def test_the_services_pause_step_set_the_rate_and_seek_as_rosbag2s(suite_bag, ro
     import math
 
     from builtin_interfaces.msg import Time
-    from ros_support import service_client
+    from scara_testing.ros import service_client
     from rosbag2_interfaces.srv import (GetRate, IsPaused, Pause, PlayNext, Resume, Seek,
                                         SetRate, TogglePaused)
     from scara_runtime.services import call

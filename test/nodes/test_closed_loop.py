@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from builtin_interfaces.msg import Duration
 from conftest import CONFIG
-from ros_support import NodeProcess, stamp_of
+from scara_testing.ros import NodeProcess, stamp_of
 from scara_bringup.suite import PACKAGE_OF
 from scara_control.core.control_law import ComputedTorqueLaw, critically_damped
 from scara_control.core.profiles import make_profile

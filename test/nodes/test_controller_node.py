@@ -9,7 +9,7 @@ import pinocchio as pin
 import pytest
 from builtin_interfaces.msg import Duration
 from conftest import CONFIG
-from ros_support import set_parameters, stamp_of
+from scara_testing.ros import set_parameters, stamp_of
 from scara_description.core.description import load_description
 from scara_interfaces.msg import ControllerState, JointSetpoint
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model

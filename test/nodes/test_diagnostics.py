@@ -7,7 +7,7 @@ import time
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from ros_support import service_client
+from scara_testing.ros import service_client
 from scara_interfaces.srv import ComputeFK
 from scara_runtime.diagnostics import ServiceStats
 
@@ -148,7 +148,7 @@ def test_the_controllers_loop_report_counts_its_period():
     (numpy's, over the same errors), the safe time on the stamps, and the levels."""
     import numpy as np
     from conftest import CONFIG
-    from offline_run import supervised_law
+    from scara_testing.offline_run import supervised_law
     from scara_control.nodes.controller_health import ControllerHealth
     from scara_description.core.description import load_description
 
@@ -196,7 +196,7 @@ def test_answers_from_old_joint_states_are_late_and_many_are_an_error():
     beyond 10 %: ERROR; 50 is beyond 1 %: WARN; ages of 2 ms are not late: OK."""
     import numpy as np
     from conftest import CONFIG
-    from offline_run import supervised_law
+    from scara_testing.offline_run import supervised_law
     from scara_control.nodes.controller_health import ControllerHealth
     from scara_description.core.description import load_description
 

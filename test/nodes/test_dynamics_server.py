@@ -7,7 +7,7 @@ from conftest import CONFIG
 from scara_description.core.description import load_description
 from scara_dynamics.core.pinocchio_dynamics import PinocchioDynamics
 from scara_interfaces.srv import ComputeDynamics
-from ros_support import service_client
+from scara_testing.ros import service_client
 from scara_runtime.services import call
 
 pytestmark = pytest.mark.ros

@@ -17,7 +17,7 @@ from control_msgs.msg import JointComponentTolerance, JointTolerance
 from conftest import CONFIG
 from scara_bringup.suite import PACKAGE_OF
 from scara_interfaces.msg import ControllerState
-from ros_support import action_client, stamp_of
+from scara_testing.ros import action_client, stamp_of
 from scara_description.core.description import load_description
 from scara_runtime.messages.stamps import set_stamp
 from scara_runtime.qos import STREAM_QOS
@@ -140,7 +140,7 @@ def test_the_actions_hidden_topics_are_recorded_when_asked_and_read_back(arm, tm
     from rclpy.serialization import deserialize_message
     from rosbags.rosbag2 import Reader
     from rosbags.typesys import Stores, get_typestore, get_types_from_msg
-    from ros_support import NodeProcess
+    from scara_testing.ros import NodeProcess
 
     bag = tmp_path / 'bag'
     recorder = NodeProcess('scara_runtime', 'bag_recorder', params_file=None,
@@ -249,7 +249,7 @@ def test_a_path_tolerance_violation_aborts_and_the_arm_holds(arm):
 
 
 def test_the_path_tolerance_parameter_applies_to_the_next_goal(arm, ros_client):
-    from ros_support import set_parameters
+    from scara_testing.ros import set_parameters
 
     controller = '/scara/computed_torque_controller'
     result, = set_parameters(ros_client, controller, {'constraints.joint2.trajectory': 1e-6})

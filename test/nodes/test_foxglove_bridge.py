@@ -8,7 +8,7 @@ import time
 
 import pytest
 from rclpy.serialization import deserialize_message
-from ros_support import stamp_of
+from scara_testing.ros import stamp_of
 
 PORT = 8799
 pytestmark = pytest.mark.ros

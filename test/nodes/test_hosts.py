@@ -18,7 +18,7 @@ import time
 import numpy as np
 import pytest
 from conftest import ROOT
-from two_hosts import MS, TwoHosts, in_window, read_bag, stamp_ns, tracking_rms
+from scara_testing.two_hosts import MS, TwoHosts, in_window, read_bag, stamp_ns, tracking_rms
 
 pytestmark = pytest.mark.ros
 LAUNCH = ROOT / 'scripts' / 'launch.sh'

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 import yaml
 from conftest import ROOT
-from ros_support import NodeProcess
+from scara_testing.ros import NodeProcess
 from scara_description.core.description import flatten, from_parameters
 from test_closed_loop import TRANSIENT, Loop
 

@@ -8,7 +8,7 @@ import sys
 import numpy as np
 import pytest
 from conftest import CONFIG, ROOT
-from offline_run import closed_loop
+from scara_testing.offline_run import closed_loop
 from rosbags.typesys import Stores, get_typestore
 from scara_control.core.profiles import checked_profile
 from scara_description.core.description import load_description

@@ -9,7 +9,7 @@ import time
 import numpy as np
 import pytest
 from conftest import CONFIG
-from ros_support import stamp_of
+from scara_testing.ros import stamp_of
 from scara_description.core.description import load_description
 from scara_dynamics.core.closed_form import ClosedFormDynamics
 from scara_interfaces.msg import JointSetpoint

@@ -10,7 +10,7 @@ from scara_kinematics.core import inverse as ik
 from scara_kinematics.core.forward import forward
 from scara_kinematics.core.jacobian import jacobian
 from scara_kinematics.core.model import kinematic_model
-from ros_support import service_client
+from scara_testing.ros import service_client
 from scara_runtime.services import call
 
 ROBOT = load_description(str(CONFIG))
@@ -128,7 +128,7 @@ def test_bad_jacobian_requests_are_answered(clients, positions):
 
 
 def test_ik_tolerances_and_the_singularity_threshold_are_set_live(clients, ros_client):
-    from ros_support import set_parameters
+    from scara_testing.ros import set_parameters
 
     executor, ik_client, jac_client, server = clients
     pose = forward(MODEL, np.array([0.1, 0.3, 0.2, 0.05]))

@@ -9,8 +9,8 @@ import time
 
 import pytest
 import yaml
-from conftest import ROOT
-from ros_support import INSTALL, service_client
+from conftest import INSTALL, ROOT
+from scara_testing.ros import service_client
 from rosbags.rosbag2 import Reader
 from scara_interfaces.srv import ComputeFK
 

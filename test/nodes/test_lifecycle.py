@@ -14,7 +14,7 @@ from conftest import ROOT
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from lifecycle_msgs.msg import Transition, TransitionEvent
 from lifecycle_msgs.srv import ChangeState, GetState
-from ros_support import service_client, stamp_of
+from scara_testing.ros import service_client, stamp_of
 from rosgraph_msgs.msg import Clock
 from scara_description.core.description import load_description
 from scara_interfaces.msg import ControllerState, JointSetpoint

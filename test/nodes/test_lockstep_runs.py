@@ -9,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 from conftest import ROOT
-from ros_support import stamp_of
+from scara_testing.ros import stamp_of
 
 pytestmark = pytest.mark.ros
 

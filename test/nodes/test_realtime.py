@@ -10,7 +10,7 @@ import types
 import pytest
 from conftest import CONFIG, ROOT
 from diagnostic_msgs.msg import DiagnosticArray
-from ros_support import NAMESPACE, executable
+from scara_testing.ros import NAMESPACE, executable
 from scara_interfaces.msg import JointSetpoint
 
 pytestmark = pytest.mark.ros

@@ -7,7 +7,7 @@ import time
 import pytest
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
-from ros_support import NodeProcess
+from scara_testing.ros import NodeProcess
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 from scara_runtime.qos import PUBLISH_QOS
@@ -153,7 +153,7 @@ def test_messages_dropped_on_the_way_are_counted_on_diagnostics(ros_client, tmp_
     says how many are missing: the two must agree exactly."""
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     from rclpy.qos import QoSProfile, ReliabilityPolicy
-    from ros_support import Capture
+    from scara_testing.ros import Capture
 
     node, _ = ros_client
     rx = Capture({'/diagnostics': DiagnosticArray}, 'recorder_diagnostics')

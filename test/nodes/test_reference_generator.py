@@ -5,7 +5,7 @@ import time
 import numpy as np
 import pytest
 from conftest import CONFIG
-from ros_support import NodeProcess, stamp_of
+from scara_testing.ros import NodeProcess, stamp_of
 from scara_description.core.description import load_description
 from scara_interfaces.msg import JointSetpoint
 
@@ -95,7 +95,7 @@ def test_bad_profiles_stop_the_node_with_the_reason(args, words, tmp_path):
 
 def test_the_sine_is_set_live_and_a_sine_that_leaves_the_limits_is_refused(
         start_node, capture, ros_client):
-    from ros_support import set_parameters
+    from scara_testing.ros import set_parameters
 
     start_node('scara_control', 'reference_generator', namespace='/live_ref')
     node = '/live_ref/reference_generator'

@@ -10,7 +10,7 @@ import pytest
 from rosgraph_msgs.msg import Clock
 from scara_interfaces.msg import JointSetpoint
 from scara_runtime.messages.stamps import set_stamp
-from ros_support import stamp_of
+from scara_testing.ros import stamp_of
 
 pytestmark = pytest.mark.ros
 NAMESPACE = '/reflock'

@@ -180,7 +180,7 @@ def test_another_arms_bag_is_seen_through_remap_and_identified(tmp_path, capture
     import sys
 
     from conftest import CONFIG
-    from offline_run import closed_loop
+    from scara_testing.offline_run import closed_loop
     from scara_control.core.profiles import checked_profile
     from scara_description.core.description import load_description
 

@@ -6,7 +6,7 @@ import subprocess
 import sys
 
 import pytest
-from ros_support import service_client
+from scara_testing.ros import service_client
 from scara_runtime.services import call
 from std_srvs.srv import Trigger
 

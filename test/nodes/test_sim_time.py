@@ -9,7 +9,7 @@ import time
 
 import numpy as np
 import pytest
-from ros_support import service_client, stamp_of
+from scara_testing.ros import service_client, stamp_of
 from rosgraph_msgs.msg import Clock
 from scara_interfaces.srv import StepSimulation
 from scara_runtime.messages.stamps import stamp_ns

@@ -7,7 +7,7 @@ import time
 
 import numpy as np
 import pytest
-from ros_support import stamp_of
+from scara_testing.ros import stamp_of
 from scara_runtime.qos import STREAM_QOS
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray

@@ -1,17 +1,14 @@
-"""Load and soak of compute_ik over DDS (scripts/bench/soak.py, the same code as
+"""Load and soak of compute_ik over DDS (scara_testing.soak, the same code as
 scripts/soak.sh, which runs it for 5 minutes): four clients as fast as they go with
 random and malformed requests. Every answer right (valid poses solved, checked by
 Pinocchio; malformed ones refused with their code and a message), none lost, the
 server alive, its RSS within 10 MB."""
 import os
-import sys
 
 import pytest
-from conftest import ROOT
+from scara_testing.soak import run_soak, show
 
 pytestmark = pytest.mark.ros
-sys.path.insert(0, str(ROOT / 'scripts' / 'bench'))
-from soak import run_soak, show  # noqa: E402
 
 SECONDS = float(os.environ.get('SCARA_SOAK_SECONDS', '45'))
 

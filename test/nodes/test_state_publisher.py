@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from conftest import CONFIG, ROOT
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
-from ros_support import set_parameters, stamp_of
+from scara_testing.ros import set_parameters, stamp_of
 from scara_description.core.description import load_description
 from scara_description.core.rotations import quaternion_to_rotation
 from scara_kinematics.core.forward import forward

@@ -14,7 +14,7 @@ import json
 import numpy as np
 import pinocchio as pin
 import pytest
-from browser import Browser, chromium
+from scara_testing.browser import Browser, chromium
 from conftest import CONFIG, ROOT
 from scara_description.core.description import load_description
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model

@@ -2,7 +2,7 @@
 malformed requests for ``seconds`` against one kinematics_server; its RSS is read
 from /proc after a warm-up and at the end.
 
-    python soak.py [SECONDS]    (default 300; scripts/soak.sh)
+    python -m scara_testing.soak [SECONDS]    (default 300; scripts/soak.sh)
 """
 from __future__ import annotations
 
@@ -13,8 +13,7 @@ import subprocess
 import sys
 import time
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-HERE = pathlib.Path(__file__).resolve().parent
+from .ros import CONFIG, executable
 
 
 def rss_mb(pid: int) -> float:
@@ -26,11 +25,11 @@ def rss_mb(pid: int) -> float:
 
 def run_soak(seconds: float, clients: int = 4, warmup: float = 10.0) -> dict:
     server = subprocess.Popen(
-        [str(ROOT / 'ros2_ws/install/scara_kinematics/lib/scara_kinematics/kinematics_server'),
-         '--ros-args', '--params-file', str(ROOT / 'config/scara.yaml'), '-r', '__ns:=/scara'],
+        [str(executable('scara_kinematics', 'kinematics_server')),
+         '--ros-args', '--params-file', str(CONFIG), '-r', '__ns:=/scara'],
         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     try:
-        workers = [subprocess.Popen([sys.executable, str(HERE / 'soak_client.py'),
+        workers = [subprocess.Popen([sys.executable, '-m', 'scara_testing.soak_client',
                                      str(seconds + warmup), str(seed)],
                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
                    for seed in range(clients)]

@@ -1,8 +1,9 @@
 """Real ROS 2 for the tests: executables started as processes, a client node over DDS.
 
 No fake rclpy and no mocked middleware: every node test starts the installed
-executables (ros2_ws/install) and talks to them over Fast DDS. scripts/test.sh
-gives each run its own ROS_DOMAIN_ID on loopback.
+executables (found in the ament index, as ``ros2 run`` finds them) and talks to them over
+Fast DDS. scripts/test.sh gives each run its own ROS_DOMAIN_ID on loopback. The tests load
+it as a pytest plugin (test/conftest.py); the benches import it.
 """
 from __future__ import annotations
 
@@ -13,16 +14,20 @@ import subprocess
 import time
 
 import pytest
+from ament_index_python.packages import (PackageNotFoundError, get_package_prefix,
+                                         get_package_share_directory)
 
-ROOT = pathlib.Path(__file__).resolve().parents[1]
-CONFIG = ROOT / 'config' / 'scara.yaml'
-INSTALL = ROOT / 'ros2_ws' / 'install'
+#: The suite's default parameter file, as installed (config/scara.yaml of the source tree).
+CONFIG = pathlib.Path(get_package_share_directory('scara_description')) / 'config' / 'scara.yaml'
 NAMESPACE = '/scara'
 
 
 def executable(package: str, name: str) -> pathlib.Path:
     """Path of an installed console script (what `ros2 run package name` starts)."""
-    path = INSTALL / package / 'lib' / package / name
+    try:
+        path = pathlib.Path(get_package_prefix(package)) / 'lib' / package / name
+    except PackageNotFoundError:
+        raise AssertionError(f'package {package} not installed: run scripts/setup.sh') from None
     assert path.exists(), f'{path} not installed: run scripts/setup.sh'
     return path
 

@@ -24,7 +24,8 @@ from scara_interfaces.srv import ComputeIK
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 from scara_runtime.services import ServiceTimeout, call, wait_for_service
 
-CONFIG = sys.path[0] + '/../../config/scara.yaml'
+from .ros import CONFIG
+
 R = ComputeIK.Response
 
 
