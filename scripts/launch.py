@@ -20,9 +20,9 @@ import subprocess
 import sys
 import time
 
-import yaml
 from scara_bringup.suite import BRIDGE, SUITE, VIEWER, layered_parameter_files
-from scara_control.core.profiles import PROFILES
+from scara_control.core.parameters import REFERENCE
+from scara_dynamics.core.parameters import SIMULATOR
 from scara_runtime.cli import ArgumentParser
 from scara_runtime.parameter_files import ParameterFileError, check_readable
 
@@ -62,10 +62,11 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--print-params', action='store_true',
                         help='print the parameters each node ends up with, then exit')
     parser.add_argument('--namespace', default='/scara', help='namespace (default: /scara)')
-    parser.add_argument('--mode', choices=['dynamic', 'kinematic'], default='dynamic',
-                        help='simulator mode (default: dynamic)')
-    parser.add_argument('--profile', choices=list(PROFILES),
-                        default='sine', help='reference profile (default: sine)')
+    mode, profile = SIMULATOR['mode'], REFERENCE['profile']  # their schemas' choices
+    parser.add_argument('--mode', choices=mode.choices, default=mode.default,
+                        help=f'simulator mode (default: {mode.default})')
+    parser.add_argument('--profile', choices=profile.choices, default=profile.default,
+                        help=f'reference profile (default: {profile.default})')
     parser.add_argument('--record', metavar='DIR', help='record every topic to this bag')
     parser.add_argument('--view', action='store_true',
                         help='also the viewer: the arm live in the browser (prints the URL)')
@@ -232,6 +233,7 @@ def ros_arguments(args) -> list[str]:
 
 def print_params(args) -> int:
     """The parameters each node ends up with, as a ROS 2 parameter file on stdout."""
+    from scara_bringup.parameter_reference import parameter_file
     from scara_runtime.startup import StartupError, parameters_of, report
 
     try:
@@ -239,18 +241,10 @@ def print_params(args) -> int:
                               ['scripts/launch.sh', *ros_arguments(args)])
     except StartupError as error:
         return report(['launch.sh'], str(error))
-    document = {}
-    for node, values in found.items():
-        nested: dict = {}
-        for name, value in values.items():
-            *path, leaf = name.split('.')
-            place = nested
-            for key in path:
-                place = place.setdefault(key, {})
-            place[leaf] = value
-        document[node] = {'ros__parameters': nested}
-    print(f'# what each node gets from {", ".join(args.params_files) or "no file"}')
-    print(yaml.safe_dump(document, sort_keys=False, default_flow_style=None), end='')
+    print(f'# what each node gets from {", ".join(args.params_files) or "no file"}; each '
+          'value commented from its schema (unit; range or choices; live) or the robot\'s '
+          'table (docs/parameters.md)')
+    print('\n'.join(parameter_file(found)))
     return 0
 
 

@@ -30,6 +30,9 @@ from launch.conditions import LaunchConfigurationEquals
 from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node, PushRosNamespace
 from scara_bringup.suite import SUITE, layered_parameter_files  # as scripts/launch.py
+from scara_control.core.parameters import REFERENCE
+from scara_dynamics.core.parameters import SIMULATOR
+from scara_runtime.parameter_schema import LIFECYCLE
 
 
 def _suite(context):
@@ -84,10 +87,11 @@ def generate_launch_description():
         DeclareLaunchArgument('default_params', default_value='true',
                               choices=['true', 'false']),
         DeclareLaunchArgument('namespace', default_value='/scara'),
-        DeclareLaunchArgument('mode', default_value='dynamic',
-                              choices=['dynamic', 'kinematic']),
-        DeclareLaunchArgument('profile', default_value='sine',
-                              choices=['sine', 'quintic', 'cartesian', 'hold']),
+        # the simulator's modes and the reference's profiles, from their schemas
+        DeclareLaunchArgument('mode', default_value=SIMULATOR['mode'].default,
+                              choices=list(SIMULATOR['mode'].choices)),
+        DeclareLaunchArgument('profile', default_value=REFERENCE['profile'].default,
+                              choices=list(REFERENCE['profile'].choices)),
         DeclareLaunchArgument('record', default_value=''),
         DeclareLaunchArgument('deployment', default_value='container',
                               choices=['container', 'processes']),
@@ -96,7 +100,8 @@ def generate_launch_description():
         DeclareLaunchArgument('lockstep', default_value='false', choices=['true', 'false']),
         DeclareLaunchArgument('autostart', default_value='true', choices=['true', 'false']),
         DeclareLaunchArgument('realtime_priority', default_value='0',
-                              choices=[str(n) for n in range(100)]),
+                              choices=[str(n) for n in range(
+                                  LIFECYCLE['realtime_priority'].high + 1)]),
         OpaqueFunction(function=_suite),
         OpaqueFunction(function=_record),
     ])

@@ -54,53 +54,126 @@
         effort: [200.0, 50.0, 30.0, 100.0]   # N | N*m
       initial_positions: [0.08, 0.0, 0.0, 0.0]
 
-# Node-specific settings, with their defaults. They are commented out on purpose: a
-# node-specific block here would take precedence over `-p name:=value` on the command
-# line (rcl prefers the more specific node name), so uncomment only what you change.
-# /**/joint_state_simulator:
-#   ros__parameters:
-#     mode: dynamic                 # dynamic | kinematic (follow reference, report its effort)
-#     rate_hz: 1000.0
-#     integrator: rk4               # rk4 | semi_implicit
-#     substeps: 1
-#     command_timeout: 0.1          # s: an older effort_command counts as zero
-#     friction:                     # default: robot.friction
-#       viscous: [0.0, 0.0, 0.0, 0.0]   # N*s/m | N*m*s/rad
-#       coulomb: [0.0, 0.0, 0.0, 0.0]   # N | N*m
-#     noise:                        # standard deviations on what is published, 0: none
-#       position: [0.0, 0.0, 0.0, 0.0]  # m | rad
-#       velocity: [0.0, 0.0, 0.0, 0.0]  # m/s | rad/s
-#       effort: [0.0, 0.0, 0.0, 0.0]    # N | N*m
-#       seed: 0
-#
+# Node-specific settings, with their defaults (written from the nodes' schemas by
+# scripts/generate_parameters.py: do not edit below; docs/parameters.md says more).
+# They are commented out on purpose: a node-specific block here would take precedence
+# over `-p name:=value` on the command line (rcl prefers the more specific node name),
+# so uncomment only what you change.
 # /**/reference_generator:
 #   ros__parameters:
-#     profile: sine                 # sine | quintic | cartesian | excitation | hold
-#     rate_hz: 1000.0
+#     profile: sine                     # sine | quintic | cartesian | excitation | hold
+#     rate_hz: 1000.0                   # Hz; [1, 20000]
+#     start_positions: [0.08, 0.0, 0.0, 0.0]  # m | rad; default robot.initial_positions
 #     sine:
-#       amplitude: [0.05, 0.5, 0.5, 0.02]   # m | rad
-#       frequency: 0.5                      # Hz
-#     # quintic: waypoints (4 joint values each) and durations (s, one per waypoint);
-#     # cartesian: waypoints (x, y, z in m, frame 0; gamma in rad) and durations: a
-#     # joint-space move to the first waypoint, then straight lines in tool space.
+#       amplitude: [0.05, 0.5, 0.5, 0.02]  # m | rad; live
+#       frequency: 0.5                  # Hz; [1e-06, 1000]; live
 #     quintic:
-#       waypoints: [0.2, 0.5, -0.5, 0.1,  0.1, -0.5, 0.5, 0.05]
-#       durations: [2.0, 2.0]
+#       waypoints: [0.2, 0.5, -0.5, 0.1, 0.1, -0.5, 0.5, 0.05]  # any length; with profile quintic
+#       durations: [2.0, 2.0]           # s; any length, each >= 0; with profile quintic
 #     cartesian:
-#       waypoints: [0.45, -0.35, 0.40, -0.1,  0.35, -0.30, 0.60, 0.4]
-#       durations: [2.0, 2.0]
-#     excitation:                   # identification: a finite Fourier series per joint
-#       harmonics: 5
-#       base_frequency: 0.1         # Hz: one period every 10 s
-#       acceleration: [1.5, 8.0, 10.0, 1.5]  # m/s^2 | rad/s^2 limits it stays within
-#       scale: 0.9                  # share of the range and limits it may use
+#       waypoints: [0.45, -0.35, 0.4, -0.1, 0.35, -0.3, 0.6, 0.4]  # any length; with profile cartesian
+#       durations: [2.0, 2.0]           # s; any length, each >= 0; with profile cartesian
+#     excitation:
+#       harmonics: 5                    # [2, 5]; with profile excitation
+#       base_frequency: 0.1             # Hz; [0.001, 10]; with profile excitation
+#       acceleration: [1.5, 8.0, 10.0, 1.5]  # m/s^2 | rad/s^2; 4 values, each >= 1e-06; with profile excitation
+#       scale: 0.9                      # [0.01, 1]; with profile excitation
+#     publish_ahead: 0.002              # s; [0, 1]; default 2 / rate_hz
+#     lockstep: false
+#
+# /**/joint_state_simulator:
+#   ros__parameters:
+#     mode: dynamic                     # dynamic | kinematic
+#     rate_hz: 1000.0                   # Hz; [1, 20000]
+#     command_timeout: 0.1              # s; [0.001, 3600]
+#     command_timeout_action: hold      # hold | zero
+#     integrator: rk4                   # rk4 | semi_implicit
+#     substeps: 1                       # [1, 1000]
+#     friction:
+#       viscous: [0.0, 0.0, 0.0, 0.0]   # N*s/m | N*m*s/rad; 4 values, each >= 0; default robot.friction.viscous
+#       coulomb: [0.0, 0.0, 0.0, 0.0]   # N | N*m; 4 values, each >= 0; default robot.friction.coulomb
+#     noise:
+#       position: [0.0, 0.0, 0.0, 0.0]  # m | rad; 4 values, each >= 0
+#       velocity: [0.0, 0.0, 0.0, 0.0]  # m/s | rad/s; 4 values, each >= 0
+#       effort: [0.0, 0.0, 0.0, 0.0]    # N | N*m; 4 values, each >= 0
+#       seed: 0                         # [0, 2147483647]
+#     clock:
+#       publish: false
+#       real_time_factor: 1.0           # [0, 1000]
+#     lockstep: false
+#     lockstep_timeout: 1.0             # s; [0.01, 3600]
 #
 # /**/computed_torque_controller:
 #   ros__parameters:
-#     backend: closed_form          # closed_form | pinocchio
+#     backend: closed_form              # closed_form | pinocchio
 #     gains:
-#       kp: [400.0, 400.0, 400.0, 400.0]    # 1/s^2 (w^2, w = 20 rad/s)
-#       kd: [40.0, 40.0, 40.0, 40.0]        # 1/s (2 w: critically damped)
+#       kp: [np.float64(400.0), np.float64(400.0), np.float64(400.0), np.float64(400.0)]  # 1/s^2; 4 values, each >= 0; live
+#       kd: [np.float64(40.0), np.float64(40.0), np.float64(40.0), np.float64(40.0)]  # 1/s; 4 values, each >= 0; live
 #     watchdog:
-#       timeout: 0.1                # s
-#       safe_mode: gravity          # gravity | zero
+#       timeout: 0.1                    # s; [0.001, 3600]; live
+#       safe_mode: gravity              # gravity | zero; live
+#     activation:
+#       tolerance: [0.005, 0.01, 0.01, 0.005]  # m | rad; 4 values, each >= 0
+#     stale_after: 0.005                # s; [0, 10]
+#     lockstep: false
+#     constraints:
+#       joint1:
+#         trajectory: 0.0               # m | rad; [0, 1000]; live
+#         goal: 0.0                     # m | rad; [0, 1000]; live
+#       joint2:
+#         trajectory: 0.0               # m | rad; [0, 1000]; live
+#         goal: 0.0                     # m | rad; [0, 1000]; live
+#       joint3:
+#         trajectory: 0.0               # m | rad; [0, 1000]; live
+#         goal: 0.0                     # m | rad; [0, 1000]; live
+#       joint4:
+#         trajectory: 0.0               # m | rad; [0, 1000]; live
+#         goal: 0.0                     # m | rad; [0, 1000]; live
+#       goal_time: 0.5                  # s; [0, 3600]; live
+#       stopped_velocity_tolerance: 0.01  # m/s | rad/s; [0, 1000]; live
+#     goal_stamp_tolerance: 0.5         # s; [0, 3600]; live
+#     action_monitor_rate: 20.0         # Hz; [0.1, 1000]
+#
+# /**/jacobian_publisher:
+#   ros__parameters:
+#     singularity_threshold: 0.05       # [0, 1]; live
+#
+# /**/state_publisher:
+#   ros__parameters:
+#     publish_frequency: 20.0           # Hz; [0.1, 1000]
+#     frame_prefix: ''
+#
+# /**/kinematics_server:
+#   ros__parameters:
+#     ik:
+#       orientation_tolerance: 1e-06    # [0, 1]; live
+#       reach_tolerance: 1e-09          # m; [0, 0.01]; live
+#       quaternion_tolerance: 1e-06     # [0, 0.1]; live
+#     singularity_threshold: 0.05       # [0, 1]; live
+#
+# /**/dynamics_server:
+#   ros__parameters:
+#     backend: closed_form              # closed_form | pinocchio
+#
+# /**/viewer:
+#   ros__parameters:
+#     host: 127.0.0.1
+#     port: 7000                        # [1, 65535]
+#     rate_hz: 30.0                     # Hz; [0.1, 30]
+#     trail_seconds: 3.0                # s; [0, 60]
+#
+# /**/foxglove_bridge:
+#   ros__parameters:
+#     host: 127.0.0.1
+#     port: 8765                        # [1, 65535]
+#     allow_client_publish: false
+#     allow_parameters: false
+#     allow_services: false
+#
+# Every managed node (simulator, reference, controller, state publisher), and every node:
+# /**:
+#   ros__parameters:
+#     autostart: true
+#     realtime_priority: 0              # [0, 99]
+#     diagnostics:
+#       period: 1.0                     # s; [0.1, 60]

@@ -20,7 +20,8 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
-from .parameters import declare_float
+from .parameter_schema import DIAGNOSTICS
+from .parameters import declare
 
 OK, WARN, ERROR, STALE = (DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR,
                           DiagnosticStatus.STALE)
@@ -37,9 +38,7 @@ class Diagnostics:
 
     def __init__(self, node: Node) -> None:
         self.node = node
-        self.period = declare_float(node, 'diagnostics.period', 1.0,
-                                    'seconds between two /diagnostics reports (steady clock)',
-                                    0.1, 60.0)
+        self.period = declare(node, DIAGNOSTICS['diagnostics.period'])
         self.tasks: list[tuple[str, Task]] = []
         self.publisher = node.create_publisher(DiagnosticArray, '/diagnostics', DIAGNOSTICS_QOS)
         self.timer = node.create_timer(self.period, self.publish,

@@ -33,8 +33,9 @@ from lifecycle_msgs.msg import Transition
 from rclpy.lifecycle import LifecycleNode, TransitionCallbackReturn
 
 from .diagnostics import ERROR, OK, WARN
-from .parameters import declare_bool, declare_int
-from .realtime import MAX_PRIORITY, scheduling
+from .parameter_schema import LIFECYCLE
+from .parameters import declare
+from .realtime import scheduling
 
 SUCCESS = TransitionCallbackReturn.SUCCESS
 FAILURE = TransitionCallbackReturn.FAILURE
@@ -72,14 +73,8 @@ class ManagedNode(LifecycleNode):
         self.configured = False
         self.state_label = 'unconfigured'
         self.transitions_refused = 0
-        self.autostart = declare_bool(
-            self, 'autostart', True, 'configure and activate at start; false: wait, '
-            'unconfigured, for a lifecycle manager')
-        self.realtime_priority = declare_int(
-            self, 'realtime_priority', 0, 'SCHED_FIFO priority (1-99) of this node\'s '
-            'process on the wall clock, so that a loop split over processes is not kept '
-            'waiting by other work; 0: the normal scheduler. Needs CAP_SYS_NICE (root) or '
-            'an rtprio limit; not applied under use_sim_time', 0, MAX_PRIORITY)
+        self.autostart = declare(self, LIFECYCLE['autostart'])
+        self.realtime_priority = declare(self, LIFECYCLE['realtime_priority'])
 
     # -- what a node does in each transition (override; raise TransitionRefused to fail) --
 

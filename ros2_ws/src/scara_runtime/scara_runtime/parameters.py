@@ -1,5 +1,8 @@
 """Node parameters: declared once with descriptors, either read-only or live.
 
+Each node declares from its schema (``scara_runtime.parameter_schema``): ``declare(node,
+SCHEMA['name'])`` gives the parameter its type, descriptor, range or choices and check.
+
 A read-only parameter is fixed for the node's life: ``ros2 param set`` is refused
 by rclpy with the reason. A live one is validated before it takes effect: the
 node's settings are one frozen object, rebuilt from the parameters by a ROS-free
@@ -20,6 +23,7 @@ from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescr
 from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 
+from .parameter_schema import Parameter
 from .startup import StartupError
 
 Settings = TypeVar('Settings')
@@ -100,10 +104,11 @@ def declare_string(node: Node, name: str, default: str, description: str) -> str
     return _declare(node, name, default, descriptor)
 
 
-def declare_host(node: Node, description: str, exposed: str) -> str:
-    """Declare the read-only ``host`` a server listens on (default 127.0.0.1, loopback);
-    an address that is not loopback is allowed, with a warning that ``exposed``."""
-    host = declare_string(node, 'host', '127.0.0.1', description)
+def declare_host(node: Node, spec: Parameter, exposed: str) -> str:
+    """Declare the read-only ``host`` a server listens on (``spec``: default 127.0.0.1,
+    loopback); an address that is not loopback is allowed, with a warning that
+    ``exposed``."""
+    host = declare_string(node, spec.name, spec.default, spec.descriptor_text)
     try:
         loopback = ipaddress.ip_address(host).is_loopback
     except ValueError:
@@ -127,6 +132,36 @@ def declare_int(node: Node, name: str, default: int, description: str,
         type=ParameterType.PARAMETER_INTEGER, description=description, read_only=True,
         integer_range=[IntegerRange(from_value=low, to_value=high, step=1)])
     return int(_declare(node, name, int(default), descriptor))
+
+
+_MISSING = object()
+
+
+def declare(node: Node, spec: Parameter, default: Any = _MISSING, *, name: str | None = None,
+            live: bool | None = None) -> Any:
+    """Declare ``spec`` on ``node`` and return its value, checked.
+
+    ``default`` replaces the schema's where it is derived at start-up (``spec.derived``);
+    ``name`` is the concrete name of a ``{joint}`` parameter; ``live`` overrides whether
+    it is live (a profile's parameters are live only while that profile runs).
+    """
+    name = spec.name if name is None else name
+    value = spec.default if default is _MISSING else default
+    if value is None:
+        raise ValueError(f'{name}: derived from {spec.derived}: the node must give it')
+    live = spec.live if live is None else live
+    text = spec.descriptor_text
+    if spec.choices:
+        return declare_choice(node, name, value, spec.choices, text, live=live)
+    if spec.type == 'double':
+        return declare_float(node, name, value, text, spec.low, spec.high, live=live)
+    if spec.type == 'double[]':
+        return declare_floats(node, name, value, text, spec.size, spec.minimum, live=live)
+    if spec.type == 'int':
+        return declare_int(node, name, value, text, spec.low, spec.high)
+    if spec.type == 'bool':
+        return declare_bool(node, name, value, text)
+    return declare_string(node, name, value, text)
 
 
 class LiveSettings(Generic[Settings]):

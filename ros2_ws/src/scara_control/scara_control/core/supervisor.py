@@ -22,10 +22,10 @@ from typing import Any, Mapping, NamedTuple
 
 import numpy as np
 from scara_description.core.description import RobotDescription
+from scara_kinematics.core.setpoints import Setpoint, SetpointBuffer
 from scara_runtime.messages.checks import bounded, choice, float_array
 
 from .control_law import SAFE_MODES, ComputedTorqueLaw, ControlOutput
-from scara_kinematics.core.setpoints import Setpoint, SetpointBuffer
 from .trajectory import JointTrajectorySpline, TrajectoryError
 
 _ZERO = np.zeros(4)

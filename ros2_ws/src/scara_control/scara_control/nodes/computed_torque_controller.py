@@ -57,13 +57,14 @@ from __future__ import annotations
 import dataclasses
 import time
 
-import numpy as np
 from control_msgs.action import FollowJointTrajectory
+import numpy as np
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.clock import Clock, ClockType, JumpThreshold
 from rclpy.duration import Duration
 from rclpy.task import Future
 from scara_description.robot_parameters import declare_robot
+from scara_dynamics.core.backends import make_dynamics
 from scara_interfaces.msg import ControllerState, JointSetpoint
 from scara_runtime.diagnostics import Diagnostics
 from scara_runtime.input_wait import say_what_is_missing
@@ -72,8 +73,7 @@ from scara_runtime.messages.checks import InputError, NonFiniteInput
 from scara_runtime.messages.joint_state import (JointStateReader, read_setpoint,
                                                 read_trajectory_point)
 from scara_runtime.messages.stamps import copy_stamp, set_stamp, stamp_ns
-from scara_runtime.parameters import (LiveSettings, declare_bool, declare_choice, declare_float,
-                                      declare_floats)
+from scara_runtime.parameters import LiveSettings, declare
 from scara_runtime.qos import ANSWERED_QOS, PUBLISH_QOS, STREAM_QOS
 from scara_runtime.startup import run
 from scara_runtime.stream_executor import ros_clock_ns, steady_clock_ns
@@ -82,13 +82,13 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory
 
-from scara_dynamics.core.backends import BACKENDS, make_dynamics
-from ..core.control_law import SAFE_MODES, ComputedTorqueLaw, critically_damped
+from ..core.control_law import ComputedTorqueLaw
+from ..core.parameters import CONTROLLER
 from ..core.supervisor import ControllerSettings, ControllerSupervisor, ControlStep
 from ..core.trajectory import TrajectoryError
-from .controller_health import ControllerHealth
 from ..core.trajectory_goal import (INVALID_GOAL, SUCCESSFUL, GoalError, GoalMonitor, JointPoint,
                                     Outcome, Tolerances, check_goal)
+from .controller_health import ControllerHealth
 
 _ZEROS = [0.0] * 4
 #: Lockstep: how long (ns of wall time) the first joint state waits for a first setpoint.
@@ -111,18 +111,9 @@ class ComputedTorqueController(ManagedNode):
     def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
         super().__init__('computed_torque_controller', **options)
         self.description = declare_robot(self)
-        backend = declare_choice(self, 'backend', 'closed_form', sorted(BACKENDS),
-                                 'dynamics model of the law')
-        kp, kd = critically_damped(20.0)
-        declare_floats(self, 'gains.kp', kp, 'Kp per joint (1/s^2); default w^2, '
-                       'w = 20 rad/s', minimum=0.0, live=True)
-        declare_floats(self, 'gains.kd', kd, 'Kd per joint (1/s); default 2 w',
-                       minimum=0.0, live=True)
-        declare_float(self, 'watchdog.timeout', 0.1,
-                      'a joint state or setpoint older than this (s) triggers the safe '
-                      'output', *ControllerSettings.TIMEOUT_RANGE, live=True)
-        declare_choice(self, 'watchdog.safe_mode', 'gravity', SAFE_MODES,
-                       'output while inputs are stale or non-finite', live=True)
+        backend = declare(self, CONTROLLER['backend'])
+        for name in ControllerSettings.NAMES:
+            declare(self, CONTROLLER[name])
         self.settings = LiveSettings(self, ControllerSettings.NAMES,
                                      ControllerSettings.from_values, self.on_settings)
         settings = self.settings.current
@@ -130,10 +121,7 @@ class ComputedTorqueController(ManagedNode):
                                 settings.kd, self.description.effort_limit)
         self.supervisor = ControllerSupervisor(law, self.description, settings)
         self.supervisor.inactive = True  # until activated
-        self.activation_tolerance = declare_floats(
-            self, 'activation.tolerance', [0.005, 0.01, 0.01, 0.005],
-            'after an activation the arm is held where it is until the reference comes this '
-            'close to it, per joint (m | rad), or a trajectory arrives', minimum=0.0)
+        self.activation_tolerance = declare(self, CONTROLLER['activation.tolerance'])
         self.joint_names = list(self.description.joint_names)
         # the node clock's own reading (ROS time when use_sim_time): Clock.now() wraps it in
         # a Time object, a few us of every joint state
@@ -158,19 +146,10 @@ class ComputedTorqueController(ManagedNode):
         self.state_sub = self.create_subscription(JointState, 'joint_states', self.on_state,
                                                   ANSWERED_QOS)
         self.state_sub.batch_callback = self.on_states  # (runtime.stream_executor)
-        self.stale_ns = int(declare_float(
-            self, 'stale_after', 0.005, 'of joint states waiting together (a backlog after '
-            'a stall), those older than the newest by more than this (s) are skipped, '
-            'counted on /diagnostics: the answer is to the arm as it is now', 0.0, 10.0)
-            * 1e9)
+        self.stale_ns = int(declare(self, CONTROLLER['stale_after']) * 1e9)
         say_what_is_missing(self, ['joint_states', 'reference'])
         self.watchdog_timer = self.create_timer(settings.timeout / 2.0, self.on_watchdog)
-        self.lockstep = declare_bool(
-            self, 'lockstep', False, 'answer each joint state only once the setpoint of its '
-            'stamp is in (with a simulator in lockstep, which waits for the answer, a late '
-            'reference then cannot change the run); after watchdog.timeout of wall time '
-            'without it and no reference publisher left (5 s with one: a stalled machine '
-            'only slows the run), answer anyway')
+        self.lockstep = declare(self, CONTROLLER['lockstep'])
         self.pending = None  # lockstep: (stamp, q, qd, monotonic ns) waiting for its setpoint
         self.reference_due = True  # lockstep waits for setpoints (until one is overdue)
         self.pending_timer = None
@@ -186,8 +165,7 @@ class ComputedTorqueController(ManagedNode):
             goal_callback=self.on_goal,  # a bad goal is aborted, with why
             handle_accepted_callback=self.on_goal_accepted,
             cancel_callback=self.on_cancel_request)
-        rate = declare_float(self, 'action_monitor_rate', 20.0,
-                             'feedback rate of follow_joint_trajectory (Hz)', 0.1, 1000.0)
+        rate = declare(self, CONTROLLER['action_monitor_rate'])
         # runs only while a goal is active (a 20 Hz wake of the executor less otherwise)
         self.monitor_timer = self.create_timer(1.0 / rate, self.on_monitor)
         self.monitor_timer.cancel()
@@ -241,20 +219,14 @@ class ComputedTorqueController(ManagedNode):
         """The joint trajectory controller's constraints, live (they apply to the next goal)."""
         names = []
         for joint in self.joint_names:
-            for kind, what in (('trajectory', 'path'), ('goal', 'goal')):
+            for kind in ('trajectory', 'goal'):
                 name = f'constraints.{joint}.{kind}'
-                declare_float(self, name, 0.0, f'{what} position tolerance of {joint} (m | rad; '
-                              '0: not checked)', 0.0, 1e3, live=True)
+                declare(self, CONTROLLER[f'constraints.{{joint}}.{kind}'], name=name)
                 names.append(name)
-        declare_float(self, 'constraints.goal_time', 0.5, 'time after the end of a goal to '
-                      'reach its goal tolerance (s)', 0.0, 3600.0, live=True)
-        declare_float(self, 'constraints.stopped_velocity_tolerance', 0.01, 'velocity below '
-                      'which a joint counts as stopped at the goal (m/s | rad/s; 0: not '
-                      'checked)', 0.0, 1e3, live=True)
-        declare_float(self, 'goal_stamp_tolerance', 0.5, 'how far (s) in the past a goal\'s '
-                      'header.stamp may be (0 means now)', 0.0, 3600.0, live=True)
-        names += ['constraints.goal_time', 'constraints.stopped_velocity_tolerance',
-                  'goal_stamp_tolerance']
+        for name in ('constraints.goal_time', 'constraints.stopped_velocity_tolerance',
+                     'goal_stamp_tolerance'):
+            declare(self, CONTROLLER[name])
+            names.append(name)
         joints = self.joint_names
 
         def build(values):

@@ -42,24 +42,17 @@ from scara_runtime.intra_process import local_subscriptions
 from scara_runtime.lifecycle import ManagedNode
 from scara_runtime.messages.checks import float_array
 from scara_runtime.messages.stamps import set_stamp
-from scara_runtime.parameters import (LiveSettings, declare_bool, declare_choice, declare_float,
-                                      declare_floats, declare_int)
+from scara_runtime.parameters import LiveSettings, declare
 from scara_runtime.qos import PUBLISH_QOS
 from scara_runtime.startup import run
 from scara_runtime.stream_executor import add_schedule, ros_clock_ns
 from scara_runtime.throttled_log import ThrottledLog
 
-from ..core.excitation import DEFAULT_ACCELERATION, MAX_HARMONICS, series_condition
-from ..core.profiles import PROFILES, ProfileError, checked_profile
+from ..core.excitation import series_condition
+from ..core.parameters import REFERENCE
+from ..core.profiles import ProfileError, checked_profile
 
 ZERO = np.zeros(4)
-#: Default waypoints (what they hold, values) of the profiles that need some.
-EXAMPLES = {
-    'quintic': ('joint positions b1 theta2 theta3 b4 (m | rad)',
-                [0.2, 0.5, -0.5, 0.1, 0.1, -0.5, 0.5, 0.05]),
-    'cartesian': ('tool x y z (m, frame 0) and gamma (rad)',
-                  [0.45, -0.35, 0.40, -0.1, 0.35, -0.30, 0.60, 0.4]),
-}
 
 
 class ReferenceGenerator(ManagedNode):
@@ -68,37 +61,19 @@ class ReferenceGenerator(ManagedNode):
     def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
         super().__init__('reference_generator', **options)
         self.description = declare_robot(self)
-        name = declare_choice(self, 'profile', 'sine', PROFILES, 'reference profile')
-        rate = declare_float(self, 'rate_hz', 1000.0, 'reference rate (Hz)', 1.0, 20000.0)
-        start = declare_floats(self, 'start_positions', self.description.initial_positions,
-                               'q0, where every profile starts (default robot.initial_positions)')
+        name = declare(self, REFERENCE['profile'])
+        rate = declare(self, REFERENCE['rate_hz'])
+        start = declare(self, REFERENCE['start_positions'], self.description.initial_positions)
         sine = name == 'sine'
-        declare_floats(self, 'sine.amplitude', [0.05, 0.5, 0.5, 0.02],
-                       'A in q0 + A (1 - cos 2 pi f t) (m | rad)', live=sine)
-        declare_float(self, 'sine.frequency', 0.5, 'f (Hz)', 1e-6, 1e3, live=sine)
+        declare(self, REFERENCE['sine.amplitude'], live=sine)
+        declare(self, REFERENCE['sine.frequency'], live=sine)
         options = {}
         if name in ('quintic', 'cartesian'):
-            what, waypoints = EXAMPLES[name]
-            options['waypoints'] = declare_floats(
-                self, f'{name}.waypoints', waypoints, f'waypoints, 4 values each: {what}',
-                size=0)
-            options['durations'] = declare_floats(
-                self, f'{name}.durations', [2.0] * (len(waypoints) // 4),
-                'seconds per segment, one per waypoint (s)', size=0, minimum=0.0)
+            options['waypoints'] = declare(self, REFERENCE[f'{name}.waypoints'])
+            options['durations'] = declare(self, REFERENCE[f'{name}.durations'])
         if name == 'excitation':
-            options['harmonics'] = declare_int(
-                self, 'excitation.harmonics', 5, 'harmonics of the Fourier series', 2,
-                MAX_HARMONICS)
-            options['base_frequency'] = declare_float(
-                self, 'excitation.base_frequency', 0.1,
-                'base frequency (Hz): the series repeats every 1 / f', 1e-3, 10.0)
-            options['acceleration'] = declare_floats(
-                self, 'excitation.acceleration', DEFAULT_ACCELERATION,
-                'acceleration limits the series stays within (m/s^2 | rad/s^2)',
-                minimum=1e-6)
-            options['scale'] = declare_float(
-                self, 'excitation.scale', 0.9, 'share of the position range, velocity and '
-                'acceleration limits the series may use', 0.01, 1.0)
+            for option in ('harmonics', 'base_frequency', 'acceleration', 'scale'):
+                options[option] = declare(self, REFERENCE[f'excitation.{option}'])
         self.period_ns = int(round(1e9 / rate))
         self.dt = self.period_ns * 1e-9
 
@@ -114,13 +89,8 @@ class ReferenceGenerator(ManagedNode):
         self.out = JointSetpoint()
         self.out.name = list(self.description.joint_names)
         self.publisher = self.create_publisher(JointSetpoint, 'reference', PUBLISH_QOS)
-        lead = declare_float(self, 'publish_ahead', 2.0 / rate,
-                             'publish each setpoint this long (s) before its stamp, so it '
-                             'reaches the controller before the joint state it answers',
-                             0.0, 1.0)
-        lockstep = declare_bool(self, 'lockstep', False, 'under use_sim_time, publish the '
-                                'first setpoint only once a subscriber is matched (a '
-                                'simulation in lockstep then loses none)')
+        lead = declare(self, REFERENCE['publish_ahead'], 2.0 / rate)
+        lockstep = declare(self, REFERENCE['lockstep'])
         self.diagnostics = Diagnostics(self)
         self.ros_now = ros_clock_ns(self)
         rate_stats = RateStats(self.period_ns, self.ros_now)

@@ -22,12 +22,11 @@ from geometry_msgs.msg import TransformStamped
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from scara_runtime.messages.checks import InputError
 from scara_runtime.messages.joint_state import JointStateReader
-from scara_runtime.messages.stamps import set_stamp, stamp_ns
-from ..robot_parameters import declare_robot
 from scara_runtime.diagnostics import Diagnostics
 from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.lifecycle import ManagedNode
-from scara_runtime.parameters import declare_float, declare_string
+from scara_runtime.messages.stamps import set_stamp, stamp_ns
+from scara_runtime.parameters import declare
 from scara_runtime.qos import STREAM_QOS
 from scara_runtime.startup import StartupError, run
 from scara_runtime.throttled_log import ThrottledLog
@@ -35,8 +34,10 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 
+from ..core.parameters import STATE_PUBLISHER
 from ..core.robot_tree import joint_transform, tree_joints
 from ..core.urdf import urdf_text
+from ..robot_parameters import declare_robot
 
 #: /tf as tf2_ros' TransformBroadcaster offers it; /tf_static and robot_description as
 #: its StaticTransformBroadcaster and robot_state_publisher do.
@@ -64,12 +65,10 @@ class StatePublisher(ManagedNode):
     def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
         super().__init__('state_publisher', **options)
         self.description = declare_robot(self)
-        rate = declare_float(self, 'publish_frequency', 20.0, '/tf rate (Hz)', 0.1, 1000.0)
-        self.prefix = declare_string(self, 'frame_prefix', '',
-                                     'put before every frame name (e.g. arm1/)')
+        rate = declare(self, STATE_PUBLISHER['publish_frequency'])
+        self.prefix = declare(self, STATE_PUBLISHER['frame_prefix'])
         urdf = urdf_text(self.description)
-        given = declare_string(self, 'robot_description', urdf,
-                               'the URDF, generated from the robot.* parameters')
+        given = declare(self, STATE_PUBLISHER['robot_description'], urdf)
         if given != urdf:
             raise StartupError('robot_description: it is generated from the robot.* '
                                'parameters; do not set it', 'robot_description',

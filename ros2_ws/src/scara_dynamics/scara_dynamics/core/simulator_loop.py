@@ -26,9 +26,9 @@ import math
 from typing import NamedTuple
 
 import numpy as np
+from scara_kinematics.core.setpoints import SetpointBuffer
 from scara_runtime.messages.checks import InputError
 
-from scara_kinematics.core.setpoints import SetpointBuffer
 from .simulator import JointSimulator
 
 #: Periods integrated at most after a stall (10 s at 1 kHz, ~0.2 s of CPU).

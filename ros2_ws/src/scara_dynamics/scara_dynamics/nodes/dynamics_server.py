@@ -13,11 +13,12 @@ from scara_description.robot_parameters import declare_robot
 from scara_interfaces.srv import ComputeDynamics
 from scara_runtime.diagnostics import Diagnostics, ServiceStats
 from scara_runtime.messages.checks import InputError, joint_vector
-from scara_runtime.parameters import declare_choice
+from scara_runtime.parameters import declare
 from scara_runtime.services import serve
 from scara_runtime.startup import run
 
 from ..core.backends import BACKENDS, make_dynamics
+from ..core.parameters import DYNAMICS_SERVER
 
 
 class DynamicsServer(Node):
@@ -27,8 +28,7 @@ class DynamicsServer(Node):
         super().__init__('dynamics_server', **options)
         self.description = declare_robot(self)
         self.models = {name: make_dynamics(self.description, name) for name in BACKENDS}
-        self.backend = declare_choice(self, 'backend', 'closed_form', sorted(BACKENDS),
-                                      'default dynamics backend')
+        self.backend = declare(self, DYNAMICS_SERVER['backend'])
         self.diagnostics = Diagnostics(self)
         stats = ServiceStats('compute_dynamics')
         serve(self, ComputeDynamics, 'compute_dynamics', self.on_dynamics, stats)

@@ -74,8 +74,7 @@ from scara_runtime.lifecycle import ManagedNode
 from scara_runtime.messages.checks import InputError
 from scara_runtime.messages.joint_state import JointStateReader, read_setpoint
 from scara_runtime.messages.stamps import set_stamp, stamp_ns
-from scara_runtime.parameters import (declare_bool, declare_choice, declare_float, declare_floats,
-                                      declare_int)
+from scara_runtime.parameters import declare
 from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
 from scara_runtime.services import Deferred
 from scara_runtime.sim_time import SimulationClock
@@ -88,9 +87,9 @@ from std_msgs.msg import Float64MultiArray
 from std_srvs.srv import SetBool
 
 from ..core.command_age import CommandAge
-from ..core.simulator import INTEGRATORS, JointSimulator, SimulatorSettings
-from ..core.simulator_loop import (CATCH_UP_LIMIT, MODES, TIMEOUT_ACTIONS, MeasurementNoise,
-                                   SimulatorLoop)
+from ..core.parameters import SIMULATOR
+from ..core.simulator import JointSimulator, SimulatorSettings
+from ..core.simulator_loop import CATCH_UP_LIMIT, MeasurementNoise, SimulatorLoop
 
 
 class JointStateSimulator(ManagedNode):
@@ -99,39 +98,22 @@ class JointStateSimulator(ManagedNode):
     def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
         super().__init__('joint_state_simulator', **options)
         self.description = declare_robot(self)
-        mode = declare_choice(self, 'mode', 'dynamic', MODES, 'what drives the arm')
-        rate = declare_float(self, 'rate_hz', 1000.0, 'joint_states rate (Hz)', 1.0, 20000.0)
-        command_timeout = declare_float(
-            self, 'command_timeout', 0.1,
-            'an effort_command (or, kinematic mode, a reference) older than this (s) '
-            'counts as absent: the stream is lost (command_timeout_action; kinematic mode: '
-            'rest)', 1e-3, 3600.0)
-        timeout_action = declare_choice(
-            self, 'command_timeout_action', 'hold', TIMEOUT_ACTIONS,
-            'a lost effort_command stream: hold (brake the arm where it was lost, gravity '
-            'compensated) or zero (zero effort: the quill drops onto its stop)')
+        mode = declare(self, SIMULATOR['mode'])
+        rate = declare(self, SIMULATOR['rate_hz'])
+        command_timeout = declare(self, SIMULATOR['command_timeout'])
+        timeout_action = declare(self, SIMULATOR['command_timeout_action'])
         try:
             settings = SimulatorSettings(
-                integrator=declare_choice(self, 'integrator', 'rk4', INTEGRATORS,
-                                          'fixed-step integration scheme'),
-                substeps=declare_int(self, 'substeps', 1, 'integration steps per period',
-                                     1, 1000),
-                viscous=tuple(declare_floats(
-                    self, 'friction.viscous', self.description.viscous,
-                    'viscous friction per joint (N*s/m | N*m*s/rad; default '
-                    'robot.friction.viscous)', minimum=0.0)),
-                coulomb=tuple(declare_floats(
-                    self, 'friction.coulomb', self.description.coulomb,
-                    'Coulomb friction per joint (N | N*m; default robot.friction.coulomb)',
-                    minimum=0.0)))
-            self.noise = MeasurementNoise(*(declare_floats(
-                self, f'noise.{name}', [0.0] * 4,
-                f'standard deviation of the noise on the published {name} ({unit}), 0: none',
-                minimum=0.0) for name, unit in (('position', 'm | rad'),
-                                                ('velocity', 'm/s | rad/s'),
-                                                ('effort', 'N | N*m'))),
-                seed=declare_int(self, 'noise.seed', 0, 'seed of the noise generator', 0,
-                                 2 ** 31 - 1))
+                integrator=declare(self, SIMULATOR['integrator']),
+                substeps=declare(self, SIMULATOR['substeps']),
+                viscous=tuple(declare(self, SIMULATOR['friction.viscous'],
+                                      self.description.viscous)),
+                coulomb=tuple(declare(self, SIMULATOR['friction.coulomb'],
+                                      self.description.coulomb)))
+            self.noise = MeasurementNoise(
+                *(declare(self, SIMULATOR[f'noise.{name}'])
+                  for name in ('position', 'velocity', 'effort')),
+                seed=declare(self, SIMULATOR['noise.seed']))
         except ValueError as error:
             raise StartupError(str(error)) from None
         self.simulator = JointSimulator(self.description, settings)
@@ -140,17 +122,10 @@ class JointStateSimulator(ManagedNode):
                                   timeout_action)
         self.lost_at: int | None = None  # the stamp at which the command stream was lost
         self.ages = CommandAge(int(command_timeout * 1e9))  # a partition's backlog refused
-        own_clock = declare_bool(self, 'clock.publish', False,
-                                 'publish /clock each tick: the simulator is the ROS clock')
-        factor = declare_float(self, 'clock.real_time_factor', 1.0,
-                               'simulated seconds per wall second with clock.publish (0: as '
-                               'fast as it goes)', 0.0, 1000.0)
-        lockstep = declare_bool(self, 'lockstep', False,
-                                'integrate tick k + 1 only once the effort_command answering '
-                                'tick k is in (needs clock.publish)')
-        lockstep_timeout = declare_float(self, 'lockstep_timeout', 1.0,
-                                         'wall time (s) between two warnings while lockstep '
-                                         'waits for an answer', 0.01, 3600.0)
+        own_clock = declare(self, SIMULATOR['clock.publish'])
+        factor = declare(self, SIMULATOR['clock.real_time_factor'])
+        lockstep = declare(self, SIMULATOR['lockstep'])
+        lockstep_timeout = declare(self, SIMULATOR['lockstep_timeout'])
         if lockstep and mode != 'dynamic':
             raise StartupError('lockstep = true: needs mode dynamic (a kinematic simulator '
                                'follows the reference; no controller answers it)', 'lockstep',

@@ -5,9 +5,9 @@ import math
 from typing import NamedTuple
 
 import numpy as np
+from scara_description.core.rotations import R1, arm_quaternion, arm_rotation
 
 from .model import KinematicModel
-from scara_description.core.rotations import R1, arm_quaternion, arm_rotation
 
 
 class Pose(NamedTuple):

@@ -15,9 +15,9 @@ import dataclasses
 import math
 
 import numpy as np
+from scara_description.core.rotations import wrap_angle
 
 from .model import KinematicModel
-from scara_description.core.rotations import wrap_angle
 
 #: Failure reasons of an IKResult.
 OK = 'ok'

@@ -8,7 +8,6 @@ from __future__ import annotations
 import dataclasses
 
 import numpy as np
-
 from scara_description.core.description import RobotDescription
 from scara_description.core.limits import JointLimits
 

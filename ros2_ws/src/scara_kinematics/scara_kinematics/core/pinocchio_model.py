@@ -10,8 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
-
 from scara_description.core.description import REVOLUTE, RobotDescription
+
 from .dh import dh_transform
 
 

@@ -13,20 +13,21 @@ from __future__ import annotations
 import time
 
 from rclpy.node import Node
+from scara_description.robot_parameters import declare_robot
 from scara_interfaces.msg import JacobianStamped
-from sensor_msgs.msg import JointState
 from scara_runtime.diagnostics import Diagnostics, InputStats
 from scara_runtime.input_wait import say_what_is_missing
-from scara_runtime.parameters import LiveSettings, declare_float
+from scara_runtime.messages.checks import InputError
+from scara_runtime.messages.joint_state import JointStateReader
+from scara_runtime.parameters import LiveSettings, declare
 from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
 from scara_runtime.startup import run
 from scara_runtime.throttled_log import ThrottledLog
+from sensor_msgs.msg import JointState
 
-from scara_runtime.messages.checks import InputError
 from ..core.jacobian import jacobian, jacobian_dot, manipulability, near_singular
-from scara_runtime.messages.joint_state import JointStateReader
 from ..core.model import kinematic_model
-from scara_description.robot_parameters import declare_robot
+from ..core.parameters import JACOBIAN_PUBLISHER
 
 
 class JacobianPublisher(Node):
@@ -36,9 +37,7 @@ class JacobianPublisher(Node):
         super().__init__('jacobian_publisher', **options)
         self.description = declare_robot(self)
         self.model = kinematic_model(self.description)
-        declare_float(self, 'singularity_threshold', 0.05,
-                      '|sin theta2| below which near_singular is set (det Jr = a2 sin '
-                      'theta2; dimensionless)', 0.0, 1.0, live=True)
+        declare(self, JACOBIAN_PUBLISHER['singularity_threshold'])
         self.threshold = LiveSettings(self, ('singularity_threshold',),
                                       lambda values: values['singularity_threshold'])
         self.reader = JointStateReader(self.description.joint_names)

@@ -15,21 +15,22 @@ import dataclasses
 
 from geometry_msgs.msg import PoseStamped
 from rclpy.node import Node
+from scara_description.core.rotations import quaternion_to_rotation
+from scara_description.robot_parameters import declare_robot
 from scara_interfaces.msg import JointSolution
 from scara_interfaces.srv import ComputeFK, ComputeIK, ComputeJacobian
 from scara_runtime.diagnostics import Diagnostics, ServiceStats
-from scara_runtime.parameters import LiveSettings, declare_float
+from scara_runtime.messages.checks import InputError, finite_vector3, joint_vector, unit_quaternion
+from scara_runtime.messages.stamps import copy_stamp
+from scara_runtime.parameters import LiveSettings, declare
 from scara_runtime.services import serve
 from scara_runtime.startup import run
 
-from ..core import inverse as ik
-from scara_runtime.messages.checks import InputError, finite_vector3, joint_vector, unit_quaternion
 from ..core.forward import forward, frames
 from ..core.jacobian import condition_number, jacobian, manipulability, near_singular
 from ..core.model import kinematic_model
-from scara_description.core.rotations import quaternion_to_rotation
-from scara_description.robot_parameters import declare_robot
-from scara_runtime.messages.stamps import copy_stamp
+from ..core.parameters import KINEMATICS_SERVER
+from ..core import inverse as ik
 
 
 @dataclasses.dataclass(frozen=True)
@@ -55,18 +56,9 @@ class KinematicsServer(Node):
         self.description = declare_robot(self)
         self.model = kinematic_model(self.description)
         self.frame_msgs = [PoseStamped() for _ in range(4)]  # frames 1..4, refilled per call
-        declare_float(self, 'ik.orientation_tolerance', 1e-6,
-                      'accepted Frobenius distance of the pose rotation from Rx(pi/2) '
-                      'Rz(gamma) (dimensionless)', 0.0, 1.0, live=True)
-        declare_float(self, 'ik.reach_tolerance', 1e-9,
-                      'distance beyond the reach boundary still accepted (m)', 0.0, 0.01,
-                      live=True)
-        declare_float(self, 'ik.quaternion_tolerance', 1e-6,
-                      'accepted | |q| - 1 | of a requested orientation (dimensionless)',
-                      0.0, 0.1, live=True)
-        declare_float(self, 'singularity_threshold', 0.05,
-                      '|sin theta2| below which a configuration is near singular '
-                      '(det Jr = a2 sin theta2; dimensionless)', 0.0, 1.0, live=True)
+        for name in ('ik.orientation_tolerance', 'ik.reach_tolerance',
+                     'ik.quaternion_tolerance', 'singularity_threshold'):
+            declare(self, KINEMATICS_SERVER[name])
         self.settings = LiveSettings(self, ('ik.orientation_tolerance', 'ik.reach_tolerance',
                                             'ik.quaternion_tolerance', 'singularity_threshold'),
                                      KinematicsSettings.from_values)

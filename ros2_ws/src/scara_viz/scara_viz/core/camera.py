@@ -11,7 +11,6 @@ from __future__ import annotations
 import itertools
 
 import numpy as np
-
 from scara_kinematics.core.batch import forward_batch
 from scara_kinematics.core.model import KinematicModel
 

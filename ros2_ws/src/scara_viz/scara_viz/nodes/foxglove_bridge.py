@@ -28,17 +28,17 @@ in the period (WARN while no topic of the suite is found).
 from __future__ import annotations
 
 import foxglove
-from rcl_interfaces.msg import ParameterDescriptor, ParameterType
+from foxglove.websocket import ServerListener
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from foxglove.websocket import ServerListener
+from scara_description.core.urdf import urdf_text
 from scara_description.robot_parameters import declare_robot
+from scara_runtime.bag.raw_topics import RawTopic, RawTopics, default_topics
 from scara_runtime.diagnostics import OK, WARN, Diagnostics
-from scara_runtime.parameters import declare_host, declare_int
+from scara_runtime.parameters import declare, declare_host
 from scara_runtime.startup import StartupError, run
 
-from scara_description.core.urdf import urdf_text
-from scara_runtime.bag.raw_topics import RawTopic, RawTopics, default_topics
+from ..core.parameters import BRIDGE, CAPABILITIES
 
 URDF_URI = 'package://scara_description/urdf/scara.urdf'
 
@@ -62,18 +62,11 @@ class FoxgloveBridge(Node):
     def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
         super().__init__('foxglove_bridge', **options)
         description = declare_robot(self)
-        host = declare_host(self, 'address the server listens on',
-                            'other machines can see the suite')
-        port = declare_int(self, 'port', 8765, 'WebSocket port', 1, 65535)
-        capabilities = []
-        for name, capability in (('allow_client_publish', foxglove.Capability.ClientPublish),
-                                 ('allow_parameters', foxglove.Capability.Parameters),
-                                 ('allow_services', foxglove.Capability.Services)):
-            if self.declare_parameter(name, False, ParameterDescriptor(
-                    type=ParameterType.PARAMETER_BOOL, read_only=True,
-                    description=f'advertise {capability.name} (off: a browser tab cannot '
-                    'command the arm)')).value:
-                capabilities.append(capability)
+        host = declare_host(self, BRIDGE['host'], 'other machines can see the suite')
+        port = declare(self, BRIDGE['port'])
+        capabilities = [getattr(foxglove.Capability, capability)
+                        for name, capability in CAPABILITIES.items()
+                        if declare(self, BRIDGE[name])]
         if capabilities:
             self.get_logger().warning('advertising ' + ', '.join(c.name for c in capabilities)
                                       + ' (enabled by parameter)')

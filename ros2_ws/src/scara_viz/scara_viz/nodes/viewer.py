@@ -27,9 +27,9 @@ import meshcat
 import meshcat.geometry as g
 import numpy as np
 import pinocchio as pin
-import zmq
 from pinocchio.visualize import MeshcatVisualizer
 from rclpy.node import Node
+from scara_description.core.urdf import urdf_text
 from scara_description.robot_parameters import declare_robot
 from scara_interfaces.msg import JointSetpoint
 from scara_kinematics.core.forward import forward
@@ -37,14 +37,15 @@ from scara_kinematics.core.model import kinematic_model
 from scara_runtime.diagnostics import ERROR, Diagnostics, InputStats
 from scara_runtime.messages.checks import InputError
 from scara_runtime.messages.joint_state import JointStateReader
-from scara_runtime.parameters import declare_float, declare_host, declare_int
+from scara_runtime.parameters import declare, declare_host
 from scara_runtime.qos import STREAM_QOS
 from scara_runtime.startup import StartupError, run
 from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
+import zmq
 
 from ..core.camera import framing
-from scara_description.core.urdf import urdf_text
+from ..core.parameters import VIEWER
 
 GHOST_RGBA = [0.35, 0.6, 1.0, 0.35]
 #: How long a scene update waits for the page's server (meshcat's REQ socket would wait
@@ -94,14 +95,10 @@ class Viewer(Node):
     def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
         super().__init__('viewer', **options)
         self.description = declare_robot(self)
-        host = declare_host(self, 'address the page is served on',
-                            'other machines can see the arm')
-        port = declare_int(self, 'port', 7000, 'port of the page (meshcat\'s default)', 1,
-                           65535)
-        rate = declare_float(self, 'rate_hz', 30.0, 'scene updates per second, at most (Hz)',
-                             0.1, 30.0)
-        trail = declare_float(self, 'trail_seconds', 3.0, 'length of the tool trail (s)',
-                              0.0, 60.0)
+        host = declare_host(self, VIEWER['host'], 'other machines can see the arm')
+        port = declare(self, VIEWER['port'])
+        rate = declare(self, VIEWER['rate_hz'])
+        trail = declare(self, VIEWER['trail_seconds'])
         self.log = ThrottledLog(self.get_logger())
         self.server, zmq_url, self.url = self._start_server(host, port)
         try:
