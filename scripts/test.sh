@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Test the SCARA suite: set up what is missing, then pytest over test/.
+#   scripts/test.sh [--quick] [PYTEST ARGS...]
+# --quick runs the ROS-free tests alone (test/core: no process, no DDS; under a minute).
 # Extra arguments go to pytest (e.g. scripts/test.sh -k kinematics -x).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -9,4 +11,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 scara_private_domain 101 "${SCARA_TEST_DOMAIN_ID:-}"
 echo "[test] ROS_DOMAIN_ID=$ROS_DOMAIN_ID RMW_IMPLEMENTATION=$RMW_IMPLEMENTATION ROS=$SCARA_ROS"
 cd "$root"
+if [ "${1:-}" = --quick ]; then
+  shift
+  exec python -m pytest test/core "$@"
+fi
 exec python -m pytest test "$@"

@@ -6,6 +6,10 @@
 # (scripts/launch.sh --view starts it in the suite's container instead).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+if [[ $# -ge 1 && ( "$1" == "-h" || "$1" == "--help" ) ]]; then
+    sed -n '2,6p' "$0" | sed 's/^# \{0,1\}//'
+    exit 0
+fi
 "$root/scripts/setup.sh" >&2
 # shellcheck disable=SC1091
 . "$root/scripts/env.sh"

@@ -1,9 +1,21 @@
-"""Shared test set-up: paths of the repository, and the real ROS 2 node fixtures."""
+"""Shared test set-up: paths of the repository, a ROS domain of the run's own, and the real
+ROS 2 node fixtures (scara_testing.ros)."""
+import os
 import pathlib
+import random
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CONFIG = ROOT / 'config' / 'scara.yaml'
 #: The workspace's install space (scripts/setup.sh builds it).
 INSTALL = ROOT / 'ros2_ws' / 'install'
+
+# scripts/test.sh gives each run a private domain on loopback (scara_private_domain); a run
+# of pytest or colcon test without it gets one here, before any node starts, so that it
+# never hears (nor drives) another run, or a robot on the default domain
+if os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE') != 'LOCALHOST' or \
+        'ROS_DOMAIN_ID' not in os.environ:
+    os.environ['ROS_DOMAIN_ID'] = str(101 + random.randrange(100))
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    os.environ.pop('ROS_LOCALHOST_ONLY', None)
 
 pytest_plugins = ['scara_testing.ros']

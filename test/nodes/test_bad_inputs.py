@@ -172,6 +172,8 @@ def test_launch_with_a_malformed_file_starts_nothing_and_says_why_in_one_line(fi
     ('call.sh', ['player', 'seek', 'inf'], 'expected a finite number'),
     ('call.sh', ['player', 'rewind'], "invalid choice: 'rewind'"),
     ('record.sh', [], 'expected DIR [TOPIC ...] or --recover DIR'),
+    # what follows view.sh is ROS arguments: a plain option is one line, not rclpy's traceback
+    ('view.sh', ['--frobnicate'], 'unknown ROS argument --frobnicate: after --ros-args'),
     ('status.sh', ['--period', '0'], '--period 0: expected seconds in [0.05, 60]'),
     ('soak.sh', ['0'], 'expected a positive number of seconds'),
     ('bench.sh', ['teleport'], "invalid choice: 'teleport'"),

@@ -12,6 +12,7 @@ are judged afterwards, by log time (each host's receive time; one kernel clock).
 from __future__ import annotations
 
 import dataclasses
+import os
 import signal
 import time
 
@@ -20,7 +21,8 @@ import pytest
 from conftest import ROOT
 from scara_testing.two_hosts import MS, TwoHosts, in_window, read_bag, stamp_ns, tracking_rms
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.skipif(
+    os.geteuid() != 0, reason='two network namespaces need root (CI runs as root)')]
 LAUNCH = ROOT / 'scripts' / 'launch.sh'
 ROBOT = ('--nodes', 'simulator,state')
 CONTROL = ('--nodes', 'reference,controller,kinematics,dynamics')

@@ -11,6 +11,8 @@ setup(
         ('share/' + package_name, ['package.xml']),
     ],
     install_requires=['setuptools'],
+    # colcon test runs pytest here, on the repository's test/ (setup.cfg's [tool:pytest])
+    tests_require=['pytest'],
     zip_safe=True,
     maintainer='SCARA suite developers',
     maintainer_email='scara-suite@example.org',

@@ -65,6 +65,11 @@ def plain_arguments(argv: Sequence[str]) -> list[str]:
             raise StartupError(str(error)) from None
     try:
         return remove_ros_args(list(argv))
+    except _rclpy.UnknownROSArgsError as error:  # e.g. --help after --ros-args
+        unknown = ' '.join(str(error).strip("[]").replace("'", '').split(', '))
+        raise StartupError(f'unknown ROS argument {unknown}: after --ros-args come only ROS '
+                           'arguments (-p NAME:=VALUE, -r FROM:=TO, --params-file FILE, '
+                           '--log-level LEVEL)') from None
     except _rclpy.RCLError as error:
         raise StartupError(rcl_error_line(error)) from None
 
