@@ -70,7 +70,9 @@ for pkg in control_msgs rosbag2_interfaces tf2_msgs; do
     if [ -f "$prefix/share/$pkg/package.xml" ]; then skip+=("$pkg"); break; fi
   done
 done
+# (what tools leave in a source folder, e.g. colcon test's pytest there, is not a source)
 sources="$( (cd ros2_ws/src && find . -type f ! -name '*.pyc' ! -path '*/__pycache__/*' \
+  ! -path '*/.hypothesis/*' ! -path '*/.pytest_cache/*' \
   -print0 | sort -z | xargs -0 sha256sum) | sha256sum | cut -d' ' -f1)"
 # config/scara.yaml is installed too (share/scara_description/config, for the launch file)
 sources="$sources $(sha256sum config/scara.yaml | cut -d' ' -f1)"

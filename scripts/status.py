@@ -53,7 +53,7 @@ def main(argv: list[str]) -> int:
     args = parse(argv)
     import rclpy
     from diagnostic_msgs.msg import DiagnosticArray
-    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     from scara_runtime.diagnostics import DIAGNOSTICS_QOS
 
     rclpy.init()
@@ -91,6 +91,8 @@ def main(argv: list[str]) -> int:
             print(('\x1b[H\x1b[2J' if terminal else '\n') + text, flush=True)
     except KeyboardInterrupt:
         return 130
+    except ExternalShutdownException:  # SIGTERM (rclpy's handler): a stop asked for
+        return 0
     finally:
         executor.shutdown()
         node.destroy_node()

@@ -2,7 +2,8 @@
 # Test the SCARA suite: set up what is missing, then pytest over test/.
 #   scripts/test.sh [--quick] [PYTEST ARGS...]
 # --quick runs the ROS-free tests alone (test/core: no process, no DDS; under a minute).
-# Extra arguments go to pytest (e.g. scripts/test.sh -k kinematics -x).
+# Extra arguments go to pytest (e.g. scripts/test.sh -k kinematics -x); given test files or
+# directories, only those run (scripts/test.sh test/nodes/test_launch.py).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh"
@@ -15,4 +16,7 @@ if [ "${1:-}" = --quick ]; then
   shift
   exec python -m pytest test/core "$@"
 fi
+for arg in "$@"; do
+  case "$arg" in -*) ;; *) if [ -e "${arg%%::*}" ]; then exec python -m pytest "$@"; fi ;; esac
+done
 exec python -m pytest test "$@"

@@ -2,6 +2,7 @@
 (exit 0, no process left behind); a dying node is named and the rest stopped (exit 1).
 And the ROS 2 launch file names executables and parameters that exist."""
 import os
+import pathlib
 import re
 import signal
 import subprocess
@@ -10,9 +11,10 @@ import time
 import pytest
 import yaml
 from conftest import INSTALL, ROOT
-from scara_testing.ros import service_client
 from rosbags.rosbag2 import Reader
 from scara_interfaces.srv import ComputeFK
+from scara_testing import throttle
+from scara_testing.ros import service_client
 
 pytestmark = pytest.mark.ros
 LAUNCH = ROOT / 'scripts' / 'launch.sh'
@@ -191,50 +193,80 @@ def test_the_launch_file_names_what_exists():
         assert f"'{node.executable} = {module}:main'" in setup, node
         assert node.node_class().__module__ == module
     assert (INSTALL / 'scara_bringup/lib/scara_bringup/scara_container').exists()
-    # the parameters it overrides are declared by the nodes
+    # the parameters it overrides are in the schemas the nodes declare from
+    # (test_parameter_declarations: each node declares its schema)
+    from scara_control.core.parameters import REFERENCE
+    from scara_dynamics.core.parameters import SIMULATOR
     source = path.read_text()
-    for parameter, module in (('mode', 'scara_dynamics/nodes/joint_state_simulator'),
-                              ('profile', 'scara_control/nodes/reference_generator')):
-        assert f"'{parameter}': LaunchConfiguration" in source
-        package = module.split('/')[0]
-        code = (ROOT / f'ros2_ws/src/{package}/{module}.py').read_text()
-        assert f"'{parameter}'" in code
+    for parameter, schema in (('mode', SIMULATOR), ('profile', REFERENCE),
+                              ('clock.publish', SIMULATOR), ('lockstep', SIMULATOR)):
+        assert f"'{parameter}': " in source
+        assert schema[parameter].name == parameter
     for argument in ('params_file', 'default_params', 'namespace', 'mode', 'profile', 'record',
                      'deployment', 'use_sim_time', 'lockstep', 'autostart', 'realtime_priority'):
         assert f"DeclareLaunchArgument('{argument}'" in source
-    # simulated time: the simulator declares what the launch file sets
-    simulator = (ROOT / 'ros2_ws/src/scara_dynamics/scara_dynamics/nodes/'
-                 'joint_state_simulator.py').read_text()
-    for parameter in ('clock.publish', 'lockstep'):
-        assert f"'{parameter}': " in source and f"'{parameter}', " in simulator
+    # its choices of profile and mode are the schemas' (every profile, excitation too)
+    assert "choices=list(REFERENCE['profile'].choices)" in source
+    assert "choices=list(SIMULATOR['mode'].choices)" in source
     # its files are layered as launch.sh layers them, by the same function
     assert 'layered_parameter_files(' in source
     assert (INSTALL / 'scara_bringup/share/scara_bringup/launch/scara.launch.py').exists()
     assert (INSTALL / 'scara_description/share/scara_description/config/scara.yaml').exists()
 
 
-def test_a_loop_the_machine_cannot_keep_is_said_in_one_line(tmp_path, start_launch):
-    """The simulator and the reference asked for 20 kHz on the wall clock, more than
-    Python ticks here: their rate status goes ERROR, and after two reports (2 s) the
-    launcher says so once per stream, with the rate, the load and what to do; and once
-    for the controller, which cannot answer within 2 periods (0.1 ms)."""
-    fast = tmp_path / 'fast.yaml'
-    fast.write_text('/**/joint_state_simulator:\n  ros__parameters:\n    rate_hz: 20000.0\n'
-                    '/**/reference_generator:\n  ros__parameters:\n    rate_hz: 20000.0\n')
-    launch = start_launch('--nodes', 'simulator,reference,controller', '--params-file',
-                          str(fast), '--duration', '12')
-    assert launch.wait(90) == 0, launch.output()
-    lines = [x for x in launch.output().splitlines() if 'the loop cannot keep its rate' in x]
-    assert lines, launch.output()
+def throttled_run(start_launch, process: str, said: tuple, *args: str) -> str:
+    """The launcher's output of a run of the loop whose ``process`` is held to 3 % of one CPU
+    once it tracks (a cgroup quota: the test makes its own overrun, whatever the machine's
+    speed; the 1 kHz loop needs several times that), until the launcher has ``said`` each
+    of its lines (or 10 s), then let go, so that it stops as any run does."""
+    launch = start_launch('--nodes', 'simulator,reference,controller', '--duration', '60',
+                          *args)
+    deadline = time.monotonic() + 60
+    started = rf'started {process} \(pid (\d+)\), log (\S+)'
+    while not (found := re.search(started, launch.output())) or 'tracking (' not in \
+            pathlib.Path(found[2]).read_text(errors='replace'):
+        assert launch.process.poll() is None and time.monotonic() < deadline, launch.output()
+        time.sleep(0.05)
+    with throttle.Throttle(0.03) as held:
+        held.add(int(found[1]))
+        until = time.monotonic() + 10
+        while not all(s in launch.output() for s in said) and time.monotonic() < until:
+            time.sleep(0.1)
+        time.sleep(1.0)  # (a second line, were there one, would come now)
+    launch.process.send_signal(signal.SIGINT)
+    assert launch.wait(60) == 0, launch.output()
+    return launch.output()
+
+
+NO_THROTTLE = throttle.available()
+
+
+@pytest.mark.skipif(NO_THROTTLE is not None, reason=str(NO_THROTTLE))
+def test_a_loop_the_machine_cannot_keep_is_said_in_one_line(start_launch):
+    """The container held to 3 % of a CPU: the simulator's and the reference's rate statuses
+    go ERROR, and after two reports (2 s) the launcher says so once per stream, with the
+    rate, the load and what to do."""
+    output = throttled_run(start_launch, 'scara_container',
+                           ('reference_generator ticks at', 'joint_state_simulator ticks at'))
+    lines = [x for x in output.splitlines() if 'the loop cannot keep its rate' in x]
     streams = [x.split('rate: ')[1].split(' ticks')[0] for x in lines]
-    assert len(streams) == len(set(streams)), lines  # once each
+    assert sorted(streams) == ['joint_state_simulator', 'reference_generator'], output
     for line in lines:
-        assert 'of 20000 Hz' in line and 'load' in line and '--lockstep' in line, line
-        assert int(line.split(' ticks at ')[1].split(' Hz')[0]) < 18000, line
-    # the controller, its states 0.05 ms apart, answers them more than 0.1 ms late: its
-    # loop status says it cannot keep up, and the launcher says that once too
-    late = [x for x in launch.output().splitlines() if 'the loop cannot keep up' in x]
-    assert len(late) == 1, launch.output()
+        assert 'of 1000 Hz' in line and 'load' in line and '--lockstep' in line, line
+        # well under the 900 Hz (10 % short) of an ERROR
+        assert int(line.split(' ticks at ')[1].split(' Hz')[0]) < 900, line
+
+
+@pytest.mark.skipif(NO_THROTTLE is not None, reason=str(NO_THROTTLE))
+def test_a_controller_that_cannot_keep_up_is_said_in_one_line(start_launch):
+    """The processes deployment, the controller alone held to 3 % of a CPU: the joint states
+    come at 1 kHz and its answers from states older than 2 periods (2 ms) pass 10 %, its
+    loop status says ERROR, and the launcher says so once, with the ways out."""
+    output = throttled_run(start_launch, 'computed_torque_controller',
+                           ('the loop cannot keep up',), '--deployment', 'processes')
+    late = [x for x in output.splitlines() if 'the loop cannot keep up' in x]
+    assert len(late) == 1, output
     assert 'computed_torque_controller answered' in late[0] and 'older than 2 periods' in \
         late[0] and '--lockstep' in late[0] and 'load' in late[0], late[0]
     assert '--realtime-priority' in late[0], late[0]
+    assert 'the loop cannot keep its rate' not in output  # the streams are not held

@@ -30,13 +30,12 @@ The decisions are core.supervisor's; this node converts messages.
 
 Action ``~/follow_joint_trajectory`` (control_msgs/action/FollowJointTrajectory,
 so /scara/computed_torque_controller/follow_joint_trajectory), as ros2_controllers'
-joint trajectory controller serves it (core.trajectory_goal): goal checks with
-result codes, the same splines as ``trajectory``, feedback (desired, actual, error)
-at ``action_monitor_rate``, path and goal tolerances from the goal or from
-``constraints.<joint>.trajectory`` / ``.goal``, ``constraints.goal_time`` and
-``constraints.stopped_velocity_tolerance``; a cancelled or aborted goal leaves the
-arm holding where it was; a new goal, or a ``trajectory`` message, preempts the
-active one (aborted, saying so).
+joint trajectory controller serves it: nodes.follow_joint_trajectory.
+
+The decisions are the core's: core.supervisor (the law, the watchdog, setpoints and
+trajectories), core.backlog (which of the waiting joint states are answered) and
+core.lockstep_gate (in lockstep, which joint state waits for its setpoint, and for how
+long).
 
 Managed (scara_runtime.lifecycle; ``autostart`` true: configured and active at once).
 Unconfigured, it answers nothing. Inactive, it holds the arm where it was deactivated
@@ -54,15 +53,11 @@ read-only.
 """
 from __future__ import annotations
 
-import dataclasses
 import time
 
-from control_msgs.action import FollowJointTrajectory
 import numpy as np
-from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.clock import Clock, ClockType, JumpThreshold
 from rclpy.duration import Duration
-from rclpy.task import Future
 from scara_description.robot_parameters import declare_robot
 from scara_dynamics.core.backends import make_dynamics
 from scara_interfaces.msg import ControllerState, JointSetpoint
@@ -82,27 +77,17 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 from trajectory_msgs.msg import JointTrajectory
 
+from ..core.backlog import fresh
 from ..core.control_law import ComputedTorqueLaw
+from ..core.lockstep_gate import LockstepGate
 from ..core.parameters import CONTROLLER
 from ..core.supervisor import ControllerSettings, ControllerSupervisor, ControlStep
 from ..core.trajectory import TrajectoryError
-from ..core.trajectory_goal import (INVALID_GOAL, SUCCESSFUL, GoalError, GoalMonitor, JointPoint,
-                                    Outcome, Tolerances, check_goal)
 from .controller_health import ControllerHealth
+from .follow_joint_trajectory import FollowJointTrajectoryAction
 
 _ZEROS = [0.0] * 4
-#: Lockstep: how long (ns of wall time) the first joint state waits for a first setpoint.
-LOCKSTEP_START_NS = 5_000_000_000
 _FALSES = [False] * 4
-
-
-@dataclasses.dataclass
-class ActiveGoal:
-    """The goal being executed: its handle, its monitor, and the future its end sets."""
-
-    handle: object
-    monitor: GoalMonitor
-    done: Future
 
 
 class ComputedTorqueController(ManagedNode):
@@ -150,25 +135,13 @@ class ComputedTorqueController(ManagedNode):
         say_what_is_missing(self, ['joint_states', 'reference'])
         self.watchdog_timer = self.create_timer(settings.timeout / 2.0, self.on_watchdog)
         self.lockstep = declare(self, CONTROLLER['lockstep'])
-        self.pending = None  # lockstep: (stamp, q, qd, monotonic ns) waiting for its setpoint
-        self.reference_due = True  # lockstep waits for setpoints (until one is overdue)
+        self.gate = LockstepGate(time.monotonic_ns)  # lockstep: a state waits for its setpoint
         self.pending_timer = None
         if self.lockstep:  # looked at as often as the watchdog: its waits are of that order
             self.pending_timer = self.create_timer(
                 settings.timeout / 2.0, self.on_pending,
                 clock=Clock(clock_type=ClockType.STEADY_TIME))
-        self.declare_action_parameters()
-        self.active_goal: ActiveGoal | None = None
-        self.feedback = FollowJointTrajectory.Feedback(joint_names=self.joint_names)
-        self.action = ActionServer(
-            self, FollowJointTrajectory, '~/follow_joint_trajectory', self.execute_goal,
-            goal_callback=self.on_goal,  # a bad goal is aborted, with why
-            handle_accepted_callback=self.on_goal_accepted,
-            cancel_callback=self.on_cancel_request)
-        rate = declare(self, CONTROLLER['action_monitor_rate'])
-        # runs only while a goal is active (a 20 Hz wake of the executor less otherwise)
-        self.monitor_timer = self.create_timer(1.0 / rate, self.on_monitor)
-        self.monitor_timer.cancel()
+        self.action = FollowJointTrajectoryAction(self)
         self.get_logger().info(
             f'computed-torque control ({backend}), Kp {settings.kp.tolist()}, Kd '
             f'{settings.kd.tolist()}, watchdog {settings.timeout * 1e3:g} ms -> '
@@ -190,9 +163,7 @@ class ComputedTorqueController(ManagedNode):
                 f'comes within {self.activation_tolerance} or a trajectory arrives')
 
     def deactivate_node(self) -> None:
-        if self.active_goal is not None:
-            self.end_goal('abort', Outcome(SUCCESSFUL, 'aborted: the controller was '
-                                           'deactivated'), hold=False)
+        self.action.preempt('aborted: the controller was deactivated')
         self.supervisor.deactivate(self.get_clock().now().nanoseconds)
         q = self.supervisor.last_q
         self.get_logger().info('inactive: holding ' + (
@@ -207,38 +178,13 @@ class ComputedTorqueController(ManagedNode):
             return 'hold (inactive)'
         if sup.awaiting is not None:
             return 'hold (activated: until the reference is near)'
-        if self.active_goal is not None:
+        if self.action.active_goal is not None:
             return 'follow_joint_trajectory goal'
         return 'trajectory' if sup.trajectory is not None else 'reference'
 
     def cleanup_node(self) -> None:
-        self.pending = None
+        self.gate.forget()
         self.supervisor.forget()
-
-    def declare_action_parameters(self) -> None:
-        """The joint trajectory controller's constraints, live (they apply to the next goal)."""
-        names = []
-        for joint in self.joint_names:
-            for kind in ('trajectory', 'goal'):
-                name = f'constraints.{joint}.{kind}'
-                declare(self, CONTROLLER[f'constraints.{{joint}}.{kind}'], name=name)
-                names.append(name)
-        for name in ('constraints.goal_time', 'constraints.stopped_velocity_tolerance',
-                     'goal_stamp_tolerance'):
-            declare(self, CONTROLLER[name])
-            names.append(name)
-        joints = self.joint_names
-
-        def build(values):
-            path = np.zeros((4, 3))
-            goal = np.zeros((4, 3))
-            for k, joint in enumerate(joints):
-                path[k, 0] = values[f'constraints.{joint}.trajectory']
-                goal[k, 0] = values[f'constraints.{joint}.goal']
-            return (Tolerances(path, goal, values['constraints.goal_time'],
-                               values['constraints.stopped_velocity_tolerance']),
-                    values['goal_stamp_tolerance'])
-        self.constraints = LiveSettings(self, names, build)
 
     def on_settings(self, settings: ControllerSettings) -> None:
         self.supervisor.apply(settings)
@@ -263,17 +209,16 @@ class ComputedTorqueController(ManagedNode):
             self.drop(f'reference dropped: {error}')
             return
         self.supervisor.add_setpoint(stamp_ns(msg.header.stamp), q, qd, qdd)
-        self.reference_due = True
-        if self.pending is not None and self.supervisor.has_setpoint_for(self.pending[0]):
-            self.answer_pending()
+        self.gate.setpoint_came()
+        held = self.gate.held
+        if held is not None and self.supervisor.has_setpoint_for(held.stamp_ns):
+            self.answer_held()
 
     def on_trajectory(self, msg: JointTrajectory) -> None:
         if not self.active:
             self.drop(f'trajectory ignored: the controller is {self.state_label}')
             return
-        if self.active_goal is not None:
-            self.end_goal('abort', Outcome(SUCCESSFUL, 'preempted by a trajectory message'),
-                          hold=False)
+        self.action.preempt('preempted by a trajectory message')
         if not msg.points:
             if self.supervisor.cancel_trajectory():
                 self.get_logger().info('empty trajectory: cancelled, back to reference')
@@ -291,22 +236,21 @@ class ComputedTorqueController(ManagedNode):
             return
         self.get_logger().info(f'trajectory of {len(msg.points)} points, {spline.duration:g} s '
                                f'(degree {spline.degree}) loaded')
-        if self.pending is not None:  # its setpoint is the trajectory's now
-            self.answer_pending()
+        if self.gate.held is not None:  # its setpoint is the trajectory's now
+            self.answer_held()
 
     def on_states(self, batch: list) -> None:
         """Every joint state waiting, oldest first: the newest ones answered (those within
         ``stale_after`` of the newest), the stale ones skipped and counted."""
         if len(batch) > 1 and self.configured:
-            newest = max(stamp_ns(m.header.stamp) for m in batch)
-            fresh = [m for m in batch if newest - stamp_ns(m.header.stamp) <= self.stale_ns]
-            skipped = len(batch) - len(fresh)
+            keep = fresh([stamp_ns(m.header.stamp) for m in batch], self.stale_ns)
+            skipped = keep.count(False)
             if skipped:
                 self.health.skipped_states(skipped)
                 self.log.warning('stale', f'{skipped} stale joint states skipped (a backlog: '
                                  f'the controller was stalled; {self.health.skipped_total} so '
                                  'far): answering the newest')
-                batch = fresh
+                batch = [m for m, kept in zip(batch, keep) if kept]
         for msg in batch:
             self.on_state(msg)
 
@@ -325,11 +269,9 @@ class ComputedTorqueController(ManagedNode):
         except InputError as error:
             self.drop(f'joint state dropped: {error}')
             return
-        if (self.lockstep and self.active and self.reference_due
-                and not self.supervisor.has_setpoint_for(stamp)):
-            if self.pending is None or self.pending[0] != stamp:  # (the simulator may repeat
-                self.pending = (stamp, q, qd, time.monotonic_ns())  # it: the wait goes on)
-            return
+        if (self.lockstep and self.active and not self.gate.admit(
+                stamp, q, qd, self.supervisor.has_setpoint_for(stamp))):
+            return  # held until its setpoint comes (core.lockstep_gate)
         self.answer(stamp, q, qd)
 
     def answer(self, stamp: int, q, qd) -> None:
@@ -344,40 +286,25 @@ class ComputedTorqueController(ManagedNode):
         # controller between its clock reading and its write makes the answer late too
         answered = self._clock_now().nanoseconds
         self.health.record(step, time.perf_counter_ns() - begun, answered - stamp)
-        if self.active_goal is not None and step.tracking:
-            outcome = self.active_goal.monitor.check(stamp, q, qd, step.setpoint.position,
-                                                     step.setpoint.velocity)
-            if outcome is not None:
-                self.end_goal('succeed' if outcome.succeeded else 'abort', outcome,
-                              hold=not outcome.succeeded)
+        if step.tracking:
+            self.action.check(stamp, q, qd, step.setpoint)
 
-    def answer_pending(self) -> None:
-        pending, self.pending = self.pending, None
-        self.answer(*pending[:3])
+    def answer_held(self) -> None:
+        held = self.gate.release()
+        self.answer(held.stamp_ns, held.q, held.qd)
 
     def on_pending(self) -> None:
-        """Lockstep, on the steady clock: a joint state held for its setpoint is answered
-        without it (and so are the next ones, until a setpoint comes again) once the
-        reference is gone: no publisher left on ``reference`` and watchdog.timeout of wall
-        time waited. While a publisher is there, the wait lasts LOCKSTEP_START_NS (as
-        before the first setpoint: the reference may still be starting), so that a
-        reference process stalled by a busy machine slows the run instead of changing it
-        (a wait beyond 1 s is said, throttled)."""
-        if self.pending is None:
+        """Lockstep, on the steady clock: the gate's look at the state it holds (answered
+        without its setpoint once the reference is gone; a long wait is said, throttled)."""
+        decision = self.gate.look(self.supervisor.setpoints.newest_stamp() is not None,
+                                  self.reference_sub.get_publisher_count(),
+                                  self.supervisor.settings.timeout_ns)
+        if decision is None:
             return
-        waited = time.monotonic_ns() - self.pending[3]
-        started = self.supervisor.setpoints.newest_stamp() is not None
-        publishers = self.reference_sub.get_publisher_count()
-        gone = started and publishers == 0
-        if waited > (self.supervisor.settings.timeout_ns if gone else LOCKSTEP_START_NS):
-            self.reference_due = False
-            self.log.warning('lockstep', f'lockstep: no setpoint for {waited * 1e-6:.0f} ms of '
-                             'wall time: answering without one until the reference is back')
-            self.answer_pending()
-        elif waited > 1_000_000_000:
-            self.log.warning('lockstep-wait', f'lockstep: waiting {waited * 1e-9:.1f} s of '
-                             f'wall time for the setpoint of t = {self.pending[0] * 1e-9:.3f} s '
-                             f'({publishers} reference publisher(s))')
+        self.log.warning(decision.key, decision.message)
+        if decision.release is not None:
+            held = decision.release
+            self.answer(held.stamp_ns, held.q, held.qd)
 
     def on_clock_jump(self, jump) -> None:
         """Post-jump callback of the node's clock (rclpy's TimeJump, called where /clock is
@@ -395,96 +322,6 @@ class ComputedTorqueController(ManagedNode):
         step = self.supervisor.watchdog(self.get_clock().now().nanoseconds, self._steady_ns())
         if step is not None:
             self.publish(step)
-
-    # -- follow_joint_trajectory ----------------------------------------------------------
-
-    def on_goal(self, goal) -> GoalResponse:
-        if self.active:
-            return GoalResponse.ACCEPT
-        self.get_logger().warning(f'follow_joint_trajectory goal rejected: the controller is '
-                                  f'{self.state_label} (activate it first)')
-        return GoalResponse.REJECT
-
-    def on_goal_accepted(self, handle) -> None:
-        if self.active_goal is not None:
-            self.end_goal('abort', Outcome(SUCCESSFUL, 'preempted by a new goal'), hold=False)
-        handle.execute()
-
-    async def execute_goal(self, handle):
-        goal = handle.request
-        trajectory = goal.trajectory
-        tolerances, stamp_tolerance = self.constraints.current
-        now = self.get_clock().now().nanoseconds
-        stamp = stamp_ns(trajectory.header.stamp)
-        try:
-            points = [JointPoint(stamp_ns(p.time_from_start) * 1e-9, p.positions, p.velocities,
-                                 p.accelerations) for p in trajectory.points]
-            multi_dof = bool(goal.multi_dof_trajectory.joint_names
-                             or goal.multi_dof_trajectory.points)
-            components = bool(goal.component_path_tolerance or goal.component_goal_tolerance)
-            times, read = check_goal(self.description, trajectory.joint_names, points, stamp,
-                                     now, stamp_tolerance, multi_dof, components)
-            tolerances = tolerances.override(
-                self.joint_names,
-                [(t.name, t.position, t.velocity, t.acceleration) for t in goal.path_tolerance],
-                [(t.name, t.position, t.velocity, t.acceleration) for t in goal.goal_tolerance],
-                stamp_ns(goal.goal_time_tolerance) * 1e-9)
-            spline = self.supervisor.load_trajectory(times, read, stamp, now)
-        except (GoalError, TrajectoryError) as error:
-            code = getattr(error, 'code', INVALID_GOAL)
-            self.get_logger().warning(f'follow_joint_trajectory goal refused: {error}')
-            handle.abort()
-            return FollowJointTrajectory.Result(error_code=code, error_string=str(error))
-        active = ActiveGoal(handle, GoalMonitor(self.joint_names, tolerances, stamp or now,
-                                                spline.duration), Future())
-        self.active_goal = active
-        self.monitor_timer.reset()
-        self.get_logger().info(f'follow_joint_trajectory: {len(read)} points, '
-                               f'{spline.duration:g} s (degree {spline.degree})')
-        how, outcome = await active.done
-        if how == 'succeed':
-            handle.succeed()
-        elif how == 'cancel':
-            handle.canceled()
-        else:
-            handle.abort()
-        self.get_logger().info(f'follow_joint_trajectory goal {how}: {outcome.message}')
-        return FollowJointTrajectory.Result(error_code=outcome.code,
-                                            error_string=outcome.message)
-
-    def on_cancel_request(self, handle) -> CancelResponse:
-        if self.active_goal is not None and self.active_goal.handle is handle:
-            self.end_goal('cancel', Outcome(SUCCESSFUL, 'canceled: holding the position where '
-                                            'it was cancelled'), hold=True)
-        return CancelResponse.ACCEPT
-
-    def end_goal(self, how: str, outcome: Outcome, hold: bool) -> None:
-        """End the active goal (its execute task resumes with ``how``); with ``hold`` the arm
-        holds the last measured position."""
-        active, self.active_goal = self.active_goal, None
-        self.monitor_timer.cancel()
-        if hold and self.supervisor.last_q is not None:
-            self.supervisor.hold(self.supervisor.last_q, self.get_clock().now().nanoseconds)
-        active.done.set_result((how, outcome))
-
-    def on_monitor(self) -> None:
-        """Feedback of the active goal: desired, actual and error at the last joint state."""
-        sup = self.supervisor
-        if self.active_goal is None or sup.last_q is None:
-            return
-        desired = sup.setpoint_at(sup.last_stamp_ns)
-        if desired is None:
-            return
-        f = self.feedback
-        set_stamp(f.header.stamp, sup.last_stamp_ns)
-        f.desired.positions = desired.position.tolist()
-        f.desired.velocities = desired.velocity.tolist()
-        f.desired.accelerations = desired.acceleration.tolist()
-        f.actual.positions = sup.last_q.tolist()
-        f.actual.velocities = sup.last_qd.tolist()
-        f.error.positions = (desired.position - sup.last_q).tolist()
-        f.error.velocities = (desired.velocity - sup.last_qd).tolist()
-        self.active_goal.handle.publish_feedback(f)
 
     # -- outputs --------------------------------------------------------------------------
 
