@@ -13,6 +13,8 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 
+from . import rclpy_adapter as rcl
+
 
 class LatestClock:
     """The simulated time last published on /clock, in seconds (0 before the first)."""
@@ -29,7 +31,7 @@ class LatestClock:
         self.latest = 0.0
 
     def seconds(self) -> float:
-        taken = self.subscription.handle.take_message(Clock, False)
+        taken = rcl.take(self.subscription)(Clock, False)
         if taken is not None:
             clock = taken[0].clock
             self.latest = clock.sec + clock.nanosec * 1e-9

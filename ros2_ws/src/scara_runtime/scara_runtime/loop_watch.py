@@ -21,6 +21,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 from rclpy.signals import SignalHandlerOptions
 
+from . import rclpy_adapter as rcl
+
 #: ERROR reports in a row before the line is said (two periods: 2 s by default).
 REPORTS = 2
 
@@ -68,7 +70,7 @@ class LoopWatch:
     def poll(self, period: float = 1.0) -> list[str]:
         """The lines due now (none most of the time)."""
         lines = []
-        while (taken := self.subscription.handle.take_message(DiagnosticArray, False)):
+        while (taken := rcl.take(self.subscription)(DiagnosticArray, False)):
             for status in taken[0].status:
                 late = status.name.endswith(': loop')
                 if status.hardware_id != self.namespace or not (

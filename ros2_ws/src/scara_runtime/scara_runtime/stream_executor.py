@@ -69,11 +69,10 @@ import traceback
 from typing import Callable
 
 from rclpy.event_handler import EventHandler
-from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
-from rclpy.subscription import Subscription
 from rclpy.task import Task
 
+from . import rclpy_adapter as rcl
 from .cdr_reader import reader
 from .fixed_rate import FixedRate
 from .services import Deferred, failure_response
@@ -284,22 +283,16 @@ class StreamExecutor:
                      if not isinstance(w, EventHandler)]
         extra = [0] * 6  # what the waitables hold: subscriptions, guards, timers, clients, ...
         for waitable, _ in waitables:
-            counts_of = waitable.get_num_entities()
-            for k, name in enumerate(('num_subscriptions', 'num_guard_conditions', 'num_timers',
-                                      'num_clients', 'num_services', 'num_events')):
-                extra[k] += getattr(counts_of, name)
+            extra = [a + b for a, b in zip(extra, rcl.waitable_counts(waitable))]
         with contextlib.ExitStack() as stack:
-            stack.enter_context(context.handle)
-            for entity, _ in subscriptions + timers + services:
-                stack.enter_context(entity.handle)
-            for waitable, _ in waitables:
-                stack.enter_context(waitable)
-            fast = _rclpy.WaitSet(len(subscriptions) + extra[0], extra[1],
-                                  len(timers) + extra[2], extra[3], len(calls) + extra[4],
-                                  extra[5], context.handle)
-            full = _rclpy.WaitSet(len(subscriptions) + extra[0], extra[1],
-                                  len(timers) + extra[2], extra[3], len(services) + extra[4],
-                                  extra[5], context.handle)
+            rcl.hold(stack, context, [e for e, _ in subscriptions + timers + services],
+                     [w for w, _ in waitables])
+
+            def sizes(services_waited: int) -> list[int]:
+                return [len(subscriptions) + extra[0], extra[1], len(timers) + extra[2],
+                        extra[3], services_waited + extra[4], extra[5]]
+            fast = rcl.wait_set(sizes(len(calls)), context)
+            full = rcl.wait_set(sizes(len(services)), context)
             next_full = last_wake = 0
             while context.ok():
                 now = time.monotonic_ns()
@@ -311,12 +304,11 @@ class StreamExecutor:
                     wait_set, waiting = fast, calls
                 wait_set.clear_entities()
                 for sub, _ in subscriptions:
-                    wait_set.add_subscription(sub.handle)
+                    rcl.add_subscription(wait_set, sub)
                 for timer, _ in timers:  # a canceled one is left out (module docstring)
-                    if not timer.handle.is_timer_canceled():
-                        wait_set.add_timer(timer.handle)
+                    rcl.add_timer(wait_set, timer)
                 for service, _ in waiting:
-                    wait_set.add_service(service.handle)
+                    rcl.add_service(wait_set, service)
                 for waitable, _ in waitables:
                     waitable.add_to_wait_set(wait_set)
                 timeout = min(self.poll_ns, next_full - now)
@@ -365,18 +357,17 @@ class StreamExecutor:
 
     def _handle(self, wait_set, subscriptions, timers, waiting, waitables) -> None:
         """Everything the wait found ready, then the pending tasks."""
-        ready = wait_set.get_ready_entities('subscription')
+        ready = rcl.ready(wait_set, 'subscription')
         for sub, log in subscriptions:
-            if sub.handle.pointer in ready:
+            if rcl.is_ready(sub, ready):
                 self._drain(sub, log)
-        ready = wait_set.get_ready_entities('timer')
+        ready = rcl.ready(wait_set, 'timer')
         for timer, log in timers:
-            if timer.handle.pointer in ready and timer.handle.is_timer_ready():
-                timer.handle.call_timer()
+            if rcl.is_ready(timer, ready) and rcl.fire_timer(timer):
                 self._call(log, timer.callback)
-        ready = wait_set.get_ready_entities('service')
+        ready = rcl.ready(wait_set, 'service')
         for service, log in waiting:
-            if service.handle.pointer in ready:
+            if rcl.is_ready(service, ready):
                 self._answer(service, log)
         for waitable, log in waitables:
             if waitable.is_ready(wait_set):
@@ -388,16 +379,16 @@ class StreamExecutor:
             self._run_tasks()
 
     def _drain(self, sub, log: ThrottledLog) -> None:
-        handle, msg_type, raw, callback = sub.handle, sub.msg_type, sub.raw, sub.callback
+        msg_type, raw, callback = sub.msg_type, sub.raw, sub.callback
         read = None if raw else reader(msg_type)
         if read is not None:  # the bytes, read here: cheaper than rclpy's conversion
-            take = handle.take_message
+            take = rcl.take(sub)
 
             def take_message(msg_type, raw):
                 taken = take(msg_type, True)
                 return None if taken is None else (read(taken[0]), taken[1])
         else:
-            take_message = handle.take_message
+            take_message = rcl.take(sub)
         batch_callback = getattr(sub, 'batch_callback', None)
         if batch_callback is not None:  # every message ready, in one call (newest last)
             batch = []
@@ -406,7 +397,7 @@ class StreamExecutor:
             if batch:
                 self._call(log, batch_callback, batch)
             return
-        with_info = sub._callback_type is Subscription.CallbackType.WithMessageInfo
+        with_info = rcl.wants_message_info(sub)
         while True:  # spin() checks the context between rounds
             taken = take_message(msg_type, raw)
             if taken is None:
@@ -417,7 +408,7 @@ class StreamExecutor:
                 self._call(log, callback, taken[0])
 
     def _answer(self, service, log: ThrottledLog) -> None:
-        request, header = service.handle.service_take_request(service.srv_type.Request)
+        request, header = rcl.take_request(service)
         if header is None:
             return
         try:
@@ -494,7 +485,7 @@ def uses_sim_time(node: Node) -> bool:
 def ros_clock_ns(node: Node) -> Callable[[], int]:
     """The node's ROS clock in integer ns, read through its handle (Clock.now() wraps
     every reading in a Time object)."""
-    get_now = node.get_clock().handle.get_now
+    get_now = rcl.clock_reader(node.get_clock())
     return lambda: get_now().nanoseconds
 
 

@@ -61,6 +61,7 @@ from rclpy.duration import Duration
 from scara_description.robot_parameters import declare_robot
 from scara_dynamics.core.backends import make_dynamics
 from scara_interfaces.msg import ControllerState, JointSetpoint
+from scara_runtime import rclpy_adapter as rcl
 from scara_runtime.diagnostics import Diagnostics
 from scara_runtime.input_wait import say_what_is_missing
 from scara_runtime.lifecycle import ManagedNode
@@ -110,7 +111,7 @@ class ComputedTorqueController(ManagedNode):
         self.joint_names = list(self.description.joint_names)
         # the node clock's own reading (ROS time when use_sim_time): Clock.now() wraps it in
         # a Time object, a few us of every joint state
-        self._clock_now = self.get_clock().handle.get_now
+        self._clock_now = rcl.clock_reader(self.get_clock())
         self._steady_ns = steady_clock_ns(self)  # what the watchdog's silence counts on
         # a clock that goes back (a restarted simulation, a second /clock): start afresh
         self._jump = self.get_clock().create_jump_callback(

@@ -49,6 +49,7 @@ from rosbag2_interfaces.srv import (GetRate, IsPaused, Pause, PlayNext, Resume, 
                                     TogglePaused)
 from rosgraph_msgs.msg import Clock
 
+from .. import rclpy_adapter as rcl
 from ..cli import ArgumentParser
 from ..diagnostics import OK, WARN, Diagnostics
 from ..services import Deferred, serve
@@ -185,7 +186,7 @@ class BagPlayer(Node):
                 continue
             publisher = self.create_publisher(msg_type, args.remap.get(name, name), _qos(qos))
             self.publishers_of[name] = publisher
-            self.write[name] = publisher.handle.publish_raw  # the bytes as recorded
+            self.write[name] = rcl.publish_raw(publisher)  # the bytes as recorded
             if qos['durability'] == 'transient_local':
                 self.latched.add(name)
         self.clock_pub = (self.create_publisher(Clock, '/clock', 10)

@@ -31,6 +31,7 @@ import sys
 
 from rclpy.node import Node
 
+from .. import rclpy_adapter as rcl
 from ..diagnostics import OK, WARN, Diagnostics
 from ..startup import StartupError, plain_arguments, report, run
 
@@ -55,7 +56,7 @@ class BagRecorder(Node):
         except (BagError, OSError) as error:
             raise StartupError(f'bag {output}: {error}') from None
         if self.get_parameter('use_sim_time').value:  # as ros2 bag record --use-sim-time
-            now = self.get_clock().handle.get_now
+            now = rcl.clock_reader(self.get_clock())
             self.log_time = lambda info: now().nanoseconds
         else:  # rmw's receive time
             self.log_time = operator.itemgetter('received_timestamp')
