@@ -17,5 +17,11 @@ if os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE') != 'LOCALHOST' or \
     os.environ['ROS_DOMAIN_ID'] = str(101 + random.randrange(100))
     os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
     os.environ.pop('ROS_LOCALHOST_ONLY', None)
+# pytest-xdist's workers run test files side by side: each gets a domain of its own, so that
+# their nodes (of the same names) never meet
+if os.environ.get('PYTEST_XDIST_WORKER', '').startswith('gw'):
+    worker = int(os.environ['PYTEST_XDIST_WORKER'][2:])
+    os.environ['ROS_DOMAIN_ID'] = str(1 + (int(os.environ['ROS_DOMAIN_ID']) + 37 * (worker + 1))
+                                      % 230)
 
 pytest_plugins = ['scara_testing.ros']

@@ -10,7 +10,7 @@ from scara_testing.soak import run_soak, show
 
 pytestmark = pytest.mark.ros
 
-SECONDS = float(os.environ.get('SCARA_SOAK_SECONDS', '45'))
+SECONDS = float(os.environ.get('SCARA_SOAK_SECONDS', '20'))  # scripts/soak.sh: 300
 
 
 def test_four_clients_random_and_malformed_requests():

@@ -106,8 +106,16 @@ def test_the_page_draws_the_arm_moving(start_node):
             if orange(first).sum() > 30 or time.monotonic() > deadline:
                 break
             time.sleep(0.5)
-        time.sleep(0.5)
-        second = browser.screenshot(out / 'viewer-2.png')
+        # the arm moves: a later screenshot differs where it is drawn (taken until one does,
+        # 15 s at most: a loaded machine renders and updates the scene slower, not never)
+        deadline = time.monotonic() + 15.0
+        while True:
+            time.sleep(0.5)
+            second = browser.screenshot(out / 'viewer-2.png')
+            changed = np.abs(first - second).max(axis=2) > 0.1
+            moved = (changed & (foreground(first) | foreground(second))).sum()
+            if moved > 50 or time.monotonic() > deadline:
+                break
         matrices = json.loads(browser.call('Runtime.evaluate', expression=CAMERA_JS,
                                            returnByValue=True)['result']['value'])
     finally:
@@ -125,9 +133,7 @@ def test_the_page_draws_the_arm_moving(start_node):
     drawn = foreground(first)
     assert drawn.sum() > 500, f'{drawn.sum()} pixels off the background: the arm is not drawn'
     assert orange(first).sum() > 30, 'the upper arm\'s orange is not on the page'
-    changed = np.abs(first - second).max(axis=2) > 0.1
-    assert (changed & (drawn | foreground(second))).sum() > 50, (
-        f'{changed.sum()} pixels changed in 0.5 s: the arm did not move')
+    assert moved > 50, f'{moved} pixels of the arm changed in 15 s: the arm did not move'
     assert viewer.stop() == 0
     deadline = time.monotonic() + 10.0
     while listening(PORT):  # its meshcat server stops with it
