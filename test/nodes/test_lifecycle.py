@@ -36,6 +36,8 @@ IDS = {'configure': Transition.TRANSITION_CONFIGURE, 'cleanup': Transition.TRANS
        'activate': Transition.TRANSITION_ACTIVATE,
        'deactivate': Transition.TRANSITION_DEACTIVATE}
 UNMANAGED = ('-p', 'autostart:=false')
+#: simulated time in lockstep (the simulator also publishes /clock: clock.publish)
+LOCKSTEP = ('-p', 'use_sim_time:=true', '-p', 'lockstep:=true')
 
 
 @pytest.fixture
@@ -153,29 +155,38 @@ def gravity(q) -> np.ndarray:
 
 def test_the_inactive_controller_holds_and_an_activated_one_starts_from_where_the_arm_is(
         nodes, ros_client, capture):
+    """On simulated time in lockstep (each tick waits for the controller's answer), so that
+    every wait below is a number of ticks, whatever the machine's speed: the watchdog,
+    which counts simulated time, then never sees a stall."""
     from control_msgs.action import FollowJointTrajectory
 
     rx = capture({f'{NS}/joint_states': JointState, f'{NS}/effort_command': Float64MultiArray,
                   f'{NS}/controller_state': ControllerState}, 'holding')
-    nodes('scara_dynamics', 'joint_state_simulator')
-    nodes('scara_control', 'reference_generator')
-    controller = nodes('scara_control', 'computed_torque_controller', *UNMANAGED)
+    # the arm starts with its quill down (0.15 m), off the sine's path (b4 within [0, 0.04]):
+    # activated, the controller holds it there until a trajectory comes
+    nodes('scara_dynamics', 'joint_state_simulator', *LOCKSTEP, '-p', 'clock.publish:=true',
+          '-p', 'robot.initial_positions:=[0.08, 0.0, 0.0, 0.15]')
+    nodes('scara_control', 'reference_generator', *LOCKSTEP)
+    controller = nodes('scara_control', 'computed_torque_controller', *LOCKSTEP, *UNMANAGED)
     managed = Lifecycle(ros_client, f'{NS}/computed_torque_controller')
-    rx.wait_for(f'{NS}/joint_states', 500)
+
+    def ticks(count: int) -> None:
+        """Wait until the controller has answered ``count`` more joint states."""
+        rx.wait_for(f'{NS}/controller_state', rx.count(f'{NS}/controller_state') + count, 60)
+
+    rx.wait_for(f'{NS}/joint_states', 1)
     time.sleep(0.5)
-    assert rx.count(f'{NS}/effort_command') == 0  # unconfigured: it answers nothing
+    # unconfigured: it answers nothing, so the simulation stands at its tick 0
+    assert rx.count(f'{NS}/effort_command') == 0
+    assert {stamp_of(m) for _, m in rx.messages(f'{NS}/joint_states')} == {0}
 
     # inactive: the first position it sees is held, at rest, gravity compensated
     assert managed.change('configure')
-    rx.wait_for(f'{NS}/controller_state', 1)
-    time.sleep(1.5)
+    ticks(1500)
     states = [m for _, m in rx.messages(f'{NS}/controller_state')]
-    # the hold's answers: a stream stalled on the wall clock gets the watchdog's safe
-    # ones, whose reference is the measured q (a one-core CI run, 2026-12-18, fell 346 ms
-    # behind just after the configure: "joint state is 346.1 ms old"); the hold outlives
-    # them, and they are the watchdog's subject, not this test's
+    # every answer is the hold's (in lockstep no state is ever late for the watchdog)
     holding = [m for m in states if m.mode == ControllerState.MODE_TRACKING]
-    assert len(holding) >= 200, f'{len(holding)} hold answers of {len(states)}'
+    assert len(holding) == len(states) >= 1500
     held = np.array(holding[0].reference)
     assert all(np.array_equal(m.reference, held) for m in holding)
     assert all(list(m.reference_velocity) == [0.0] * 4 for m in holding)
@@ -198,11 +209,11 @@ def test_the_inactive_controller_holds_and_an_activated_one_starts_from_where_th
         ros_client[1].spin_once(timeout_sec=0.05)
     assert future.done() and not future.result().accepted
 
-    # active: the arm lies on the quill's stop (nothing held it before the configure),
-    # far from the sine reference: the same position is held, with no effort step
+    # active: the arm is far from the sine reference (its quill down): the same position is
+    # held, with no effort step
     before = rx.count(f'{NS}/controller_state')
     assert managed.change('activate')
-    time.sleep(1.0)
+    ticks(1000)
     states = [m for _, m in rx.messages(f'{NS}/controller_state', before - 20)]
     # (where the arm is now: where it was first seen, give or take its settling)
     assert np.abs(np.array(states[-1].reference) - held).max() < 1e-3
@@ -224,16 +235,16 @@ def test_the_inactive_controller_holds_and_an_activated_one_starts_from_where_th
     point = JointTrajectoryPoint(positions=target)
     point.time_from_start.sec = 1
     trajectory.publish(JointTrajectory(joint_names=goal.trajectory.joint_names, points=[point]))
-    time.sleep(2.0)
+    ticks(2000)
     assert np.abs(rx.messages(f'{NS}/joint_states')[-1][1].position - np.array(target)).max() \
         < 2e-3
     trajectory.publish(JointTrajectory(joint_names=goal.trajectory.joint_names))
-    time.sleep(1.5)
+    ticks(1500)
     assert np.abs(rx.messages(f'{NS}/controller_state')[-1][1].error).max() < 1e-2
 
     # deactivated while the arm follows the sine: it holds where it was, at rest
     assert managed.change('deactivate')
-    time.sleep(1.5)
+    ticks(1500)
     last = [m for _, m in rx.messages(f'{NS}/controller_state')][-300:]
     held = np.array(last[0].reference)
     assert all(np.array_equal(m.reference, held) for m in last)
@@ -245,9 +256,9 @@ def test_the_inactive_controller_holds_and_an_activated_one_starts_from_where_th
     # comes within activation.tolerance of it, then tracked
     before = rx.count(f'{NS}/controller_state')
     assert managed.change('activate')
-    wait_until(lambda: 'within activation.tolerance: tracking it' in controller.output(), 10,
+    wait_until(lambda: 'within activation.tolerance: tracking it' in controller.output(), 60,
                'the reference was never reached')
-    time.sleep(1.0)
+    ticks(1000)
     states = [m for _, m in rx.messages(f'{NS}/controller_state', before - 20)]
     efforts = np.array([m.commanded_effort for m in states])
     released = next(k for k, m in enumerate(states) if not np.array_equal(m.reference, held))
@@ -257,7 +268,7 @@ def test_the_inactive_controller_holds_and_an_activated_one_starts_from_where_th
     assert np.all(np.abs(np.array(states[released].reference) - held) <= tolerance)
     assert np.abs(states[-1].error).max() < 1e-2  # tracking the sine
 
-    # cleaned up: unconfigured again, it answers nothing
+    # cleaned up: unconfigured again, it answers nothing, and the simulation waits
     assert managed.change('deactivate') and managed.change('cleanup')
     assert managed.state() == 'unconfigured'
     time.sleep(0.3)
