@@ -16,7 +16,15 @@ if [ "${1:-}" = --quick ]; then
   shift
   exec python -m pytest test/core "$@"
 fi
+# The whole suite runs its test files on two workers (pytest-xdist, --dist loadfile: a file's
+# tests stay together, each worker on a ROS domain of its own, test/conftest.py) where two
+# CPUs are free; on one (taskset -c 0) it runs them one after another. SCARA_TEST_WORKERS
+# chooses (1: one after another).
+workers="${SCARA_TEST_WORKERS:-$(( $(nproc) >= 2 ? 2 : 1 ))}"
+parallel=()
+[ "$workers" -gt 1 ] && parallel=(-n "$workers" --dist loadfile)
 for arg in "$@"; do
   case "$arg" in -*) ;; *) if [ -e "${arg%%::*}" ]; then exec python -m pytest "$@"; fi ;; esac
 done
-exec python -m pytest test "$@"
+echo "[test] $workers worker(s)"
+exec python -m pytest test "${parallel[@]}" "$@"

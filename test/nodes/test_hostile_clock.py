@@ -111,16 +111,24 @@ def test_a_clock_that_jumps_back_gives_the_safe_output_once_then_tracking(hostil
 
 def test_the_reference_restarts_its_schedule_where_the_clock_went_back(hostile):
     clock, _, reference = hostile
+    topic = '/reference_under_test/reference'
+
+    def seconds(start=0):
+        return [m.header.stamp.sec for _, m in clock.references.messages(topic, start)]
+
+    def until(condition, what):  # (delivery takes its time on a loaded machine)
+        deadline = time.monotonic() + 10.0
+        while not condition():
+            assert time.monotonic() < deadline, what
+            time.sleep(0.02)
     clock.at(200 * S)
     clock.at(200 * S + 50_000_000)
-    time.sleep(0.3)
-    marks = clock.references.count('/reference_under_test/reference')
+    until(lambda: 200 in seconds(), 'no setpoint at 200 s')
+    marks = clock.references.count(topic)
     clock.at(20 * S)  # back by 180 s
     clock.at(20 * S + 30_000_000)
-    time.sleep(0.3)
-    stamps = [m.header.stamp.sec for _, m in clock.references.messages(
-        '/reference_under_test/reference', marks)]
-    assert stamps and stamps[-1] == 20, stamps[-5:]  # it ticks on the new time
+    # it ticks on the new time: its newest setpoints are stamped 20 s
+    until(lambda: seconds(marks)[-1:] == [20], f'{seconds(marks)[-5:]}: not at 20 s')
     assert 'jumped back by 180.' in reference.output(), reference.output()[-2000:]
     assert reference.alive()
 
