@@ -224,14 +224,19 @@ def test_answers_from_old_joint_states_are_late_and_many_are_an_error():
 
 
 def test_the_controller_reports_its_loop_and_a_lost_reference_is_an_error(start_node, capture):
-    """The loop in its own namespace: the controller's 'loop' status OK, every joint state
-    answered, tracking the reference; the reference stopped, the
-    output goes safe and the status says ERROR, with the reason, within 3 s."""
+    """The loop in its own namespace, on simulated time in lockstep (its subject is what the
+    status says, not how a loaded machine keeps a 1 kHz loop: a stall of the wall clock
+    once made a period's tracking RMS 0.44): the controller's 'loop' status OK, every
+    joint state answered, tracking the reference; the reference stopped, the output goes
+    safe and the status says ERROR, with the reason, within 3 s."""
     rx = capture({'/diagnostics': DiagnosticArray}, 'diagnostics_loop')
-    start_node('scara_dynamics', 'joint_state_simulator', namespace='/health')
-    reference = start_node('scara_control', 'reference_generator', namespace='/health')
-    start_node('scara_control', 'computed_torque_controller', '-p', 'diagnostics.period:=0.5',
+    lockstep = ('-p', 'use_sim_time:=true', '-p', 'lockstep:=true')
+    start_node('scara_dynamics', 'joint_state_simulator', *lockstep, '-p', 'clock.publish:=true',
                namespace='/health')
+    reference = start_node('scara_control', 'reference_generator', *lockstep,
+                           namespace='/health')
+    start_node('scara_control', 'computed_torque_controller', *lockstep, '-p',
+               'diagnostics.period:=0.5', namespace='/health')
 
     def reports():
         return [(s, {v.key: v.value for v in s.values}) for _, a in rx.messages('/diagnostics')
@@ -239,29 +244,23 @@ def test_the_controller_reports_its_loop_and_a_lost_reference_is_an_error(start_
                 and s.hardware_id == '/health']
 
     def settled() -> bool:
-        # a period with safe output is the machine's, not the loop's: in a run of
-        # 2026-12-18 (two cores) the reference process fell 333 ms behind, skipped ahead,
-        # and the controller was safe for 0.198 s for want of a setpoint; the period judged
-        # is a later one, with none
+        # a period of the running loop (the diagnostics' period is the steady clock's: a
+        # slow machine answers fewer of the lockstep's ticks in it, never late ones)
         found = reports()
-        return (len(found) >= 6 and int(found[-1][1]['answers']) >= 400
-                and 'safe output' not in found[-1][0].message)
+        return len(found) >= 6 and int(found[-1][1]['answers']) >= 100
     deadline = time.monotonic() + 30
     while not settled():
         assert time.monotonic() < deadline, [s.message for s, _ in reports()]
         time.sleep(0.1)
     status, values = reports()[-1]
-    # OK; on a loaded machine (three 1 kHz processes) WARN for the stale states skipped,
-    # WARN or ERROR for answers from states older than 2 periods: never a safe output
-    assert status.level == DiagnosticStatus.OK or 'stale joint states skipped' in \
-        status.message or 'older than 2 periods' in status.message, status.message
+    assert status.level == DiagnosticStatus.OK, status.message
     assert values['setpoint source'] == 'reference'
     # 0.5 s at 1 kHz, each answered or skipped as stale (a state in flight at the
     # period's edge aside)
     assert abs(int(values['answers']) + int(values['stale joint states skipped'])
                - int(values['joint states received'])) <= 2
-    # (three processes at 1 kHz track to ~1e-4 here; a busy machine's stalls cost more)
-    assert all(0 < float(values[f'tracking RMS joint{k}']) < 1e-2 for k in range(1, 5)), \
+    # (in lockstep the loop tracks the sine to ~2e-5, whatever the machine's load)
+    assert all(0 < float(values[f'tracking RMS joint{k}']) < 1e-3 for k in range(1, 5)), \
         [(s.message, v) for s, v in reports()]
     assert 0 < float(values['execution time mean (us)']) <= float(
         values['execution time max (us)'])
