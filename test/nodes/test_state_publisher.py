@@ -33,7 +33,10 @@ def homogeneous(transform) -> np.ndarray:
 @pytest.fixture(scope='module')
 def running(start_node, capture):
     started = time.monotonic()
-    start_node('scara_bringup', 'scara_container',
+    # on simulated time in lockstep: /tf's timer and the joint states it picks count the
+    # simulation's ticks, which a loaded machine slows but never skips
+    start_node('scara_bringup', 'scara_container', '-p', 'use_sim_time:=true', '-p',
+               'clock.publish:=true', '-p', 'lockstep:=true',
                arguments=['--nodes', 'reference,simulator,controller,state'])
     rx = capture({'/tf': TFMessage, '/scara/joint_states': JointState}, 'tf')
     rx.wait_for_publishers(30.0)
@@ -70,9 +73,8 @@ def test_tf_comes_at_the_publish_frequency(running):
     start = rx.count('/tf')
     rx.wait_for('/tf', start + 41, 30.0)
     stamps = [stamp_of(m.transforms[0]) for _, m in rx.messages('/tf', start)]
-    # 20 Hz: the typical interval between the joint states it picks is 50 ms (the median:
-    # a stall of the machine delays a few, not the rate)
-    assert np.median(np.diff(stamps)) * 1e-9 == pytest.approx(0.05, abs=0.01)
+    # 20 Hz of simulated time: the joint states it picks are 50 ms (50 ticks) apart
+    assert np.median(np.diff(stamps)) * 1e-9 == pytest.approx(0.05, abs=1e-3)
 
 
 def test_a_late_subscriber_gets_robot_description_and_tf_static(running, ros_client):
