@@ -16,11 +16,11 @@ if [ "${1:-}" = --quick ]; then
   shift
   exec python -m pytest test/core "$@"
 fi
-# The whole suite runs its test files on two workers (pytest-xdist, --dist loadfile: a file's
-# tests stay together, each worker on a ROS domain of its own, test/conftest.py) where two
-# CPUs are free; on one (taskset -c 0) it runs them one after another. SCARA_TEST_WORKERS
-# chooses (1: one after another).
-workers="${SCARA_TEST_WORKERS:-$(( $(nproc) >= 2 ? 2 : 1 ))}"
+# SCARA_TEST_WORKERS=2 runs the test files on two workers (pytest-xdist, --dist loadfile: a
+# file's tests stay together, each worker on a ROS domain of its own, test/conftest.py): about
+# 7 min on 2 cores instead of 14. Not the default yet: a few wall-clock tests (a stalled
+# controller's backlog, lockstep runs beside CPU hogs) do not yet hold beside another file.
+workers="${SCARA_TEST_WORKERS:-1}"
 parallel=()
 [ "$workers" -gt 1 ] && parallel=(-n "$workers" --dist loadfile)
 for arg in "$@"; do
