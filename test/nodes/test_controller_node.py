@@ -1,5 +1,9 @@
 """computed_torque_controller alone, fed by the test over DDS: the law, the stamp
-alignment, the name mapping, the trajectory input and every watchdog case."""
+alignment, the name mapping, the trajectory input and every watchdog case.
+
+On simulated time, with the test as the ROS clock (DrivenClock): the controller judges
+ages, timeouts and its watchdog's silence on that clock, which moves only when a test
+moves it, so a loaded machine cannot make a fresh state old or a silence long."""
 import math
 import signal
 import time
@@ -9,7 +13,7 @@ import pinocchio as pin
 import pytest
 from builtin_interfaces.msg import Duration
 from conftest import CONFIG
-from scara_testing.ros import set_parameters, stamp_of
+from scara_testing.ros import DrivenClock, set_parameters, stamp_of
 from scara_description.core.description import load_description
 from scara_interfaces.msg import ControllerState, JointSetpoint
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
@@ -24,6 +28,8 @@ ROBOT = load_description(str(CONFIG))
 NAMES = list(ROBOT.joint_names)
 KP, KD = 400.0, 40.0
 TIMEOUT = 0.1  # watchdog.timeout default
+MS = 1_000_000
+CONTROLLER = '/scara/computed_torque_controller'
 MODEL = build_pinocchio_model(ROBOT)
 DATA = MODEL.createData()
 
@@ -44,6 +50,8 @@ def gravity(q):
 class Link:
     def __init__(self, ros_client, capture):
         self.node, self.executor = ros_client
+        # simulated time from 10 s: a state "a second ago" has a stamp >= 0
+        self.clock = DrivenClock(ros_client, start_ns=10_000_000_000)
         self.states = self.node.create_publisher(JointState, '/scara/joint_states', STREAM_QOS)
         self.setpoints = self.node.create_publisher(JointSetpoint, '/scara/reference',
                                                     STREAM_QOS)
@@ -52,6 +60,7 @@ class Link:
         self.out = capture({'/scara/effort_command': Float64MultiArray,
                             '/scara/controller_state': ControllerState})
         self.out.wait_for_publishers()
+        self.clock.wait_for_subscribers(CONTROLLER)
         deadline = time.monotonic() + 20.0
         while min(p.get_subscription_count() for p in
                   (self.states, self.setpoints, self.trajectories)) == 0:
@@ -60,13 +69,21 @@ class Link:
         # discovery completes on each side in its own time: repeat until answered in full
         while True:
             assert time.monotonic() < deadline, 'controller never tracked a test setpoint'
-            now = time.time_ns()
+            now = self.advance()
             self.setpoint(now, ROBOT.initial_positions)
             self.state(now, ROBOT.initial_positions, wait=False)
             time.sleep(0.05)
             states = self.out.messages('/scara/controller_state')
             if states and states[-1][1].mode == ControllerState.MODE_TRACKING:
                 break
+
+    def advance(self, ns: int = MS) -> int:
+        """Move the clock on by ``ns``; the new time. The controller takes it from /clock
+        (best effort) in its own time: a state it judges before that is younger, never
+        older, than the test says, and the tests that age a state move the clock by far
+        more than a step."""
+        self.clock.publish(self.clock.now_ns + ns)
+        return self.clock.now_ns
 
     def setpoint(self, stamp, q, qd=(0.0,) * 4, qdd=(0.0,) * 4, names=NAMES):
         msg = JointSetpoint(name=list(names), position=list(map(float, q)),
@@ -104,14 +121,15 @@ class Link:
 
 @pytest.fixture(scope='module')
 def link(ros_client, start_node, capture):
-    controller = start_node('scara_control', 'computed_torque_controller')
+    controller = start_node('scara_control', 'computed_torque_controller',
+                            '-p', 'use_sim_time:=true')
     link = Link(ros_client, capture)
     link.controller = controller
     return link
 
 
 def test_effort_is_the_computed_torque_law(link):
-    now = time.time_ns()
+    now = link.advance()
     q_ref, qd_ref, qdd_ref = [0.1, 0.3, -0.2, 0.05], [0.1, 0.5, -0.3, 0.02], [0.2, 1.0, -1., 0.1]
     q, qd = [0.099, 0.305, -0.21, 0.051], [0.12, 0.45, -0.25, 0.0]
     link.setpoint(now, q_ref, qd_ref, qdd_ref)
@@ -128,7 +146,7 @@ def test_effort_is_the_computed_torque_law(link):
 
 
 def test_the_setpoint_is_taken_at_the_joint_states_stamp(link):
-    now = time.time_ns()
+    now = link.advance()
     p, v, a = np.array([0.2, 0.1, 0.0, 0.1]), np.array([0.1, 1.0, -2.0, 0.05]), \
         np.array([1.0, -3.0, 2.0, 0.5])
     link.setpoint(now, p, v, a)
@@ -141,7 +159,7 @@ def test_the_setpoint_is_taken_at_the_joint_states_stamp(link):
 
 
 def test_joints_are_mapped_by_name(link):
-    now = time.time_ns()
+    now = link.advance()
     q_ref, q = np.array([0.1, 0.2, 0.3, 0.04]), np.array([0.11, 0.19, 0.32, 0.05])
     order = [3, 1, 0, 2]
     link.setpoint(now, q_ref[order], names=[NAMES[k] for k in order])
@@ -151,7 +169,7 @@ def test_joints_are_mapped_by_name(link):
 
 
 def test_malformed_joint_states_are_dropped_and_the_node_lives(link):
-    now = time.time_ns()
+    now = link.advance()
     link.setpoint(now, [0.1, 0.0, 0.0, 0.0])
     before = link.out.count('/scara/controller_state')
     link.state(now, [0.1, 0.0, 0.0], names=NAMES[:3], wait=False)  # a joint missing
@@ -161,38 +179,37 @@ def test_malformed_joint_states_are_dropped_and_the_node_lives(link):
     answered = [m for _, m in link.out.messages('/scara/controller_state', before)
                 if stamp_of(m) == now]  # (the watchdog's own outputs carry other stamps)
     assert answered == []
-    now = time.time_ns()
+    now = link.advance()
     link.setpoint(now, [0.1, 0.0, 0.0, 0.0])
     state, _ = link.state(now, [0.1, 0.0, 0.0, 0.0])  # and it still works
     assert state.mode == ControllerState.MODE_TRACKING
 
 
 def test_non_finite_joint_state_gives_gravity_hold(link):
-    now = time.time_ns()
+    now = link.advance()
     q = [0.1, 0.2, 0.1, 0.07]
     link.setpoint(now, q)
     link.state(now, q)  # the last good q
-    state, effort = link.state(time.time_ns(), [0.1, math.nan, 0.1, 0.07])
+    state, effort = link.state(link.advance(), [0.1, math.nan, 0.1, 0.07])
     assert state.mode == ControllerState.MODE_SAFE
     np.testing.assert_allclose(effort, gravity(q), atol=1e-12)
 
 
 def test_stale_setpoint_gives_gravity_hold_and_recovery(link):
-    old = time.time_ns()
+    old = link.advance()
     q = np.array([0.1, 0.2, 0.1, 0.15])
     link.setpoint(old, q)
-    time.sleep(2 * TIMEOUT)
-    state, effort = link.state(time.time_ns(), q)  # its setpoint is > 50 ms older
+    state, effort = link.state(link.advance(2 * 100 * MS), q)  # its setpoint is 0.2 s older
     assert state.mode == ControllerState.MODE_SAFE
     np.testing.assert_allclose(effort, gravity(q), atol=1e-12)
-    now = time.time_ns()
+    now = link.advance()
     link.setpoint(now, q)
     state, _ = link.state(now, q)
     assert state.mode == ControllerState.MODE_TRACKING
 
 
 def test_old_joint_state_gives_gravity_hold(link):
-    now = time.time_ns()
+    now = link.advance()
     q = [0.1, 0.0, 0.0, 0.1]
     link.setpoint(now - 1_000_000_000, q)
     state, effort = link.state(now - 1_000_000_000, q)  # stamped a second ago
@@ -207,7 +224,7 @@ def test_after_a_stall_the_newest_joint_states_are_answered_and_the_stale_ones_s
     50 ms, each on its own stamp, and skips the older ones, saying so (a subscription
     that kept the last 10 would have lost 40 without a word)."""
     q = [0.1, 0.0, 0.0, 0.1]
-    start = time.time_ns()
+    start = link.advance()
     link.setpoint(start, q)
     before = link.out.count('/scara/controller_state')
     stamps = [start + k * 1_000_000 for k in range(1, 51)]
@@ -238,20 +255,27 @@ def test_after_a_stall_the_newest_joint_states_are_answered_and_the_stale_ones_s
 
 def test_without_joint_states_the_watchdog_publishes_the_safe_output(link):
     q = [0.2, 0.0, 0.0, 0.12]
-    now = time.time_ns()
+    now = link.advance()
     link.setpoint(now, q)
     link.state(now, q)
     before = link.out.count('/scara/effort_command')
-    # silence: the watchdog ticks every TIMEOUT / 2 and answers each tick
-    link.out.wait_for('/scara/effort_command', before + 3, timeout=10)
+    # while the clock stands still there is no silence: the watchdog's timer does not run
+    time.sleep(0.3)
+    assert link.out.count('/scara/effort_command') == before
+    # 0.3 s of simulated silence: the watchdog ticks every TIMEOUT / 2 and, past TIMEOUT,
+    # answers each tick with the safe output (three or more of its six ticks)
+    link.clock.run(now + 300 * MS, 10 * MS,
+                   lambda: link.out.count('/scara/effort_command') >= before + 3,
+                   what='no safe output from the watchdog')
     efforts = link.out.messages('/scara/effort_command', before)
     np.testing.assert_allclose(efforts[-1][1].data, gravity(q), atol=1e-12)
     state = link.out.messages('/scara/controller_state')[-1][1]
     assert state.mode == ControllerState.MODE_SAFE
 
 
-def _trajectory(points, names=NAMES):
+def _trajectory(points, names=NAMES, start_ns=0):
     msg = JointTrajectory(joint_names=list(names))
+    set_stamp(msg.header.stamp, start_ns)
     for t, q in points:
         point = JointTrajectoryPoint(positions=list(map(float, q)), velocities=[0.0] * 4,
                                      accelerations=[0.0] * 4)
@@ -261,20 +285,22 @@ def _trajectory(points, names=NAMES):
 
 
 def test_a_trajectory_takes_over_and_an_empty_one_cancels_it(link):
-    now = time.time_ns()
+    now = link.advance()
     link.setpoint(now, [0.1, 0.0, 0.0, 0.0])
     link.state(now, [0.1, 0.0, 0.0, 0.0])
     final = [0.15, 0.2, -0.1, 0.05]
-    link.trajectories.publish(_trajectory([(0.1, [0.12, 0.1, 0.0, 0.02]), (0.2, final)]))
-    time.sleep(0.4)  # past its end: it holds the last point, whatever reference says
-    now = time.time_ns()
+    link.trajectories.publish(_trajectory([(0.1, [0.12, 0.1, 0.0, 0.02]), (0.2, final)],
+                                          start_ns=now))
+    time.sleep(0.05)  # taken in before the state that follows (another topic)
+    now = link.advance(400 * MS)  # past its end: it holds the last point, whatever the
+    # reference says
     link.setpoint(now, [0.3, 0.3, 0.3, 0.1])
     state, _ = link.state(now, final)
     np.testing.assert_allclose(state.reference, final, atol=1e-12)
     assert state.mode == ControllerState.MODE_TRACKING
     link.trajectories.publish(JointTrajectory(joint_names=NAMES))  # cancel
     time.sleep(0.05)
-    now = time.time_ns()
+    now = link.advance()
     link.setpoint(now, [0.3, 0.3, 0.3, 0.1])
     state, _ = link.state(now, final)
     np.testing.assert_allclose(state.reference, [0.3, 0.3, 0.3, 0.1], atol=1e-12)
@@ -289,19 +315,16 @@ def test_a_trajectory_takes_over_and_an_empty_one_cancels_it(link):
 def test_bad_trajectories_are_refused_and_reference_goes_on(link, bad):
     link.trajectories.publish(bad)
     time.sleep(0.05)
-    now = time.time_ns()
+    now = link.advance()
     link.setpoint(now, [0.2, 0.1, 0.1, 0.1])
     state, _ = link.state(now, [0.2, 0.1, 0.1, 0.1])
     np.testing.assert_allclose(state.reference, [0.2, 0.1, 0.1, 0.1], atol=1e-12)
     assert state.mode == ControllerState.MODE_TRACKING
 
 
-CONTROLLER = '/scara/computed_torque_controller'
-
-
 def answer(link, q_ref, q, qd=np.zeros(4), stamp=None):
     """Send a setpoint and a joint state of one stamp; the (state, effort) answering it."""
-    stamp = time.time_ns() if stamp is None else stamp
+    stamp = link.advance() if stamp is None else stamp
     link.setpoint(stamp, q_ref)
     return link.state(stamp, q, qd)
 
@@ -349,7 +372,7 @@ def test_a_refused_value_says_why_and_leaves_the_old_one_in_force(
 
 def test_watchdog_settings_set_live(link, ros_client):
     q = np.array([0.1, 0.0, 0.0, 0.1])
-    old = time.time_ns() - 500_000_000  # stamped half a second ago
+    old = link.advance() - 500_000_000  # stamped half a second ago
     state, _ = answer(link, q, q, stamp=old)
     assert state.mode == ControllerState.MODE_SAFE  # 0.5 s > the default 0.1 s
     assert all(r.successful for r in set_parameters(

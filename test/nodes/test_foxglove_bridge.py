@@ -1,6 +1,6 @@
 """The Foxglove bridge with a client that speaks the Foxglove WebSocket protocol: every topic
-arrives as CDR that decodes, the 1 kHz topics lose nothing over 10 s, the URDF is served
-as an asset, and a client's attempt to publish is refused."""
+arrives as CDR that decodes, the 1 kHz topics lose nothing over 5 s (simulated, in
+lockstep), the URDF is served as an asset, and a client's attempt to publish is refused."""
 import importlib
 import json
 import struct
@@ -39,7 +39,11 @@ def connect_client(deadline: float):
 
 @pytest.fixture(scope='module')
 def server(start_node):
+    # on simulated time in lockstep: the 1 kHz streams are counted in simulated ticks,
+    # which a loaded machine slows but never skips
     container = start_node('scara_bringup', 'scara_container', '-p', f'port:={PORT}',
+                           '-p', 'use_sim_time:=true', '-p', 'clock.publish:=true',
+                           '-p', 'lockstep:=true',
                            arguments=['--nodes', 'reference,simulator,controller,state,foxglove'])
     connect_client(time.monotonic() + 60.0).close()
     return container
@@ -79,13 +83,16 @@ def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(server, cl
     client.send(json.dumps({'op': 'subscribe', 'subscriptions': [
         {'id': k, 'channelId': c['id']} for k, c in enumerate(wanted)]}))
     received = {c['topic']: [] for c in wanted}
+    states = received['/scara/joint_states']
     start = time.monotonic()
-    try:
-        while time.monotonic() - start < 10.0:
+    try:  # 5 simulated seconds of joint states (counted; a minute of wall time at most)
+        while len(states) < 5_000:
+            assert time.monotonic() - start < 60.0, f'{len(states)} joint states in 60 s'
             frame = client.recv(timeout=10)
             if isinstance(frame, bytes) and frame[0] == 0x01:  # message data
                 subscription, = struct.unpack_from('<I', frame, 1)
                 received[wanted[subscription]['topic']].append(frame[13:])
+        elapsed = time.monotonic() - start
     finally:
         client.send(json.dumps({'op': 'unsubscribe',
                                 'subscriptionIds': list(range(len(wanted)))}))
@@ -93,13 +100,13 @@ def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(server, cl
     decoded = {topic: [deserialize_message(data, types[topic]) for data in frames]
                for topic, frames in received.items()}
     missing = [t for t in TOPICS if not decoded[t]]
-    assert not missing, f'nothing on {missing} in 10 s; ' + ', '.join(
+    assert not missing, f'nothing on {missing} in 5 simulated s; ' + ', '.join(
         f'{t} {len(v)}' for t, v in decoded.items()) + '; the bridge said: ' + ' | '.join(
         line for line in server.output().splitlines() if any(t in line for t in missing))
     assert 'joint4' in decoded['/scara/robot_description'][0].data
     for topic in ('/scara/joint_states', '/scara/controller_state', '/scara/reference'):
         stamps = [m.header.stamp.sec * 10 ** 9 + m.header.stamp.nanosec for m in decoded[topic]]
-        assert len(stamps) > 5000, (topic, len(stamps))  # 10 s at 1 kHz
+        assert len(stamps) > 4500, (topic, len(stamps))  # 5 simulated s at 1 kHz
         # every message DDS carried between the client's first and last is at the client
         # (a stall of the simulator would gap both alike: the source, not the bridge)
         seen = {stamp_of(m) for _, m in direct.messages(topic)}
@@ -115,7 +122,8 @@ def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(server, cl
     assert int(reports[-1]['topics bridged']) >= len(TOPICS)
     assert (int(reports[-1]['clients subscribed']), int(reports[-1]['channel subscriptions'])) \
         == (1, len(wanted))
-    per_second = sum(len(frames) for frames in received.values()) / 10.0
+    # (the bridge's periods are of the steady clock: so is this rate)
+    per_second = sum(len(frames) for frames in received.values()) / elapsed
     assert max(int(r['messages forwarded in the period']) for r in reports) >= 0.9 * per_second
 
 

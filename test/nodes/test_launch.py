@@ -218,8 +218,10 @@ def throttled_run(start_launch, process: str, said: tuple, *args: str) -> str:
     """The launcher's output of a run of the loop whose ``process`` is held to 3 % of one CPU
     once it tracks (a cgroup quota: the test makes its own overrun, whatever the machine's
     speed; the 1 kHz loop needs several times that), until the launcher has ``said`` each
-    of its lines (or 10 s), then let go, so that it stops as any run does."""
-    launch = start_launch('--nodes', 'simulator,reference,controller', '--duration', '60',
+    of its lines (or 30 s: the held process gets its 3 % only when a core is free, and
+    beside another test file its reports came later than 10 s), then let go, so that it
+    stops as any run does."""
+    launch = start_launch('--nodes', 'simulator,reference,controller', '--duration', '120',
                           *args)
     deadline = time.monotonic() + 60
     started = rf'started {process} \(pid (\d+)\), log (\S+)'
@@ -229,7 +231,7 @@ def throttled_run(start_launch, process: str, said: tuple, *args: str) -> str:
         time.sleep(0.05)
     with throttle.Throttle(0.03) as held:
         held.add(int(found[1]))
-        until = time.monotonic() + 10
+        until = time.monotonic() + 30
         while not all(s in launch.output() for s in said) and time.monotonic() < until:
             time.sleep(0.1)
         time.sleep(1.0)  # (a second line, were there one, would come now)

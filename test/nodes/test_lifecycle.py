@@ -14,7 +14,7 @@ from conftest import ROOT
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from lifecycle_msgs.msg import Transition, TransitionEvent
 from lifecycle_msgs.srv import ChangeState, GetState
-from scara_testing.ros import service_client, stamp_of
+from scara_testing.ros import DrivenClock, service_client, stamp_of
 from rosgraph_msgs.msg import Clock
 from scara_description.core.description import load_description
 from scara_interfaces.msg import ControllerState, JointSetpoint
@@ -91,8 +91,12 @@ def test_each_transition_a_state_does_not_allow_is_refused_and_the_node_lives_on
     name = f'{NS}/reference_generator'
     rx = capture({f'{NS}/reference': JointSetpoint, '/diagnostics': DiagnosticArray,
                   f'{name}/transition_event': TransitionEvent}, 'refusals')
-    node = nodes('scara_control', 'reference_generator', *UNMANAGED,
+    # on simulated time, the test's /clock: what it publishes is judged by the ticks the
+    # test lets pass (its /diagnostics run on the steady clock)
+    node = nodes('scara_control', 'reference_generator', *UNMANAGED, '-p', 'use_sim_time:=true',
                  '-p', 'diagnostics.period:=0.2')
+    clock = DrivenClock(ros_client, start_ns=1_000_000_000)
+    clock.wait_for_subscribers(name)
     managed = Lifecycle(ros_client, name)  # (its probe, id 0 with no label, is refused)
     # rcl's transition_event publisher matched with the capture before the first event
     # (volatile: an event before the match is not received)
@@ -113,14 +117,18 @@ def test_each_transition_a_state_does_not_allow_is_refused_and_the_node_lives_on
                 assert not managed.change(ident=ident), (state, ident)
         assert not managed.change(label='jump') and not managed.change(ident=99)
         assert managed.state() == state and node.alive()
-        if state != 'active':  # an inactive reference publishes nothing
-            time.sleep(0.5)
+        if state != 'active':  # an inactive reference publishes nothing, 0.2 s on
+            clock.publish(clock.now_ns + 200_000_000)
+            time.sleep(0.3)
             assert rx.count(f'{NS}/reference') == 0, state
         assert managed.change(label=goal), (state, goal)
         state = {'configure': 'inactive', 'activate': 'active', 'shutdown': 'finalized'}[goal]
         assert managed.state() == state
-        if state == 'active':
-            rx.wait_for(f'{NS}/reference', 100)
+        if state == 'active':  # 0.2 s on: 200 setpoints (190: a loss), on the grid from now
+            active_at = clock.now_ns
+            clock.until(active_at + 200_000_000,
+                        lambda: rx.count(f'{NS}/reference') >= 190, what='no setpoints')
+            assert stamp_of(rx.messages(f'{NS}/reference')[0][1]) >= active_at
             wait_until(lambda: any(s.level == DiagnosticStatus.OK and s.message == 'active'
                                    for s in statuses(rx, 'reference_generator: lifecycle')),
                        10, 'no lifecycle status OK, active')

@@ -1,28 +1,45 @@
 """joint_state_simulator over DDS: the published state obeys the commanded effort
 (accelerations recovered from the positions), clamping, timeout, bad commands, and
-it stays the state at its stamp across a stall."""
+it stays the state at its stamp across a stall.
+
+The physics and the timeouts are judged on simulated time, paused and stepped: the
+simulator owns /clock and the test sends a command before each tick it steps, so a
+stalled test never lets the commands go stale, and a silence is a number of ticks. The
+patient simulator runs on the wall clock: its subjects are a stall of its own process
+and bad commands among good ones."""
 import math
 import signal
 import time
 
 import numpy as np
 import pytest
-from scara_testing.ros import stamp_of
+from scara_interfaces.srv import StepSimulation
+from scara_runtime.messages.stamps import stamp_ns
 from scara_runtime.qos import STREAM_QOS
+from scara_runtime.services import call
+from scara_testing.ros import service_client, stamp_of
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
+from std_srvs.srv import SetBool
 
 pytestmark = pytest.mark.ros
 G = 9.80665
 M4 = 0.5  # kg, the quill
 HOLD = -M4 * G  # N: the quill's weight, upwards (b4 grows downwards)
+PERIOD_NS = 1_000_000
+CLOCKED = ('-p', 'clock.publish:=true')
 
 
 class Sim:
-    def __init__(self, ros_client, start_node, capture, namespace='/scara', *ros_args):
-        self.process = start_node('scara_dynamics', 'joint_state_simulator', *ros_args,
+    """A simulator fed by the test: on the wall clock, or, ``stepped``, paused on its
+    own simulated time and advanced one tick per command by ``step_simulation``."""
+
+    def __init__(self, ros_client, start_node, capture, namespace='/scara', *ros_args,
+                 stepped=False):
+        self.process = start_node('scara_dynamics', 'joint_state_simulator',
+                                  *(CLOCKED if stepped else ()), *ros_args,
                                   namespace=namespace)
-        node, _ = ros_client
+        node, self.executor = ros_client
         self.topic = f'{namespace}/joint_states'
         self.commands = node.create_publisher(Float64MultiArray, f'{namespace}/effort_command',
                                               STREAM_QOS)
@@ -33,18 +50,51 @@ class Sim:
             assert time.monotonic() < deadline, 'simulator did not subscribe effort_command'
             time.sleep(0.05)
         self.rx.wait_for(self.topic, 10)
+        self.stepper = None
+        if stepped:
+            simulator = f'{namespace}/joint_state_simulator'
+            pause = service_client(ros_client, SetBool, f'{simulator}/set_pause')
+            self.stepper = service_client(ros_client, StepSimulation,
+                                          f'{simulator}/step_simulation')
+            assert call(self.executor, pause, SetBool.Request(data=True), 10.0).success
 
     def states(self, start: int) -> list:
         return [m for _, m in self.rx.messages(self.topic, start)]
 
-    def command(self, effort, states: int, rate=200.0, timeout=20.0):
-        """Send ``effort`` at ``rate`` until ``states`` more joint states (1 ms each)
-        have come; those states. Counted, not timed: a stalled machine only slows it."""
+    def step(self, ticks: int) -> int:
+        """Advance the paused simulation by ``ticks``; the simulated time it reached."""
+        answer = call(self.executor, self.stepper, StepSimulation.Request(steps=ticks), 30.0)
+        assert answer.success, answer.message
+        return stamp_ns(answer.time)
+
+    def wait_for_stamp(self, stamp: int, timeout: float = 10.0) -> None:
+        deadline = time.monotonic() + timeout
+        while not self.rx.count(self.topic) or stamp_of(
+                self.rx.messages(self.topic, self.rx.count(self.topic) - 1)[0][1]) < stamp:
+            assert time.monotonic() < deadline, f'no joint state stamped {stamp} ns'
+            time.sleep(0.002)
+
+    def silence(self, ticks: int) -> list:
+        """``ticks`` ticks without a command (stepped): their joint states."""
         start = self.rx.count(self.topic)
+        self.wait_for_stamp(self.step(ticks))
+        return self.states(start)
+
+    def command(self, effort, states: int, rate=200.0, timeout=20.0):
+        """Send ``effort`` until ``states`` more joint states (1 ms each) have come; those
+        states. Stepped: one command before each tick. On the wall clock: at ``rate``,
+        counted, not timed (a stalled machine only slows it)."""
+        start = self.rx.count(self.topic)
+        message = Float64MultiArray(data=[float(v) for v in effort])
+        if self.stepper is not None:
+            for _ in range(states):
+                self.commands.publish(message)
+                reached = self.step(1)
+            self.wait_for_stamp(reached)
         deadline = time.monotonic() + timeout
         while self.rx.count(self.topic) < start + states:
             assert time.monotonic() < deadline, f'{states} joint states not seen in {timeout} s'
-            self.commands.publish(Float64MultiArray(data=[float(v) for v in effort]))
+            self.commands.publish(message)
             time.sleep(1.0 / rate)
         assert self.process.alive(), self.process.output()[-2000:]
         return self.states(start)
@@ -52,7 +102,7 @@ class Sim:
 
 @pytest.fixture(scope='module')
 def sim(ros_client, start_node, capture):
-    return Sim(ros_client, start_node, capture)
+    return Sim(ros_client, start_node, capture, stepped=True)
 
 
 def test_states_are_complete_and_stamped_on_the_1_ms_grid(sim):
@@ -61,8 +111,8 @@ def test_states_are_complete_and_stamped_on_the_1_ms_grid(sim):
         assert msg.name == ['joint1', 'joint2', 'joint3', 'joint4']
         assert len(msg.position) == len(msg.velocity) == len(msg.effort) == 4
         assert stamp_of(msg) % 1_000_000 == 0
-    steps = np.diff([stamp_of(m) for m in states])
-    assert (steps % 1_000_000 == 0).all() and (steps > 0).all()
+    # stepped: one joint state per tick, each on the next stamp of the 1 ms grid
+    assert (np.diff([stamp_of(m) for m in states]) == PERIOD_NS).all()
 
 
 def test_the_quill_moves_as_the_net_force_says(sim):
@@ -121,17 +171,19 @@ def test_a_lost_command_stream_is_held_where_it_was_lost_and_said_once(sim):
     moving) is braked where the stream was lost and held there, gravity compensated:
     the quill does not drop. The stream's loss and return are each said once."""
     sim.command([0.0, 0.0, 0.0, HOLD], 100)
-    said = len(sim.process.output())  # (the pauses between earlier tests lost it too)
-    start = sim.rx.count(sim.topic)
-    time.sleep(0.2)  # command_timeout is 0.1 s
-    sim.rx.wait_for(sim.topic, start + 600)
-    states = sim.states(start)[300:]  # 0.2 s after the brake caught it (e^-30 later)
-    q = np.array([m.position for m in states])
+    said = len(sim.process.output())
+    # 3 s without a command: lost after command_timeout (0.1 s, 100 ticks). The clamped
+    # efforts of an earlier test left the arm swinging fast (no time passes between
+    # stepped tests): the brake, at the effort limits, takes a second or two to catch it
+    states = sim.silence(3000)
+    assert len(states) == 3000
+    held = states[2700:]
+    q = np.array([m.position for m in held])
     assert np.abs(q - q[0]).max() <= 1e-6, 'the arm moved while held'
     assert 0.0 < q[0][3] < 0.2  # the quill between its stops: held up, not on one
     # at rest under the brake the effort is the quill's weight (b4 is vertical) and
     # nothing on the other joints (no gravity about vertical axes)
-    np.testing.assert_allclose(states[-1].effort, [0.0, 0.0, 0.0, HOLD], atol=1e-6)
+    np.testing.assert_allclose(held[-1].effort, [0.0, 0.0, 0.0, HOLD], atol=1e-6)
     sim.command([0.0, 0.0, 0.0, HOLD], 100)
     output = sim.process.output()[said:]
     assert output.count('effort_command stream lost') == 1, output[-2000:]
@@ -140,12 +192,9 @@ def test_a_lost_command_stream_is_held_where_it_was_lost_and_said_once(sim):
 
 def test_with_zero_a_lost_stream_gives_zero_effort(ros_client, start_node, capture):
     sim = Sim(ros_client, start_node, capture, '/scara_zero', '-p',
-              'command_timeout_action:=zero')
+              'command_timeout_action:=zero', stepped=True)
     sim.command([0.0, 0.0, 0.0, HOLD], 100)
-    start = sim.rx.count(sim.topic)
-    time.sleep(0.2)  # command_timeout is 0.1 s: then the effort falls to zero
-    sim.rx.wait_for(sim.topic, start + 500)  # and the quill onto its stop
-    states = sim.states(start)
+    states = sim.silence(600)  # lost after 100 ticks: then the effort falls to zero
     np.testing.assert_allclose(states[0].effort, [0.0, 0.0, 0.0, HOLD], atol=1e-12)
     assert states[-1].effort.tolist() == [0.0, 0.0, 0.0, 0.0]
     assert states[-1].position[3] == pytest.approx(0.2)  # fallen onto its stop, held there

@@ -21,6 +21,8 @@ from scara_kinematics.core.pinocchio_model import build_pinocchio_model
 
 pytestmark = pytest.mark.ros
 PORT = 7123
+SIM_TIME = ('-p', 'use_sim_time:=true')
+LOCKSTEP = (*SIM_TIME, '-p', 'clock.publish:=true', '-p', 'lockstep:=true')
 
 
 def listening(port: int) -> list[str]:
@@ -86,9 +88,12 @@ def test_the_page_draws_the_arm_moving(start_node):
         if os.geteuid() == 0:
             pytest.fail('chromium is missing: scripts/setup.sh installs it for root')
         pytest.skip('no chromium and not root: scripts/setup.sh cannot install it')
-    start_node('scara_bringup', 'scara_container',
-               arguments=['--nodes', 'reference,simulator,controller'])
-    viewer = start_node('scara_viz', 'viewer', '-p', f'port:={PORT}')
+    # on simulated time in lockstep: the arm the page draws moves as the simulation
+    # ticks, which a loaded machine slows but never skips
+    # (stopped at the end: the next test's lockstep suite owns /clock alone)
+    loop = start_node('scara_bringup', 'scara_container', *LOCKSTEP,
+                      arguments=['--nodes', 'reference,simulator,controller'])
+    viewer = start_node('scara_viz', 'viewer', *SIM_TIME, '-p', f'port:={PORT}')
     url = f'http://127.0.0.1:{PORT}/static/'
     deadline = time.monotonic() + 60.0
     while url not in viewer.output():
@@ -120,6 +125,7 @@ def test_the_page_draws_the_arm_moving(start_node):
                                            returnByValue=True)['result']['value'])
     finally:
         browser.close()
+        stopped = loop.stop()  # (here even when the test fails)
     # framed: the whole workspace in view, most of it filled, its centre in the middle
     points = workspace_points()
     ndc, depth = in_view(matrices, points)
@@ -134,7 +140,7 @@ def test_the_page_draws_the_arm_moving(start_node):
     assert drawn.sum() > 500, f'{drawn.sum()} pixels off the background: the arm is not drawn'
     assert orange(first).sum() > 30, 'the upper arm\'s orange is not on the page'
     assert moved > 50, f'{moved} pixels of the arm changed in 15 s: the arm did not move'
-    assert viewer.stop() == 0
+    assert viewer.stop() == 0 and stopped == 0
     deadline = time.monotonic() + 10.0
     while listening(PORT):  # its meshcat server stops with it
         assert time.monotonic() < deadline, listening(PORT)
@@ -145,14 +151,17 @@ def test_diagnostics_say_the_scene_is_drawn_and_a_dead_page_server_is_an_error(
         start_node, capture):
     """'viewer: scene' on /diagnostics: OK while it draws the arm (30 Hz asked: about 15
     updates in each 0.5 s period, from 1 kHz joint states); the page's server killed,
-    ERROR within 3 s, and the viewer lives on."""
+    ERROR within 3 s (simulated), and the viewer lives on."""
 
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 
     rx = capture({'/diagnostics': DiagnosticArray}, 'viewer_diagnostics')
-    loop = start_node('scara_bringup', 'scara_container', namespace='/viewdiag',
-                      arguments=['--nodes', 'reference,simulator'])
-    viewer = start_node('scara_viz', 'viewer', '-p', f'port:={PORT + 1}', '-p',
+    # on simulated time in lockstep (with the controller lockstep needs): the viewer's
+    # 30 Hz and its 0.5 s periods count the simulation's ticks, so a loaded machine
+    # changes no period's counts
+    loop = start_node('scara_bringup', 'scara_container', *LOCKSTEP, namespace='/viewdiag',
+                      arguments=['--nodes', 'reference,simulator,controller'])
+    viewer = start_node('scara_viz', 'viewer', *SIM_TIME, '-p', f'port:={PORT + 1}', '-p',
                         'diagnostics.period:=0.5', namespace='/viewdiag')
     try:
         def reports():
@@ -178,8 +187,10 @@ def test_diagnostics_say_the_scene_is_drawn_and_a_dead_page_server_is_an_error(
         seen = len(reports())
         os.kill(int(server[0]), signal.SIGKILL)
         killed = time.monotonic()
-        while not any(s.level == DiagnosticStatus.ERROR for s, _ in reports()[seen:]):
-            assert time.monotonic() < killed + 3.0, [s.message for s, _ in reports()[seen:]]
+        # within 3 simulated seconds: 6 periods' reports (and a minute of wall time)
+        while not any(s.level == DiagnosticStatus.ERROR for s, _ in reports()[seen:seen + 6]):
+            after = [s.message for s, _ in reports()[seen:]]
+            assert len(after) < 6 and time.monotonic() < killed + 60.0, after
             time.sleep(0.05)
         error = next(s for s, _ in reports()[seen:] if s.level == DiagnosticStatus.ERROR)
         assert "the page's server exited (code -9)" in error.message, error.message

@@ -258,6 +258,70 @@ def capture():
         item.close()
 
 
+class DrivenClock:
+    """The test as the ROS clock of nodes on ``use_sim_time``: it publishes /clock and
+    moves it only when told, so what the nodes do is counted in simulated time, which a
+    loaded machine slows but never skips.
+
+    rclpy's time source subscribes /clock best effort with depth 1: a clock message may be
+    lost, never queued. ``until`` therefore publishes the same instant again until what it
+    waits for has happened; publishing an instant twice moves nothing.
+    """
+
+    def __init__(self, ros_client, start_ns: int = 0) -> None:
+        from rosgraph_msgs.msg import Clock
+
+        self.node, _ = ros_client
+        self.msg_type = Clock
+        self.publisher = self.node.create_publisher(Clock, '/clock', 10)
+        self.now_ns = int(start_ns)
+
+    def wait_for_subscribers(self, *nodes: str, timeout: float = 20.0) -> None:
+        """Until each of ``nodes`` (full names, '/ns/name') subscribes /clock."""
+        deadline = time.monotonic() + timeout
+        while True:
+            subscribed = {'/'.join((info.node_namespace.rstrip('/'), info.node_name))
+                          for info in self.node.get_subscriptions_info_by_topic('/clock')}
+            missing = sorted(set(nodes) - subscribed)
+            if not missing:
+                return
+            assert time.monotonic() < deadline, (
+                f'/clock: {", ".join(missing)} not subscribed after {timeout} s')
+            time.sleep(0.05)
+
+    def publish(self, stamp_ns: int) -> None:
+        from scara_runtime.messages.stamps import set_stamp
+
+        msg = self.msg_type()
+        set_stamp(msg.clock, int(stamp_ns))
+        self.publisher.publish(msg)
+        self.now_ns = int(stamp_ns)
+
+    def run(self, to_ns: int, step_ns: int, done, timeout: float = 20.0, what: str = '') -> None:
+        """Move the clock to ``to_ns`` in steps of ``step_ns`` (a timer on ROS time fires
+        once for a jump of many periods), then as ``until``."""
+        t = self.now_ns
+        while t + step_ns < to_ns:
+            t += step_ns
+            self.publish(t)
+            time.sleep(0.002)
+        self.until(to_ns, done, timeout, what)
+
+    def until(self, stamp_ns: int, done, timeout: float = 20.0, what: str = '') -> None:
+        """Set the clock to ``stamp_ns`` and publish it again every 20 ms until ``done()``."""
+        deadline = time.monotonic() + timeout
+        while True:
+            self.publish(stamp_ns)
+            settle = time.monotonic() + 0.02
+            while time.monotonic() < settle:
+                if done():
+                    return
+                time.sleep(0.002)
+            assert time.monotonic() < deadline, (
+                f'at {stamp_ns * 1e-9:.3f} s of simulated time, after {timeout} s: '
+                f'{what or "not done"}')
+
+
 def stamp_of(msg) -> int:
     """header.stamp in integer nanoseconds."""
     from scara_runtime.messages.stamps import stamp_ns
