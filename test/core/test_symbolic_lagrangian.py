@@ -46,7 +46,7 @@ def symbolic_tau(robot):
         rate = sum(sp.diff(momentum, q[j]) * qd[j] + sp.diff(momentum, qd[j]) * qdd[j]
                    for j in range(4))
         tau.append(rate - sp.diff(lagrangian, q[i]))
-    return sp.lambdify((q, qd, qdd), tau, 'numpy')
+    return sp.lambdify((q, qd, qdd), tau, 'numpy', cse=True)
 
 
 @pytest.mark.parametrize('trial', range(2))
