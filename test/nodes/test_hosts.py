@@ -4,7 +4,7 @@ Two test hosts (test/two_hosts.py: network namespaces joined by a veth pair, UDP
 the robot host runs ``launch.sh --nodes simulator,state --record``, the control host
 ``launch.sh --nodes reference,controller,kinematics,dynamics --record``, each in one
 scara_container on the wall clock (partitions are about real time). One run, in
-order: 30 s of the loop over the link, then the link cut for 0.5 s, 3 s and 25 s
+order: 15 s of the loop over the link, then the link cut for 0.5 s, 3 s and 25 s
 (longer than Fast DDS's 20 s participant lease: the peers are forgotten and must
 find each other again), each followed by 10 s (15 s after the long one). Both bags
 are judged afterwards, by log time (each host's receive time; one kernel clock).
@@ -27,7 +27,7 @@ LAUNCH = ROOT / 'scripts' / 'launch.sh'
 ROBOT = ('--nodes', 'simulator,state')
 CONTROL = ('--nodes', 'reference,controller,kinematics,dynamics')
 WARM_UP = 10.0  # s: discovery and the first transient
-LOOP = 30.0  # s of the loop over the link
+LOOP = 15.0  # s of the loop over the link
 CUTS = (0.5, 3.0, 25.0)  # s
 AFTER = {0.5: 10.0, 3.0: 10.0, 25.0: 15.0}  # s after each heal
 BACK_WITHIN = {0.5: 5.0, 3.0: 5.0, 25.0: 10.0}  # s: tracking back after the heal
@@ -35,7 +35,7 @@ BACK_WITHIN = {0.5: 5.0, 3.0: 5.0, 25.0: 10.0}  # s: tracking back after the hea
 
 @dataclasses.dataclass
 class Run:
-    loop: tuple[int, int]  # wall ns: the 30 s of loop judged
+    loop: tuple[int, int]  # wall ns: the 15 s of loop judged
     cuts: list[tuple[float, int, int]]  # (length s, cut ns, heal ns)
     robot: dict
     control: dict

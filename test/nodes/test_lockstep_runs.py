@@ -47,9 +47,10 @@ def test_lockstep_runs_are_identical_bit_for_bit_loaded_or_not_in_either_deploym
                   _lockstep_run(tmp_path, 'processes', deployment='processes')):
         common = sorted(set(quiet) & set(other))
         # the recorder joins after discovery (0.3 s of simulated time in the container, 1.5 s
-        # measured in the processes deployment, where the loop runs on meanwhile):
-        # thousands of ticks are in both bags
-        assert len(common) > 3000, (len(quiet), len(other))
+        # measured in the processes deployment, where the loop runs on meanwhile; beside
+        # two busy processes and another test file, up to 3 s): thousands of ticks are in
+        # both bags
+        assert len(common) > 1500, (len(quiet), len(other))
         assert max(common) >= 5_500_000_000
         for stamp in common:
             assert np.array_equal(quiet[stamp], other[stamp]), stamp  # exactly, not nearly
