@@ -3,8 +3,8 @@
 #   scripts/test.sh [--quick] [PYTEST ARGS...]
 # --quick runs the ROS-free tests alone (test/core: no process, no DDS; under a minute).
 # Extra arguments go to pytest (e.g. scripts/test.sh -k kinematics -x); given test files or
-# directories, only those run (scripts/test.sh test/nodes/test_launch.py). The files run on
-# two workers where two CPUs are there (SCARA_TEST_WORKERS=N to choose).
+# directories, only those run (scripts/test.sh test/nodes/test_launch.py).
+# SCARA_TEST_WORKERS=N: the files on N workers.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh"
@@ -17,12 +17,12 @@ if [ "${1:-}" = --quick ]; then
   shift
   exec python -m pytest test/core "$@"
 fi
-# The test files run on two workers (pytest-xdist, --dist loadfile: a file's tests stay
-# together, each worker on a ROS domain of its own, test/conftest.py, the longest files
-# first), or on one where only one CPU is there to use (taskset -c 0 scripts/test.sh).
-# SCARA_TEST_WORKERS=N chooses (1: one after another).
-cpus="$(nproc)"
-workers="${SCARA_TEST_WORKERS:-$(( cpus < 2 ? 1 : 2 ))}"
+# The test files run one after another. SCARA_TEST_WORKERS=N runs them on N pytest-xdist
+# workers (--dist loadfile: a file's tests stay together, each worker on a ROS domain of
+# its own, test/conftest.py, the longest files first). Not the default: on two cores two
+# workers saturate both (11 min instead of 12 here), and the tests of wall-clock behaviour
+# (a loop's rate, a throttled process, a stalled recorder) then fail beside another file.
+workers="${SCARA_TEST_WORKERS:-1}"
 case "$workers" in
   ''|*[!0-9]*|0) echo "[test] SCARA_TEST_WORKERS=$workers: expected a whole number of workers, 1 or more" >&2; exit 2 ;;
 esac

@@ -27,8 +27,8 @@ if os.environ.get('PYTEST_XDIST_WORKER', '').startswith('gw'):
 pytest_plugins = ['scara_testing.ros']
 
 #: The longest files (minutes of wall time each, most of it waiting on real time), run first:
-#: with scripts/test.sh's two workers (pytest-xdist, --dist loadfile hands out files in this
-#: order) neither worker is left with a long file at the end while the other idles.
+#: with SCARA_TEST_WORKERS=2 (pytest-xdist, --dist loadfile hands out files in this order)
+#: neither worker is left with a long file at the end while the other idles.
 LONGEST_FIRST = ('test_hosts.py', 'test_identification_loop.py', 'test_launch.py',
                  'test_closed_loop.py', 'test_bag_player.py', 'test_recorder.py',
                  'test_lockstep_runs.py', 'test_viewer.py', 'test_lifecycle.py', 'test_soak.py')

@@ -74,11 +74,17 @@ class Sim:
             assert time.monotonic() < deadline, f'no joint state stamped {stamp} ns'
             time.sleep(0.002)
 
-    def silence(self, ticks: int) -> list:
-        """``ticks`` ticks without a command (stepped): their joint states."""
+    def silence(self, ticks: int, chunk: int = 50) -> list:
+        """``ticks`` ticks without a command (stepped), ``chunk`` at a time (a burst of
+        thousands of best-effort states outruns a loaded reader): the joint states the
+        capture holds of them, in stamp order."""
         start = self.rx.count(self.topic)
-        self.wait_for_stamp(self.step(ticks))
-        return self.states(start)
+        for done in range(0, ticks, chunk):
+            last = self.step(min(chunk, ticks - done))
+            self.wait_for_stamp(last)
+        first = last - (ticks - 1) * PERIOD_NS
+        states = {stamp_of(m): m for m in self.states(start)}
+        return [states[t] for t in sorted(states) if first <= t <= last]
 
     def command(self, effort, states: int, rate=200.0, timeout=20.0):
         """Send ``effort`` until ``states`` more joint states (1 ms each) have come; those
@@ -176,8 +182,9 @@ def test_a_lost_command_stream_is_held_where_it_was_lost_and_said_once(sim):
     # efforts of an earlier test left the arm swinging fast (no time passes between
     # stepped tests): the brake, at the effort limits, takes a second or two to catch it
     states = sim.silence(3000)
-    assert len(states) == 3000
-    held = states[2700:]
+    assert len(states) >= 2900, len(states)  # (a reader on a loaded machine may lose some)
+    held = [m for m in states if stamp_of(m) >= stamp_of(states[0]) + 2_700_000_000]
+    assert len(held) >= 250
     q = np.array([m.position for m in held])
     assert np.abs(q - q[0]).max() <= 1e-6, 'the arm moved while held'
     assert 0.0 < q[0][3] < 0.2  # the quill between its stops: held up, not on one
@@ -195,6 +202,7 @@ def test_with_zero_a_lost_stream_gives_zero_effort(ros_client, start_node, captu
               'command_timeout_action:=zero', stepped=True)
     sim.command([0.0, 0.0, 0.0, HOLD], 100)
     states = sim.silence(600)  # lost after 100 ticks: then the effort falls to zero
+    assert stamp_of(states[-1]) - stamp_of(states[0]) == 599 * PERIOD_NS
     np.testing.assert_allclose(states[0].effort, [0.0, 0.0, 0.0, HOLD], atol=1e-12)
     assert states[-1].effort.tolist() == [0.0, 0.0, 0.0, 0.0]
     assert states[-1].position[3] == pytest.approx(0.2)  # fallen onto its stop, held there
