@@ -95,7 +95,8 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
         executor: str = 'stream', intra_process: bool = False) -> int:
     """Init rclpy, build the node (or the nodes, in order), spin them on one executor until
     SIGINT/SIGTERM, shut down cleanly. Returns the exit code: 0 on a clean stop, 2 on a
-    start-up error.
+    start-up error, or the highest ``exit_code`` a node sets (the recorder's 1: a bag that
+    does not hold everything).
 
     With ``intra_process`` the nodes' own topics are delivered among them directly
     (runtime.intra_process) and over DDS only to outside subscribers. Either way a
@@ -153,7 +154,7 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
         for node in nodes:
             node.destroy_node()
         rclpy.try_shutdown()
-    return 0
+    return max((getattr(node, 'exit_code', 0) for node in nodes), default=0)
 
 
 def apply_realtime(nodes: Sequence[Node]) -> None:

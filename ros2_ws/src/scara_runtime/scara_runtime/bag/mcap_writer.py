@@ -10,12 +10,21 @@ bag opens and again when it closes.
 
 After a hard kill the file has no summary; ``recover`` rewrites it from the
 chunks that reached the disk and writes metadata.yaml again.
+
+A full disk: the bag keeps a reserve beside its file (``.reserve``, allocated when it
+opens and grown with the file by what a chunk adds to the summary). A write the disk has
+no room for is undone, the reserve is given up and the write made again into its room;
+from then on no message is written, only counted (``unwritten``), and ``close`` finishes
+the file (its summary, the rosbag2 record, metadata.yaml) in what is left of the room:
+readable, true to what it holds, with the count of what it does not.
 """
 from __future__ import annotations
 
+import errno
 import os
 import pathlib
 import re
+import shutil
 import struct
 from typing import Callable, Iterable
 
@@ -35,6 +44,116 @@ _PRIMITIVES = {'bool', 'byte', 'char', 'float32', 'float64', 'int8', 'uint8', 'i
 
 class BagError(RuntimeError):
     """The bag cannot be written or recovered; the message says why."""
+
+
+#: The room a bag keeps on its disk to be finished when the disk fills: the chunk in
+#: flight (twice the chunk size), the summary's schemas and channels, the rosbag2 record
+#: and metadata.yaml; and, per chunk written, its chunk index in the summary.
+RESERVE_BASE = 64 * 1024
+RESERVE_PER_CHUNK = 512
+RESERVE_NAME = '.reserve'
+
+
+def _size(n: float) -> str:
+    for unit in ('B', 'KB', 'MB', 'GB'):
+        if n < 1024 or unit == 'GB':
+            return f'{n:.0f} {unit}' if unit == 'B' else f'{n:.1f} {unit}'
+        n /= 1024
+    return f'{n:.1f} TB'
+
+
+class DiskStream:
+    """The bag's file, written with os.write, and its reserve (see the module's doc).
+
+    ``on_full(error)`` is called once, when a write found no room (or the reserve could
+    not grow); the write that found none has been made again into the reserve's room.
+    An OSError of a write that fails again, or of any other kind, goes to the caller."""
+
+    def __init__(self, path: pathlib.Path, chunk_size: int, on_full) -> None:
+        self.path = pathlib.Path(path)
+        self.reserve_path = self.path.with_name(RESERVE_NAME)
+        self.chunk_size = chunk_size
+        self.on_full = on_full
+        self.full: OSError | None = None
+        self.offset = 0
+        self.reserved = 0
+        self.fd = os.open(self.path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+        try:
+            self._reserve(2 * chunk_size + RESERVE_BASE)
+        except OSError as error:
+            os.close(self.fd)
+            os.unlink(self.path)
+            raise BagError(f'{self.path.parent}: {_size(2 * chunk_size + RESERVE_BASE)} '
+                           f'are needed to finish a bag there ({error.strerror}; '
+                           f'{self.free()})') from None
+
+    def free(self) -> str:
+        usage = shutil.disk_usage(self.path.parent)
+        return f'{_size(usage.free)} free of {_size(usage.total)}'
+
+    def _reserve(self, size: int) -> None:
+        fd = os.open(self.reserve_path, os.O_WRONLY | os.O_CREAT, 0o644)
+        try:
+            os.posix_fallocate(fd, 0, size)
+        finally:
+            os.close(fd)
+        self.reserved = size
+
+    def _give_up_reserve(self, error: OSError) -> None:
+        self.full = error
+        if self.reserved:
+            os.unlink(self.reserve_path)
+            self.reserved = 0
+        self.on_full(error)
+
+    def _write_all(self, view: memoryview) -> None:
+        while view:
+            view = view[os.write(self.fd, view):]
+
+    def write(self, data) -> int:
+        start = self.offset
+        try:
+            self._write_all(memoryview(data))
+        except OSError as error:
+            if error.errno != errno.ENOSPC or self.full is not None:
+                raise
+            os.ftruncate(self.fd, start)  # undone: the file ends where the write began
+            os.lseek(self.fd, start, os.SEEK_SET)
+            self._give_up_reserve(error)
+            self._write_all(memoryview(data))
+        self.offset = start + len(data)
+        if self.full is None:
+            wanted = (2 * self.chunk_size + RESERVE_BASE
+                      + (self.offset // self.chunk_size + 1) * RESERVE_PER_CHUNK)
+            if wanted > self.reserved:
+                try:
+                    self._reserve(wanted + 16 * RESERVE_PER_CHUNK)
+                except OSError as error:
+                    if error.errno != errno.ENOSPC:
+                        raise
+                    self._give_up_reserve(error)
+        return len(data)
+
+    def tell(self) -> int:
+        return self.offset
+
+    def fileno(self) -> int:
+        return self.fd
+
+    def truncate_to(self, offset: int) -> None:
+        os.ftruncate(self.fd, offset)
+        self.offset = offset
+
+    def flush(self) -> None:
+        pass
+
+    def close(self) -> None:
+        if self.fd is not None:
+            os.close(self.fd)
+            self.fd = None
+        if self.reserved:
+            os.unlink(self.reserve_path)
+            self.reserved = 0
 
 
 def _field_types(text: str, package: str) -> list[str]:
@@ -160,10 +279,13 @@ def qos_yaml(profiles: list[dict]) -> str:
 
 
 class BagWriter:
-    """One bag directory being written. ``add_topic`` once per topic, then ``write``."""
+    """One bag directory being written. ``add_topic`` once per topic, then ``write``.
+
+    ``on_full(line)`` is told, once, that the disk filled (the module's doc): the line
+    names the file and the space. ``unwritten`` counts the messages not written since."""
 
     def __init__(self, directory, chunk_size: int = 256 * 1024,
-                 file_name: str | None = None, fast: bool = True) -> None:
+                 file_name: str | None = None, fast: bool = True, on_full=None) -> None:
         """``fast`` False: messages go through the mcap library's add_message (the
         reference the fast path is tested against)."""
         self.directory = pathlib.Path(directory)
@@ -172,7 +294,11 @@ class BagWriter:
                            'overwritten)')
         self.directory.mkdir(parents=True, exist_ok=True)
         self.file_name = file_name or f'{self.directory.name}_0.mcap'
-        self._stream = open(self.directory / self.file_name, 'wb')
+        self.on_full = on_full
+        self.unwritten = 0
+        self.full: str | None = None  # the line that said the disk filled
+        self.broken: str | None = None  # a write that failed for good: the file ends before
+        self._stream = DiskStream(self.directory / self.file_name, chunk_size, self._full)
         self._writer = Writer(self._stream, chunk_size=chunk_size,
                               compression=CompressionType.ZSTD)
         self._writer.start(profile='ros2', library='scara-suite bag_recorder')
@@ -182,6 +308,27 @@ class BagWriter:
         self.first = self.last = None
         self.closed = False
         self.write_metadata()
+
+    def _full(self, error: OSError) -> None:
+        count = sum(t['count'] for t in self.topics.values())
+        self.full = (f'{self._stream.path}: no space left on the device '
+                     f'({self._stream.free()}): {count} messages written, no more; the bag is '
+                     'finished at its last chunk when the recording stops')
+        if self.on_full is not None:
+            self.on_full(self.full)
+
+    def _break(self, error: OSError) -> None:
+        """A write failed for good: what the file does not hold leaves the counts, and the
+        file ends where its last whole write did."""
+        for channel, count in _in_flight(self._writer).items():
+            for entry in self.topics.values():
+                if entry['channel'] == channel:
+                    entry['count'] -= count
+                    self.unwritten += count
+        self._stream.truncate_to(self._stream.offset)
+        self.broken = (f'{self._stream.path}: {error.strerror}: the file ends at its last '
+                       'whole chunk, without a summary (bag_recorder --recover rewrites it '
+                       'where there is room)')
 
     def add_topic(self, topic: str, type_name: str, definition: str,
                   offered_qos: list[dict], type_hash: str = '') -> int:
@@ -200,11 +347,18 @@ class BagWriter:
 
     def write(self, topic: str, data: bytes, log_time_ns: int,
               publish_time_ns: int | None = None, sequence: int | None = None) -> None:
+        if self.full is not None or self.broken is not None:
+            self.unwritten += 1
+            return
         entry = self.topics[topic]
         entry['count'] += 1
         entry['sequence'] = sequence if sequence is not None else entry['count']
-        self._append(entry['channel'], log_time_ns, data, publish_time_ns or log_time_ns,
-                     entry['sequence'] & 0xFFFFFFFF)
+        try:
+            self._append(entry['channel'], log_time_ns, data, publish_time_ns or log_time_ns,
+                         entry['sequence'] & 0xFFFFFFFF)
+        except OSError as error:
+            self._break(error)
+            return
         if self.first is None:
             self.first = log_time_ns
         self.first = min(self.first, log_time_ns)
@@ -214,6 +368,10 @@ class BagWriter:
         count = sum(t['count'] for t in self.topics.values())
         start = self.first or 0
         duration = (self.last - self.first) if self.first is not None else 0
+        custom = {}
+        if self.unwritten or self.full or self.broken:
+            custom = {'scara.messages_not_written': str(self.unwritten),
+                      'scara.not_written_because': self.broken or self.full}
         return {'rosbag2_bagfile_information': {
             'version': 9,
             'storage_identifier': 'mcap',
@@ -234,7 +392,7 @@ class BagWriter:
                        'starting_time': {'nanoseconds_since_epoch': start},
                        'duration': {'nanoseconds': duration},
                        'message_count': count}],
-            'custom_data': {},
+            'custom_data': custom,
             'ros_distro': ROS_DISTRO,
         }}
 
@@ -245,16 +403,35 @@ class BagWriter:
         os.replace(temporary, path)
 
     def close(self) -> dict:
-        """Finish the file (rosbag2 metadata record, summary, statistics) and metadata.yaml."""
+        """Finish the file (rosbag2 metadata record, summary, statistics) and metadata.yaml;
+        after a full disk, in the reserve's room. Returns the metadata; ``broken`` says
+        when the file could not be finished."""
         if self.closed:
             return self.metadata()
         self.closed = True
-        self._writer.add_metadata('rosbag2', {
-            'serialized_metadata': yaml.safe_dump(self.metadata(), sort_keys=False)})
-        self._writer.finish()
+        if self.broken is None:
+            try:
+                self._writer.add_metadata('rosbag2', {
+                    'serialized_metadata': yaml.safe_dump(self.metadata(), sort_keys=False)})
+                self._writer.finish()
+            except OSError as error:
+                self._break(error)
         self._stream.close()
-        self.write_metadata()
+        try:
+            self.write_metadata()
+        except OSError as error:
+            self.broken = (self.broken or '') + (f'; metadata.yaml not written: '
+                                                 f'{error.strerror}')
         return self.metadata()
+
+
+def _in_flight(writer: Writer) -> dict[int, int]:
+    """{channel: messages} of the chunk being built (not yet in the file)."""
+    try:
+        indices = writer._Writer__chunk_builder.message_indices
+    except AttributeError:
+        return {}
+    return {channel: len(index.records) for channel, index in indices.items()}
 
 
 #: A Message record's opcode, length, channel id, sequence, log and publish times.

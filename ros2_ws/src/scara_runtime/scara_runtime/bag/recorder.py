@@ -22,6 +22,9 @@ messages written in the period and in all, and those dropped on the way: the jum
 a topic's publication sequence numbers (counted while one writer publishes it; a
 number that goes back, a second writer or a restarted one, stops the count for that
 topic, as the values say). WARN when some were dropped in the period.
+A full disk is said in one line (the file, the space), nothing more is written, and on
+stop the bag is finished readable up to its last chunk, its metadata.yaml true to the
+file with the count of what it does not hold (custom_data); the exit code is then 1.
 Bag writing itself is bag.mcap_writer (no ROS).
 """
 from __future__ import annotations
@@ -51,8 +54,9 @@ class BagRecorder(Node):
     def __init__(self, output: str, topics: list[str], include_hidden: bool = False) -> None:
         super().__init__('bag_recorder')
         wanted = [self.resolve_topic_name(t) for t in topics]
+        self.exit_code = 0  # 1 when the bag does not hold everything recorded (run)
         try:
-            self.bag = BagWriter(output)
+            self.bag = BagWriter(output, on_full=self.get_logger().error)
         except (BagError, OSError) as error:
             raise StartupError(f'bag {output}: {error}') from None
         if self.get_parameter('use_sim_time').value:  # as ros2 bag record --use-sim-time
@@ -127,6 +131,10 @@ class BagRecorder(Node):
                            for t in metadata['topics_with_message_count'])
         print(f'[bag_recorder] {self.bag.directory}: {metadata["message_count"]} messages '
               f'({counts or "none"})', flush=True)
+        if self.bag.unwritten or self.bag.broken:
+            self.exit_code = 1
+            print(f'[bag_recorder] {self.bag.directory}: {self.bag.unwritten} messages not '
+                  f'written: {self.bag.broken or "the disk was full"}', flush=True)
         super().destroy_node()
 
 
