@@ -2,7 +2,8 @@
 module is skipped, saying why): the recorder says it in one line naming the file and the
 space, writes no more, stops on SIGTERM with exit 1 and no traceback, and leaves a bag
 rosbags reads, its metadata.yaml true to the file. Hosted in the container, the loop goes
-on at its rate meanwhile."""
+on at its rate meanwhile. An output that cannot be a bag (read-only, not empty, without
+the room to finish one) is refused in one line, exit 2, before anything is recorded."""
 import os
 import signal
 import subprocess
@@ -108,3 +109,30 @@ def test_the_hosted_loop_goes_on_while_its_bag_is_full(start_node, capture, disk
     assert 'Traceback' not in out and out.count(FULL) == 1, out[-3000:]
     info, read = read_back(bag)
     assert read == info['message_count'] > 100
+
+
+@pytest.mark.parametrize('case', ['read-only', 'not empty', 'no room'])
+def test_an_output_that_cannot_be_a_bag_is_refused_in_one_line_before_anything(
+        tmp_path, case):
+    mount = tmp_path / 'mount'
+    mount.mkdir()
+    options = {'read-only': 'size=1m,ro', 'not empty': 'size=1m', 'no room': 'size=256k'}
+    subprocess.run(['mount', '-t', 'tmpfs', '-o', options[case], 'tmpfs', str(mount)],
+                   check=True)
+    try:
+        bag = mount / 'bag'
+        if case == 'not empty':
+            bag.mkdir()
+            (bag / 'notes.txt').write_text('a bag is never written over this')
+        recorder = NodeProcess('scara_runtime', 'bag_recorder', params_file=None,
+                               log_dir=tmp_path, arguments=[str(bag), 'joint_states'])
+        assert recorder.process.wait(30) == 2
+        out = recorder.output()
+        errors = [x for x in out.splitlines() if x.startswith('[ERROR]')]
+        assert len(errors) == 1 and 'Traceback' not in out, out
+        assert str(bag) in errors[0]
+        assert {'read-only': 'Read-only file system', 'not empty': 'exists and is not empty',
+                'no room': 'are needed to finish a bag there'}[case] in errors[0], errors[0]
+        assert 'recording' not in out  # refused before it subscribed to anything
+    finally:
+        subprocess.run(['umount', '-l', str(mount)], check=True)
