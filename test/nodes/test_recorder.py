@@ -234,3 +234,26 @@ def test_topics_are_found_while_simulated_time_stands_still(ros_client, tmp_path
             topics=[f'{namespace}/joint_states'])]
     assert len(recorded) >= sent, (len(recorded), sent)
     assert {log_time for log_time, _ in recorded} == {0}
+
+
+def test_each_recorded_topic_is_said_with_the_nodes_that_offer_it(start_node, tmp_path):
+    """Hosted in the container (in-process) and over DDS alike, each topic's line names
+    the nodes that publish it, never rmw's _NODE_NAME_UNKNOWN_."""
+    bag = tmp_path / 'named'
+    container = start_node('scara_bringup', 'scara_container', namespace='/named',
+                           arguments=['--nodes', 'reference,simulator,controller',
+                                      '--record', str(bag)])
+    expected = {'/named/joint_states': '/named/joint_state_simulator',
+                '/named/reference': '/named/reference_generator',
+                '/named/effort_command': '/named/computed_torque_controller',
+                '/named/controller_state': '/named/computed_torque_controller'}
+    deadline = time.monotonic() + 30.0
+    while not all(f'recording {t} ' in container.output() for t in expected):
+        assert time.monotonic() < deadline and container.alive(), container.output()[-3000:]
+        time.sleep(0.1)
+    lines = [x for x in container.output().splitlines() if 'bag_recorder]: recording /' in x]
+    assert lines and not any('UNKNOWN' in x for x in lines), lines
+    for topic, publisher in expected.items():
+        line, = [x for x in lines if f'recording {topic} ' in x]
+        assert f'offered by {publisher} ' in line, line
+    assert container.stop() == 0

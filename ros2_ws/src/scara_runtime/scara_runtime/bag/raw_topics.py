@@ -13,11 +13,15 @@ looked at again.
 Hosted in the scara_container beside the publishers of a topic, a node gets its
 bytes in-process instead (runtime.intra_process.attach_raw): serialized once, no
 DDS write or take.
+Each topic taken is said in one line naming the nodes that offer it. The graph may know a
+publisher before the node it belongs to (rmw's ``_NODE_NAME_UNKNOWN_``): the line then
+waits, up to NAMES_WAIT_S, for the names; the subscription does not.
 """
 from __future__ import annotations
 
 import dataclasses
 import os
+import time
 from typing import Callable
 
 from rclpy.clock import Clock, ClockType
@@ -33,6 +37,9 @@ _NEVER = ('/rosout', '/parameter_events')
 #: bag that opens as a scene (Foxglove draws the arm moving).
 _TF = ('/tf', '/tf_static')
 _INFINITE_NS = 9223372036854775807
+#: How long a topic's line waits for the names of its publishers' nodes (s).
+NAMES_WAIT_S = 5.0
+_UNKNOWN = '_NODE_NAME_UNKNOWN_'
 
 
 def _duration(duration) -> dict:
@@ -94,12 +101,32 @@ class RawTopics:
         self.refused: set[str] = set()  # named once, never looked at again
         self.read_msg = share_msg_reader(os.environ.get('AMENT_PREFIX_PATH', '').split(':'))
         self.subscriptions: dict[str, object] = {}
+        self.unnamed: dict[str, tuple[str, float]] = {}  # topic: (its line, since when)
         # the graph is looked at on the steady clock: under simulated time a paused clock
         # would hide new topics, and one flat out would ask the graph many times a second
         node.create_timer(0.2, self.discover, clock=Clock(clock_type=ClockType.STEADY_TIME))
 
+    def _say(self, topic: str, head: str, publishers, since: float | None = None) -> None:
+        """The topic's line (``head``: offered by ...), now, or once its publishers' nodes
+        are named (or NAMES_WAIT_S has passed)."""
+        named = [p for p in publishers if p.node_name != _UNKNOWN]
+        if len(named) < len(publishers) and (since is None or
+                                             time.monotonic() - since < NAMES_WAIT_S):
+            self.unnamed[topic] = (head, time.monotonic() if since is None else since)
+            return
+        self.unnamed.pop(topic, None)
+        offers = ', '.join(f'{p.node_namespace.rstrip("/")}/{p.node_name} '
+                           f'{p.qos_profile.reliability.name.lower()} '
+                           f'{p.qos_profile.durability.name.lower()}' for p in named)
+        unknown = len(publishers) - len(named)
+        if unknown:
+            offers += f'{", " if offers else ""}{unknown} of a node not named on the graph'
+        self.node.get_logger().info(f'{head}: offered by {offers}')
+
     def discover(self) -> None:
         node = self.node
+        for topic, (head, since) in list(self.unnamed.items()):
+            self._say(topic, head, node.get_publishers_info_by_topic(topic), since)
         for topic, types in node.get_topic_names_and_types():
             if topic in self.subscriptions or topic in self.refused or not self.wants(topic):
                 continue
@@ -131,15 +158,12 @@ class RawTopics:
             callback = self.on_topic(found)
             if attach_raw(node, topic, message_type, publishers, callback):
                 self.subscriptions[topic] = None  # its publishers are hosted beside us
-                node.get_logger().info(f'{self.doing} {topic} ({type_name}) in-process')
+                self._say(topic, f'{self.doing} {topic} ({type_name}) in-process', publishers)
                 continue
             self.subscriptions[topic] = node.create_subscription(
                 message_type, topic, callback, qos, raw=True)
-            offers = ', '.join(f'{p.node_namespace.rstrip("/")}/{p.node_name} '
-                               f'{p.qos_profile.reliability.name.lower()} '
-                               f'{p.qos_profile.durability.name.lower()}' for p in publishers)
-            node.get_logger().info(f'{self.doing} {topic} ({type_name}), '
-                                   f'{"latched" if durable else "volatile"}: offered by {offers}')
+            self._say(topic, f'{self.doing} {topic} ({type_name}), '
+                      f'{"latched" if durable else "volatile"}', publishers)
 
 
 #: An action X's generated messages (pkg/action/X_<part>) as rclpy reaches them from X.
