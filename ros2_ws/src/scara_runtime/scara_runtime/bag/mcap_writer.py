@@ -298,6 +298,7 @@ class BagWriter:
         self.unwritten = 0
         self.full: str | None = None  # the line that said the disk filled
         self.broken: str | None = None  # a write that failed for good: the file ends before
+        self.custom_data: dict[str, str] = {}  # metadata.yaml's custom_data (strings)
         self._stream = DiskStream(self.directory / self.file_name, chunk_size, self._full)
         self._writer = Writer(self._stream, chunk_size=chunk_size,
                               compression=CompressionType.ZSTD)
@@ -368,10 +369,10 @@ class BagWriter:
         count = sum(t['count'] for t in self.topics.values())
         start = self.first or 0
         duration = (self.last - self.first) if self.first is not None else 0
-        custom = {}
+        custom = dict(self.custom_data)
         if self.unwritten or self.full or self.broken:
-            custom = {'scara.messages_not_written': str(self.unwritten),
-                      'scara.not_written_because': self.broken or self.full}
+            custom.update({'scara.messages_not_written': str(self.unwritten),
+                           'scara.not_written_because': self.broken or self.full})
         return {'rosbag2_bagfile_information': {
             'version': 9,
             'storage_identifier': 'mcap',

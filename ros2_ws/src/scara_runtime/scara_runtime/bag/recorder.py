@@ -22,6 +22,9 @@ messages written in the period and in all, and those dropped on the way: the jum
 a topic's publication sequence numbers (counted while one writer publishes it; a
 number that goes back, a second writer or a restarted one, stops the count for that
 topic, as the values say). WARN when some were dropped in the period.
+The bag is written on a thread of its own behind a queue of at most 100 MiB
+(bag.queued_writer): a slow disk never stalls the executor; what the queue has no room
+for is dropped, counted, said and in the metadata.
 A full disk is said in one line (the file, the space), nothing more is written, and on
 stop the bag is finished readable up to its last chunk, its metadata.yaml true to the
 file with the count of what it does not hold (custom_data); the exit code is then 1.
@@ -35,10 +38,11 @@ import sys
 from rclpy.node import Node
 
 from .. import rclpy_adapter as rcl
-from ..diagnostics import OK, WARN, Diagnostics
+from ..diagnostics import ERROR, OK, WARN, Diagnostics
 from ..startup import StartupError, plain_arguments, report, run
 
 from .mcap_writer import BagError, BagWriter, recover
+from .queued_writer import DEFAULT_MAX_BYTES, QueuedBagWriter
 from .raw_topics import RawTopic, RawTopics, default_topics
 
 
@@ -51,14 +55,18 @@ GAP_NS = 250_000_000
 class BagRecorder(Node):
     """Thin adapter: raw subscriptions in, scara_runtime.bag.mcap_writer out."""
 
-    def __init__(self, output: str, topics: list[str], include_hidden: bool = False) -> None:
+    def __init__(self, output: str, topics: list[str], include_hidden: bool = False,
+                 max_cache_size: int = DEFAULT_MAX_BYTES) -> None:
         super().__init__('bag_recorder')
         wanted = [self.resolve_topic_name(t) for t in topics]
         self.exit_code = 0  # 1 when the bag does not hold everything recorded (run)
         try:
-            self.bag = BagWriter(output, on_full=self.get_logger().error)
+            self.disk = BagWriter(output, on_full=self.get_logger().error)
         except (BagError, OSError) as error:
             raise StartupError(f'bag {output}: {error}') from None
+        # written on a thread of its own: a slow disk never stalls the executor (the loop's,
+        # hosted in the container)
+        self.bag = QueuedBagWriter(self.disk, max_cache_size, self.get_logger().warning)
         if self.get_parameter('use_sim_time').value:  # as ros2 bag record --use-sim-time
             now = rcl.clock_reader(self.get_clock())
             self.log_time = lambda info: now().nanoseconds
@@ -72,7 +80,8 @@ class BagRecorder(Node):
                 + (', hidden ones too' if include_hidden else ''))
         self.get_logger().info(f'recording {what} to {self.bag.directory}')
         self.written = self.dropped = 0  # in all
-        self.period = [0, 0]  # written, dropped in the period
+        self.period = [0, 0]  # taken, dropped on the way in the period
+        self.queue_dropped = 0  # the writer's queue's drops, at the last report
         self.dropped_on: dict[str, int] = {}
         self.uncounted: set[str] = set()  # topics with several writers: drops not counted
         self.diagnostics = Diagnostics(self)
@@ -81,11 +90,21 @@ class BagRecorder(Node):
     def check(self):
         written, dropped = self.period
         self.period = [0, 0]
+        queued = self.bag.dropped - self.queue_dropped
+        self.queue_dropped = self.bag.dropped
         values = {'written in the period': written, 'dropped in the period': dropped,
                   'written': self.written, 'dropped': self.dropped,
                   'topics': len(self.topics.subscriptions),
-                  'drops not counted (several writers)': ', '.join(sorted(self.uncounted))}
+                  'drops not counted (several writers)': ', '.join(sorted(self.uncounted)),
+                  'queued for the disk (bytes)': self.bag.queued_bytes,
+                  'dropped by the queue': self.bag.dropped}
         values.update({f'dropped on {t}': n for t, n in sorted(self.dropped_on.items())})
+        if self.disk.full or self.disk.broken:
+            return ERROR, self.disk.broken or self.disk.full, values
+        if queued:
+            return WARN, (f'{queued} messages dropped by the writer\'s queue in the period '
+                          '(the disk is slower than the recording: they are not in the '
+                          'bag)'), values
         if dropped:
             return WARN, (f'{dropped} messages dropped on the way in the period (a loaded '
                           'machine or link: they are not in the bag)'), values
@@ -131,10 +150,13 @@ class BagRecorder(Node):
                            for t in metadata['topics_with_message_count'])
         print(f'[bag_recorder] {self.bag.directory}: {metadata["message_count"]} messages '
               f'({counts or "none"})', flush=True)
-        if self.bag.unwritten or self.bag.broken:
+        if self.bag.dropped:
+            print(f'[bag_recorder] {self.bag.directory}: {self.bag.dropped} messages dropped '
+                  'by the writer\'s queue (a disk slower than the recording)', flush=True)
+        if self.disk.unwritten or self.disk.broken:
             self.exit_code = 1
-            print(f'[bag_recorder] {self.bag.directory}: {self.bag.unwritten} messages not '
-                  f'written: {self.bag.broken or "the disk was full"}', flush=True)
+            print(f'[bag_recorder] {self.bag.directory}: {self.disk.unwritten} messages not '
+                  f'written: {self.disk.broken or "the disk was full"}', flush=True)
         super().destroy_node()
 
 
