@@ -24,6 +24,10 @@ PLAYER = {'pause': ('pause', 'Pause'), 'resume': ('resume', 'Resume'),
           'next': ('play_next', 'PlayNext'), 'get-rate': ('get_rate', 'GetRate'),
           'rate': ('set_rate', 'SetRate'), 'seek': ('seek', 'Seek')}
 
+#: call.sh recorder ACTION: a bag_recorder's services (rosbag2's names and types)
+RECORDER = {'pause': ('pause', 'Pause'), 'resume': ('resume', 'Resume'),
+            'is-paused': ('is_paused', 'IsPaused'), 'split': ('split_bagfile', 'SplitBagfile')}
+
 
 #: call.sh lifecycle ACTION: get, or the transition's label (rcl_lifecycle's)
 LIFECYCLE = ('get', 'configure', 'activate', 'deactivate', 'cleanup', 'shutdown')
@@ -84,6 +88,12 @@ def parse(argv: list[str]) -> argparse.Namespace:
     player.add_argument('action', choices=sorted(PLAYER))
     player.add_argument('value', nargs='?', type=float, help='the rate, or the bag time (s)')
     player.add_argument('--node', default='bag_player', help='the player (default bag_player)')
+    recorder = commands.add_parser(
+        'recorder', help="a bag_recorder's controls (rosbag2's services): pause, resume, "
+        'is-paused, split (begin a new file)')
+    recorder.add_argument('action', choices=sorted(RECORDER))
+    recorder.add_argument('--node', default='bag_recorder',
+                          help='the recorder (default bag_recorder)')
     managed = commands.add_parser(
         'lifecycle', help="a managed node's lifecycle state (get) or a transition: configure, "
         'activate, deactivate, cleanup, shutdown')
@@ -133,10 +143,10 @@ def _fmt(values) -> str:
 
 
 def request_for(args: argparse.Namespace):
-    if args.command == 'player':
+    if args.command in ('player', 'recorder'):
         import rosbag2_interfaces.srv
 
-        name, type_name = PLAYER[args.action]
+        name, type_name = (PLAYER if args.command == 'player' else RECORDER)[args.action]
         service_type = getattr(rosbag2_interfaces.srv, type_name)
         request = service_type.Request()
         if args.action == 'rate':
@@ -160,7 +170,7 @@ def request_for(args: argparse.Namespace):
 
 
 def show(command: str, response) -> None:
-    if command == 'player':  # the answer's fields, as they are (none for pause, resume)
+    if command in ('player', 'recorder'):  # the answer's fields (none for pause, resume)
         for field in response.get_fields_and_field_types():
             print(f'{field}: {getattr(response, field)}')
         return

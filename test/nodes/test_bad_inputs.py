@@ -171,7 +171,10 @@ def test_launch_with_a_malformed_file_starts_nothing_and_says_why_in_one_line(fi
     ('call.sh', ['player', 'pause', '1'], 'player pause: takes no value'),
     ('call.sh', ['player', 'seek', 'inf'], 'expected a finite number'),
     ('call.sh', ['player', 'rewind'], "invalid choice: 'rewind'"),
-    ('record.sh', [], 'expected DIR [TOPIC ...] or --recover DIR'),
+    ('record.sh', [], 'expected DIR [TOPIC ...], -o DIR [TOPIC ...] or --recover DIR'),
+    ('record.sh', ['/tmp/never-a-bag', '--max-bag-duration', 'soon'],
+     "argument --max-bag-duration: invalid float value: 'soon'"),
+    ('call.sh', ['recorder', 'rewind'], "invalid choice: 'rewind'"),
     # what follows view.sh is ROS arguments: a plain option is one line, not rclpy's traceback
     ('view.sh', ['--frobnicate'], 'unknown ROS argument --frobnicate: after --ros-args'),
     ('status.sh', ['--period', '0'], '--period 0: expected seconds in [0.05, 60]'),

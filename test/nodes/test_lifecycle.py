@@ -139,10 +139,13 @@ def test_each_transition_a_state_does_not_allow_is_refused_and_the_node_lives_on
     assert managed.state() == 'finalized' and node.alive()
     wait_until(lambda: statuses(rx, 'reference_generator: lifecycle')[-1].level ==
                DiagnosticStatus.ERROR, 10, 'finalized is not ERROR on /diagnostics')
-    refused = {v.key: v.value for v in statuses(rx, 'reference_generator: lifecycle')[-1].values}
+
+    def refused() -> int:  # in the last report (one made during the refusals counts fewer)
+        last = statuses(rx, 'reference_generator: lifecycle')[-1]
+        return int({v.key: v.value for v in last.values}['refused transitions'])
     # refused: unconfigured 3 labels + 2 ids + 2 unknown, inactive 2 + 1 + 2,
     # active 3 + 3 + 2, finalized 5 + 5; and the probes of service_client (id 0), >= 1
-    assert int(refused['refused transitions']) >= 28
+    wait_until(lambda: refused() >= 28, 10, 'refusals not counted on /diagnostics')
     # rcl's transition events: the three transitions asked for, and only those
     goals = [m.goal_state.label for _, m in rx.messages(f'{name}/transition_event')]
     assert goals == ['configuring', 'inactive', 'activating', 'active', 'shuttingdown',

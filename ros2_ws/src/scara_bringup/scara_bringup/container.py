@@ -57,8 +57,8 @@ def main(args=None) -> int:
         return report(argv, str(error))
     factories = [_BY_KEY[name].node_class() for name in options.nodes]
     if options.record:
-        from scara_runtime.bag.recorder import BagRecorder
-        factories.append(lambda: BagRecorder(options.record, []))
+        from scara_runtime.bag.recorder import BagRecorder, defaults
+        factories.append(lambda: BagRecorder(defaults(options.record)))
     return run(factories, argv, intra_process=not options.no_intra_process)
 
 

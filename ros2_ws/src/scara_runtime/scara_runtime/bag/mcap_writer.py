@@ -29,7 +29,7 @@ import struct
 from typing import Callable, Iterable
 
 import yaml
-from mcap.exceptions import EndOfFile
+from mcap.exceptions import EndOfFile, McapError
 from mcap.reader import NonSeekingReader
 from mcap.records import MessageIndex
 from mcap.writer import CompressionType, Writer
@@ -282,33 +282,63 @@ class BagWriter:
     """One bag directory being written. ``add_topic`` once per topic, then ``write``.
 
     ``on_full(line)`` is told, once, that the disk filled (the module's doc): the line
-    names the file and the space. ``unwritten`` counts the messages not written since."""
+    names the file and the space. ``unwritten`` counts the messages not written since.
+
+    Split files, as rosbag2 splits: ``NAME_0.mcap``, ``NAME_1.mcap``, ... A new file is
+    begun before a message once the file holds ``max_file_bytes`` on disk, or once the
+    message is ``max_file_duration_ns`` of log time after the file's first (0: never),
+    or on ``split()``; ``on_split(closed, opened)`` is told each time (full paths). Each
+    file is complete on its own (schemas, channels, summary), and metadata.yaml lists
+    them all."""
 
     def __init__(self, directory, chunk_size: int = 256 * 1024,
-                 file_name: str | None = None, fast: bool = True, on_full=None) -> None:
+                 file_name: str | None = None, fast: bool = True, on_full=None,
+                 max_file_bytes: int = 0, max_file_duration_ns: int = 0,
+                 on_split=None) -> None:
         """``fast`` False: messages go through the mcap library's add_message (the
         reference the fast path is tested against)."""
         self.directory = pathlib.Path(directory)
         if file_name is None and self.directory.exists() and any(self.directory.iterdir()):
             raise BagError(f'{self.directory}: exists and is not empty (a bag is never '
                            'overwritten)')
+        if max_file_bytes < 0 or max_file_duration_ns < 0:
+            raise BagError(f'a split after {max_file_bytes} bytes or '
+                           f'{max_file_duration_ns * 1e-9:g} s: expected 0 (never) or more')
         self.directory.mkdir(parents=True, exist_ok=True)
-        self.file_name = file_name or f'{self.directory.name}_0.mcap'
-        self.on_full = on_full
+        self.chunk_size, self.fast = chunk_size, fast
+        self.on_full, self.on_split = on_full, on_split
+        self.max_file_bytes, self.max_file_duration_ns = max_file_bytes, max_file_duration_ns
         self.unwritten = 0
         self.full: str | None = None  # the line that said the disk filled
         self.broken: str | None = None  # a write that failed for good: the file ends before
         self.custom_data: dict[str, str] = {}  # metadata.yaml's custom_data (strings)
-        self._stream = DiskStream(self.directory / self.file_name, chunk_size, self._full)
-        self._writer = Writer(self._stream, chunk_size=chunk_size,
-                              compression=CompressionType.ZSTD)
-        self._writer.start(profile='ros2', library='scara-suite bag_recorder')
-        self._append = _message_appender(self._writer, fast)
-        self._schemas: dict[str, int] = {}
         self.topics: dict[str, dict] = {}
+        self.files: list[dict] = []  # per file: path, first, last, count
         self.first = self.last = None
         self.closed = False
+        self._open_file(file_name or f'{self.directory.name}_0.mcap')
         self.write_metadata()
+
+    @property
+    def file_name(self) -> str:
+        return self.files[-1]['path']
+
+    def _open_file(self, name: str) -> None:
+        self._stream = DiskStream(self.directory / name, self.chunk_size, self._full)
+        self._writer = Writer(self._stream, chunk_size=self.chunk_size,
+                              compression=CompressionType.ZSTD)
+        self._writer.start(profile='ros2', library='scara-suite bag_recorder')
+        self._append = _message_appender(self._writer, self.fast)
+        self._schemas: dict[str, int] = {}
+        self._channels: dict[str, int] = {}
+        self.files.append({'path': name, 'first': None, 'last': None, 'count': 0})
+        for topic in self.topics:
+            self._register(topic)
+
+    def _finish_file(self) -> None:
+        self._writer.add_metadata('rosbag2', {
+            'serialized_metadata': yaml.safe_dump(self.metadata(), sort_keys=False)})
+        self._writer.finish()
 
     def _full(self, error: OSError) -> None:
         count = sum(t['count'] for t in self.topics.values())
@@ -322,48 +352,83 @@ class BagWriter:
         """A write failed for good: what the file does not hold leaves the counts, and the
         file ends where its last whole write did."""
         for channel, count in _in_flight(self._writer).items():
-            for entry in self.topics.values():
-                if entry['channel'] == channel:
+            for topic, entry in self.topics.items():
+                if self._channels.get(topic) == channel:
                     entry['count'] -= count
+                    self.files[-1]['count'] -= count
                     self.unwritten += count
         self._stream.truncate_to(self._stream.offset)
         self.broken = (f'{self._stream.path}: {error.strerror}: the file ends at its last '
                        'whole chunk, without a summary (bag_recorder --recover rewrites it '
                        'where there is room)')
 
+    def _register(self, topic: str) -> None:
+        entry = self.topics[topic]
+        type_name = entry['type']
+        if type_name not in self._schemas:
+            self._schemas[type_name] = self._writer.register_schema(
+                name=type_name, encoding='ros2msg', data=entry['definition'].encode())
+        self._channels[topic] = self._writer.register_channel(
+            topic=topic, message_encoding='cdr', schema_id=self._schemas[type_name],
+            metadata={'offered_qos_profiles': qos_yaml(entry['qos'])})
+
     def add_topic(self, topic: str, type_name: str, definition: str,
                   offered_qos: list[dict], type_hash: str = '') -> int:
         """Register a topic (its schema once per type); returns the channel id."""
-        if topic in self.topics:
-            return self.topics[topic]['channel']
-        if type_name not in self._schemas:
-            self._schemas[type_name] = self._writer.register_schema(
-                name=type_name, encoding='ros2msg', data=definition.encode())
-        channel = self._writer.register_channel(
-            topic=topic, message_encoding='cdr', schema_id=self._schemas[type_name],
-            metadata={'offered_qos_profiles': qos_yaml(offered_qos)})
-        self.topics[topic] = {'channel': channel, 'type': type_name, 'qos': offered_qos,
-                              'hash': type_hash, 'count': 0, 'sequence': 0}
-        return channel
+        if topic not in self.topics:
+            self.topics[topic] = {'type': type_name, 'definition': definition,
+                                  'qos': offered_qos, 'hash': type_hash, 'count': 0,
+                                  'sequence': 0}
+            self._register(topic)
+        return self._channels[topic]
+
+    def split(self) -> tuple[str, str] | None:
+        """Finish the file being written and begin the next; (closed, opened) paths, or
+        None when nothing more is written (closed, full, broken)."""
+        if self.closed or self.full is not None or self.broken is not None:
+            return None
+        closed = self._stream.path
+        try:
+            self._finish_file()
+        except OSError as error:
+            self._break(error)
+            return None
+        self._stream.close()
+        self._open_file(f'{self.directory.name}_{len(self.files)}.mcap')
+        self.write_metadata()
+        if self.on_split is not None:
+            self.on_split(str(closed), str(self._stream.path))
+        return str(closed), str(self._stream.path)
+
+    def _split_due(self, log_time_ns: int) -> bool:
+        current = self.files[-1]
+        if not current['count']:
+            return False
+        return ((self.max_file_bytes and self._stream.offset >= self.max_file_bytes) or
+                (self.max_file_duration_ns and
+                 log_time_ns - current['first'] >= self.max_file_duration_ns))
 
     def write(self, topic: str, data: bytes, log_time_ns: int,
               publish_time_ns: int | None = None, sequence: int | None = None) -> None:
+        if self.full is None and self.broken is None and self._split_due(log_time_ns):
+            self.split()
         if self.full is not None or self.broken is not None:
             self.unwritten += 1
             return
-        entry = self.topics[topic]
+        entry, current = self.topics[topic], self.files[-1]
         entry['count'] += 1
+        current['count'] += 1
         entry['sequence'] = sequence if sequence is not None else entry['count']
         try:
-            self._append(entry['channel'], log_time_ns, data, publish_time_ns or log_time_ns,
-                         entry['sequence'] & 0xFFFFFFFF)
+            self._append(self._channels[topic], log_time_ns, data,
+                         publish_time_ns or log_time_ns, entry['sequence'] & 0xFFFFFFFF)
         except OSError as error:
             self._break(error)
             return
-        if self.first is None:
-            self.first = log_time_ns
-        self.first = min(self.first, log_time_ns)
-        self.last = max(self.last or log_time_ns, log_time_ns)
+        current['first'] = _earliest(current['first'], log_time_ns)
+        current['last'] = _latest(current['last'], log_time_ns)
+        self.first = _earliest(self.first, log_time_ns)
+        self.last = _latest(self.last, log_time_ns)
 
     def metadata(self) -> dict:
         count = sum(t['count'] for t in self.topics.values())
@@ -388,11 +453,12 @@ class BagWriter:
                 for name, t in self.topics.items()],
             'compression_format': '',
             'compression_mode': '',
-            'relative_file_paths': [self.file_name],
-            'files': [{'path': self.file_name,
-                       'starting_time': {'nanoseconds_since_epoch': start},
-                       'duration': {'nanoseconds': duration},
-                       'message_count': count}],
+            'relative_file_paths': [f['path'] for f in self.files],
+            'files': [{'path': f['path'],
+                       'starting_time': {'nanoseconds_since_epoch': f['first'] or 0},
+                       'duration': {'nanoseconds': (f['last'] - f['first'])
+                                    if f['first'] is not None else 0},
+                       'message_count': f['count']} for f in self.files],
             'custom_data': custom,
             'ros_distro': ROS_DISTRO,
         }}
@@ -412,9 +478,7 @@ class BagWriter:
         self.closed = True
         if self.broken is None:
             try:
-                self._writer.add_metadata('rosbag2', {
-                    'serialized_metadata': yaml.safe_dump(self.metadata(), sort_keys=False)})
-                self._writer.finish()
+                self._finish_file()
             except OSError as error:
                 self._break(error)
         self._stream.close()
@@ -424,6 +488,14 @@ class BagWriter:
             self.broken = (self.broken or '') + (f'; metadata.yaml not written: '
                                                  f'{error.strerror}')
         return self.metadata()
+
+
+def _earliest(known: int | None, t: int) -> int:
+    return t if known is None else min(known, t)
+
+
+def _latest(known: int | None, t: int) -> int:
+    return t if known is None else max(known, t)
 
 
 def _in_flight(writer: Writer) -> dict[int, int]:
@@ -496,15 +568,48 @@ def _message_appender(writer: Writer, fast: bool = True
     return append
 
 
+def _split_index(path: pathlib.Path) -> tuple[int, str]:
+    """A split file's place: NAME_<k>.mcap sorts by k (NAME_10 after NAME_9)."""
+    tail = path.stem.rsplit('_', 1)[-1]
+    return (int(tail) if tail.isdigit() else -1, path.name)
+
+
+def _finished_file(path: pathlib.Path) -> dict:
+    """What a finished file holds, from its summary: {'path', 'first', 'last', 'count',
+    'topics': {topic: (type, definition, offered, count)}}."""
+    from mcap.reader import SeekingReader
+
+    with open(path, 'rb') as stream:
+        summary = SeekingReader(stream).get_summary()
+    statistics = summary.statistics
+    topics = {}
+    for channel_id, channel in summary.channels.items():
+        schema = summary.schemas[channel.schema_id]
+        topics[channel.topic] = (schema.name, schema.data.decode(), yaml.safe_load(
+            channel.metadata.get('offered_qos_profiles', '[]')),
+            statistics.channel_message_counts.get(channel_id, 0))
+    count = statistics.message_count
+    return {'path': path.name, 'count': count, 'topics': topics,
+            'first': statistics.message_start_time if count else None,
+            'last': statistics.message_end_time if count else None}
+
+
 def recover(directory) -> dict:
     """Rewrite a bag whose recorder was killed: every message of the chunks that reached
     the disk is kept (the damaged file stays beside it as ``*.mcap.damaged``), and the
-    summary and metadata.yaml are written again. Returns the metadata."""
+    summary and metadata.yaml are written again. Of a split bag only the last file can
+    be cut (each one before it was finished when the next began): the others are kept
+    as they are and counted from their summaries. Returns the metadata."""
     directory = pathlib.Path(directory)
-    files = sorted(directory.glob('*.mcap'))
-    if len(files) != 1:
-        raise BagError(f'{directory}: expected one .mcap file, found {len(files)}')
-    original = files[0]
+    files = sorted(directory.glob('*.mcap'), key=_split_index)
+    if not files:
+        raise BagError(f'{directory}: no .mcap file to recover')
+    try:
+        finished = [_finished_file(f) for f in files[:-1]]
+    except (McapError, EndOfFile, struct.error, OSError) as error:
+        raise BagError(f'{directory}: a file before the last is not finished ({error}): '
+                       'not a bag this recorder split') from None
+    original = files[-1]
     damaged = original.with_name(original.name + '.damaged')
     os.replace(original, damaged)
     metadata_path = directory / 'metadata.yaml'
@@ -514,6 +619,18 @@ def recover(directory) -> dict:
         known = {t['topic_metadata']['name']: t['topic_metadata']
                  for t in info['topics_with_message_count']}
     bag = BagWriter(directory, file_name=original.name)
+    for done in finished:  # the files kept: their topics and counts, before the last's
+        for topic, (type_name, definition, offered, count) in done['topics'].items():
+            meta = known.get(topic, {})
+            bag.add_topic(topic, type_name, definition,
+                          meta.get('offered_qos_profiles') or offered,
+                          meta.get('type_description_hash', ''))
+            bag.topics[topic]['count'] += count
+        if done['count']:
+            bag.first = _earliest(bag.first, done['first'])
+            bag.last = _latest(bag.last, done['last'])
+    bag.files[:0] = [{key: done[key] for key in ('path', 'first', 'last', 'count')}
+                     for done in finished]
     with open(damaged, 'rb') as stream:
         try:
             for schema, channel, message in NonSeekingReader(stream).iter_messages(

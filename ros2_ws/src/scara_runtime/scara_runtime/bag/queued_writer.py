@@ -54,6 +54,12 @@ class QueuedBagWriter:
             self._items.append((None, (topic, type_name, definition, offered_qos, type_hash)))
             self._ready.notify()
 
+    def split(self) -> None:
+        """Begin the next file, in order with the messages (the writer's thread does it)."""
+        with self._ready:
+            self._items.append((None, None))
+            self._ready.notify()
+
     def write(self, topic: str, data: bytes, log_time_ns: int,
               publish_time_ns: int | None = None, sequence: int | None = None) -> None:
         size = len(data)
@@ -91,7 +97,10 @@ class QueuedBagWriter:
                 self._items.clear()
             for topic, item in batch:
                 if topic is None:
-                    self.bag.add_topic(*item)
+                    if item is None:
+                        self.bag.split()
+                    else:
+                        self.bag.add_topic(*item)
                     continue
                 self.bag.write(topic, *item)
                 with self._ready:
@@ -111,4 +120,20 @@ class QueuedBagWriter:
             self._ready.notify()
         self._thread.join()
         self.bag.custom_data.update(self._custom())
+        return self.bag.close()
+
+
+class DirectWriter:
+    """QueuedBagWriter's interface without the queue: written where taken (rosbag2's
+    ``--max-cache-size 0``)."""
+
+    dropped = 0
+    queued_bytes = 0
+
+    def __init__(self, bag: BagWriter) -> None:
+        self.bag = bag
+        self.directory = bag.directory
+        self.add_topic, self.write, self.split = bag.add_topic, bag.write, bag.split
+
+    def close(self) -> dict:
         return self.bag.close()

@@ -96,8 +96,9 @@ class RawTopics:
 
     def __init__(self, node: Node, wants: Callable[[str], bool],
                  on_topic: Callable[[RawTopic], Callable[[bytes, dict], None]],
-                 doing: str = 'recording') -> None:
+                 doing: str = 'recording', overrides: dict | None = None) -> None:
         self.node, self.wants, self.on_topic, self.doing = node, wants, on_topic, doing
+        self.overrides = overrides or {}  # topic: {reliability, durability, history, depth}
         self.refused: set[str] = set()  # named once, never looked at again
         self.read_msg = share_msg_reader(os.environ.get('AMENT_PREFIX_PATH', '').split(':'))
         self.subscriptions: dict[str, object] = {}
@@ -146,8 +147,13 @@ class RawTopics:
                            for p in publishers)
             durable = all(p.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
                           for p in publishers)
+            forced = self.overrides.get(topic, {})
+            reliable = forced.get('reliability', 'reliable' if reliable else '') == 'reliable'
+            durable = forced.get('durability', 'transient_local' if durable else '') == \
+                'transient_local'
             qos = QoSProfile(
-                history=HistoryPolicy.KEEP_LAST, depth=1000,
+                history=(HistoryPolicy.KEEP_ALL if forced.get('history') == 'keep_all'
+                         else HistoryPolicy.KEEP_LAST), depth=int(forced.get('depth', 1000)),
                 reliability=(ReliabilityPolicy.RELIABLE if reliable
                              else ReliabilityPolicy.BEST_EFFORT),
                 durability=(DurabilityPolicy.TRANSIENT_LOCAL if durable
