@@ -211,6 +211,8 @@ def time_arguments(args) -> list[str]:
         ros += ['-p', f'clock.real_time_factor:={args.real_time_factor!r}']
     if args.lockstep:
         ros += ['-p', 'lockstep:=true']
+        if args.record:  # tick 0 waits for the recorder: the bag holds every tick from 0
+            ros += ['-p', 'lockstep_recorder:=bag_recorder']
     return ros
 
 

@@ -1,7 +1,7 @@
 """Lockstep runs of the whole suite are identical bit for bit: two in the container, one
-of them beside two busy processes, and one in the processes deployment; and they track
-the sine (a module of its own: /clock is global, so no other simulator of the tests may
-publish it meanwhile)."""
+of them beside two busy processes, and one in the processes deployment; each bag holds
+its run from tick 0 (the recorder is waited for); and they track the sine (a module of
+its own: /clock is global, so no other simulator of the tests may publish it meanwhile)."""
 import pathlib
 import subprocess
 import sys
@@ -46,11 +46,13 @@ def test_lockstep_runs_are_identical_bit_for_bit_loaded_or_not_in_either_deploym
     for other in (_lockstep_run(tmp_path, 'busy', hogs=2),
                   _lockstep_run(tmp_path, 'processes', deployment='processes')):
         common = sorted(set(quiet) & set(other))
-        # the recorder joins after discovery (0.3 s of simulated time in the container, 1.5 s
-        # measured in the processes deployment, where the loop runs on meanwhile; beside
-        # two busy processes and another test file, up to 3 s): thousands of ticks are in
-        # both bags
-        assert len(common) > 1500, (len(quiet), len(other))
+        # with --record, tick 0 waits until the recorder records the loop's topics
+        # (lockstep_recorder): every bag holds the run from its first tick, at rest where
+        # the arm starts (robot.initial_positions)
+        for run in (quiet, other):
+            assert min(run) == 0, f'the bag begins at {min(run) * 1e-9:.3f} s, not at tick 0'
+            np.testing.assert_array_equal(run[0][:8], [0.08, 0.0, 0.0, 0.0, 0, 0, 0, 0])
+        assert len(common) > 4000, (len(quiet), len(other))
         assert max(common) >= 5_500_000_000
         for stamp in common:
             assert np.array_equal(quiet[stamp], other[stamp]), stamp  # exactly, not nearly

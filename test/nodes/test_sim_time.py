@@ -1,7 +1,8 @@
 """The simulator as the ROS clock, over DDS: /clock on the tick grid from the origin,
 pause and step (exactly N joint states, answered with the time), lockstep (one tick per
-answer, waiting, never dropping the arm). Two lockstep runs of the whole suite:
-test_lockstep_runs.py (its own module: /clock is global, and these simulators publish it).
+answer, waiting, never dropping the arm; tick 0 waiting for the recorder it is told of).
+Two lockstep runs of the whole suite: test_lockstep_runs.py (its own module: /clock is
+global, and these simulators publish it).
 """
 import os
 import pathlib
@@ -127,3 +128,70 @@ def test_lockstep_runs_one_tick_per_answer_and_waits_for_a_missing_one(ros_clien
     # held by its weight's worth of effort, the quill has not fallen while it waited
     assert abs(states[-1].position[3] - states[0].position[3]) < 1e-9
     assert 'lockstep: waiting' in sim.output() and 'effort_command answering' in sim.output()
+
+
+def test_lockstep_tick_0_waits_for_the_recorder_it_is_told_of(ros_client, start_node,
+                                                              capture, tmp_path):
+    """lockstep_recorder: with a controller there (this test: it takes joint_states and
+    publishes effort_command) tick 0 still waits, saying for which recorder and topics,
+    until that recorder records the loop's four topics; its bag then begins at tick 0."""
+    from scara_interfaces.msg import ControllerState, JointSetpoint
+    from scara_testing.ros import NodeProcess
+
+    node, _ = ros_client
+    ns = '/waitrec'
+    sim = start_node('scara_dynamics', 'joint_state_simulator', '-p', 'clock.publish:=true',
+                     '-p', 'lockstep:=true', '-p', 'lockstep_timeout:=0.2',
+                     '-p', 'command_timeout:=30.0', '-p', 'clock.real_time_factor:=0.0',
+                     '-p', 'lockstep_recorder:=bag_recorder', namespace=ns)
+    rx = capture({f'{ns}/joint_states': JointState}, 'waitrec')
+    answers = node.create_publisher(Float64MultiArray, f'{ns}/effort_command', STREAM_QOS)
+    others = [node.create_publisher(JointSetpoint, f'{ns}/reference', STREAM_QOS),
+              node.create_publisher(ControllerState, f'{ns}/controller_state', STREAM_QOS)]
+    rx.wait_for_publishers()
+    deadline = time.monotonic() + 20.0
+    while 'lockstep: waiting' not in sim.output() or 'to record' not in sim.output():
+        assert time.monotonic() < deadline, sim.output()
+        time.sleep(0.05)
+    assert rx.count(f'{ns}/joint_states') == 0  # a controller is there: tick 0 waits still
+    line = next(x for x in sim.output().splitlines() if 'to record' in x)
+    assert f'{ns}/bag_recorder to record {ns}/joint_states, {ns}/reference, ' \
+        f'{ns}/effort_command, {ns}/controller_state' in line, line
+    bag = tmp_path / 'fromzero'
+    recorder = NodeProcess('scara_runtime', 'bag_recorder', namespace=ns, params_file=None,
+                           log_dir=tmp_path, arguments=[str(bag)])
+    try:
+        rx.wait_for(f'{ns}/joint_states', 1, timeout=30)  # recorded: tick 0
+        for k in range(1, 20):  # and a few more, one answer a tick
+            answers.publish(Float64MultiArray(data=HOLD))
+            rx.wait_for(f'{ns}/joint_states', k + 1, timeout=20)
+        time.sleep(0.3)
+    finally:
+        assert recorder.stop() == 0, recorder.output()
+        for publisher in (answers, *others):
+            node.destroy_publisher(publisher)
+    from rosbags.rosbag2 import Reader
+    from rosbags.typesys import Stores, get_typestore
+
+    store = get_typestore(Stores.ROS2_JAZZY)
+    with Reader(bag) as reader:
+        wanted = [c for c in reader.connections if c.topic == f'{ns}/joint_states']
+        stamps = sorted({stamp_ns(store.deserialize_cdr(raw, c.msgtype).header.stamp)
+                         for c, _, raw in reader.messages(wanted)})
+    assert stamps[:20] == [k * PERIOD for k in range(20)], stamps[:5]
+
+
+@pytest.mark.parametrize('args, words', [
+    (['-p', 'clock.publish:=true', '-p', 'lockstep_recorder:=bag_recorder'],
+     'needs lockstep true'),
+    (['-p', 'clock.publish:=true', '-p', 'lockstep:=true', '-p', 'lockstep_recorder:=9 x'],
+     'expected a node name'),
+])
+def test_a_recorder_to_wait_for_without_lockstep_or_named_wrong_is_refused(tmp_path, args,
+                                                                           words):
+    from scara_testing.ros import NodeProcess
+
+    sim = NodeProcess('scara_dynamics', 'joint_state_simulator', *args, namespace='/badrec',
+                      log_dir=tmp_path)
+    assert sim.process.wait(30) == 2
+    assert words in sim.output() and 'lockstep_recorder' in sim.output(), sim.output()

@@ -102,6 +102,7 @@
 #       real_time_factor: 1.0           # [0, 1000]
 #     lockstep: false
 #     lockstep_timeout: 1.0             # s; [0.01, 3600]
+#     lockstep_recorder: ''
 #
 # /**/computed_torque_controller:
 #   ros__parameters:

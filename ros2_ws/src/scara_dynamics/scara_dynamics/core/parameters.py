@@ -44,6 +44,10 @@ SIMULATOR = NodeSchema('joint_state_simulator', 'the torque-driven simulator: th
               'answering tick k is in (needs clock.publish)'),
     Parameter('lockstep_timeout', 'double', 1.0, 'wall time between two warnings while '
               'lockstep waits for an answer', unit='s', low=0.01, high=3600.0),
+    Parameter('lockstep_recorder', 'string', '', "lockstep's tick 0 also waits until this "
+              'bag recorder (a node name, in the namespace or absolute) records joint_states, '
+              "reference, effort_command and controller_state: its bag holds every tick from "
+              "0 ('': no wait; launch.sh --lockstep --record sets it)"),
 ), (LIFECYCLE, DIAGNOSTICS))
 
 DYNAMICS_SERVER = NodeSchema('dynamics_server', 'the compute_dynamics service', (

@@ -47,7 +47,9 @@ The simulator as the clock (scara_runtime.sim_time.SimulationClock):
   pauses the simulation instead of dropping the arm; a warning every
   ``lockstep_timeout`` (1 s of wall time) says what it waits for, and the joint state
   waiting for its answer is published again then (a controller that started since,
-  replacing one that stopped, has never seen it).
+  replacing one that stopped, has never seen it). With ``lockstep_recorder`` (a bag
+  recorder's node name) tick 0 also waits until that recorder records the loop's topics
+  (scara_runtime.recording): the bag holds every tick from 0.
 - ``~/set_pause`` (std_srvs/SetBool) pauses and resumes; ``~/step_simulation``
   (scara_interfaces/StepSimulation) runs exactly ``steps`` ticks while paused and
   answers, with the simulated time, once they are done. Both need ``clock.publish``.
@@ -60,6 +62,8 @@ time passes for the arm (activated, it goes on from the state it stopped in);
 ``~/set_pause`` and ``~/step_simulation`` are refused until it is active.
 """
 from __future__ import annotations
+
+import re
 
 import numpy as np
 from rosgraph_msgs.msg import Clock
@@ -76,6 +80,7 @@ from scara_runtime.messages.joint_state import JointStateReader, read_setpoint
 from scara_runtime.messages.stamps import set_stamp, stamp_ns
 from scara_runtime.parameters import declare
 from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
+from scara_runtime.recording import RecorderWait
 from scara_runtime.services import Deferred
 from scara_runtime.sim_time import SimulationClock
 from scara_runtime.startup import StartupError, run
@@ -130,12 +135,26 @@ class JointStateSimulator(ManagedNode):
             raise StartupError('lockstep = true: needs mode dynamic (a kinematic simulator '
                                'follows the reference; no controller answers it)', 'lockstep',
                                self.get_fully_qualified_name())
+        recorder = declare(self, SIMULATOR['lockstep_recorder'])
         for name, value, default in (('lockstep', lockstep, False),
                                      ('clock.real_time_factor', factor, 1.0)):
             if value != default and not own_clock:
                 raise StartupError(f'{name} = {value}: needs clock.publish true (the '
                                    'simulator must own the clock to set its pace)', name,
                                    self.get_fully_qualified_name())
+        self.recorder_wait = None
+        if recorder:
+            if not lockstep:
+                raise StartupError(f'lockstep_recorder = {recorder!r}: needs lockstep true (only '
+                                   'a lockstep tick 0 waits)', 'lockstep_recorder',
+                                   self.get_fully_qualified_name())
+            if not re.fullmatch(r'/?[A-Za-z_][A-Za-z0-9_]*(/[A-Za-z_][A-Za-z0-9_]*)*',
+                                recorder):
+                raise StartupError(f'lockstep_recorder = {recorder!r}: expected a node name '
+                                   'like bag_recorder or /scara/bag_recorder',
+                                   'lockstep_recorder', self.get_fully_qualified_name())
+            self.recorder_name = (recorder if recorder.startswith('/') else
+                                  f'{self.get_namespace().rstrip("/")}/{recorder}')
         self.reader = JointStateReader(self.description.joint_names)
         self.dropped = 0
         self.log = ThrottledLog(self.get_logger())
@@ -144,6 +163,10 @@ class JointStateSimulator(ManagedNode):
         self.out.header.frame_id = ''
         self.publisher = self.create_publisher(JointState, 'joint_states', PUBLISH_QOS)
         self.command_topic = self.resolve_topic_name('effort_command')
+        if recorder:
+            self.recorder_wait = RecorderWait(self, self.recorder_name, [
+                self.publisher.topic_name, self.resolve_topic_name('reference'),
+                self.command_topic, self.resolve_topic_name('controller_state')])
         if mode == 'dynamic':
             self.create_subscription(Float64MultiArray, 'effort_command', self.on_command,
                                      STREAM_QOS)
@@ -168,7 +191,7 @@ class JointStateSimulator(ManagedNode):
             self.schedule = SimulationClock(
                 period_ns, self.on_tick, real_time_factor=factor, lockstep=lockstep,
                 lockstep_timeout_ns=int(lockstep_timeout * 1e9), on_wait=self.on_wait,
-                ready=self.controller_matched, on_error=self.on_tick_error)
+                ready=self.lockstep_ready, on_error=self.on_tick_error)
             self.schedule.pause()  # until activated
             attach_schedule(self, self.schedule)
             self.received_ns = lambda: self.schedule.now_ns  # commands age in simulated time
@@ -198,6 +221,11 @@ class JointStateSimulator(ManagedNode):
 
     # -- the clock: lockstep, pause and step ----------------------------------------------
 
+    def lockstep_ready(self) -> bool:
+        """Lockstep's first tick: a controller, and the recorder asked for records."""
+        return self.controller_matched() and (self.recorder_wait is None
+                                              or self.recorder_wait.ready())
+
     def controller_matched(self) -> bool:
         """Lockstep's first tick: someone takes joint_states and publishes effort_command."""
         taken = (self.publisher.get_subscription_count() > 0
@@ -205,6 +233,13 @@ class JointStateSimulator(ManagedNode):
         return taken and self.count_publishers(self.command_topic) > 0
 
     def on_wait(self, seconds: float) -> None:
+        recording = (self.recorder_wait.missing() if self.recorder_wait is not None
+                     and self.schedule.k == 0 and self.controller_matched() else [])
+        if recording:
+            self.get_logger().warning(
+                f'lockstep: waiting {seconds:.1f} s for {self.recorder_wait.recorder} to '
+                f'record {", ".join(recording)} (is the recorder running?)')
+            return
         what = ('a controller: a subscriber of joint_states and a publisher of '
                 'effort_command' if self.schedule.k == 0 else
                 f'an effort_command answering joint_states at '

@@ -55,6 +55,7 @@ from rosbag2_interfaces.srv import IsPaused, Pause, Resume, SplitBagfile
 from .. import rclpy_adapter as rcl
 from ..cli import ArgumentParser
 from ..diagnostics import ERROR, OK, WARN, Diagnostics
+from ..recording import recorded
 from ..startup import StartupError, plain_arguments, report, run
 
 from .mcap_writer import BagError, BagWriter, recover
@@ -258,6 +259,7 @@ class BagRecorder(Node):
         return OK, f'{written} messages written in the period, {self.written} in all', values
 
     def _writer_of(self, topic: RawTopic):
+        recorded(self.get_fully_qualified_name(), topic.name)  # (a lockstep tick 0 waits)
         self.bag.add_topic(topic.name, topic.type_name, topic.definition, topic.offered,
                            topic.type_hash)
         write, name, log_time = self.bag.write, topic.name, self.log_time
