@@ -4,7 +4,6 @@ its metadata.yaml true to the file, with the count of what it does not hold.
 
 A tmpfs needs root (CI runs as root); without it this module is skipped, saying why."""
 import os
-import subprocess
 
 import numpy as np
 import pytest
@@ -13,6 +12,7 @@ from mcap.reader import make_reader
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_typestore
 from test_mcap_bag import QOS
+from scara_testing.disk import tmpfs
 from scara_runtime.bag.mcap_writer import RESERVE_NAME, BagError, BagWriter, \
     message_definition, share_msg_reader
 
@@ -25,11 +25,8 @@ JOINT_STATE = 'sensor_msgs/msg/JointState'
 @pytest.fixture
 def disk(tmp_path):
     """A tmpfs of 1 MB (1024 KiB) mounted for the test."""
-    mount = tmp_path / 'disk'
-    mount.mkdir()
-    subprocess.run(['mount', '-t', 'tmpfs', '-o', 'size=1m', 'tmpfs', str(mount)], check=True)
-    yield mount
-    subprocess.run(['umount', '-l', str(mount)], check=True)
+    with tmpfs(tmp_path / 'disk') as mount:
+        yield mount
 
 
 def state_cdr(k: int, rng) -> bytes:
@@ -80,13 +77,7 @@ def test_a_full_disk_is_said_once_and_the_bag_is_finished_true_to_its_file(disk)
 
 
 def test_a_disk_without_room_to_finish_a_bag_is_refused_before_anything(tmp_path):
-    mount = tmp_path / 'tiny'
-    mount.mkdir()
-    subprocess.run(['mount', '-t', 'tmpfs', '-o', 'size=256k', 'tmpfs', str(mount)],
-                   check=True)
-    try:
+    with tmpfs(tmp_path / 'tiny', 'size=256k') as mount:
         with pytest.raises(BagError, match=r'are needed to finish a bag there'):
             BagWriter(mount / 'bag')  # its reserve: twice 256 KB chunks and 64 KB
         assert not list((mount / 'bag').glob('*.mcap'))
-    finally:
-        subprocess.run(['umount', '-l', str(mount)], check=True)

@@ -6,13 +6,13 @@ on at its rate meanwhile. An output that cannot be a bag (read-only, not empty, 
 the room to finish one) is refused in one line, exit 2, before anything is recorded."""
 import os
 import signal
-import subprocess
 import time
 
 import pytest
 import yaml
 from rosbags.rosbag2 import Reader
 from scara_runtime.qos import PUBLISH_QOS
+from scara_testing.disk import tmpfs
 from scara_testing.ros import NodeProcess
 from sensor_msgs.msg import JointState
 
@@ -23,11 +23,8 @@ FULL = 'no space left on the device'
 
 @pytest.fixture
 def disk(tmp_path):
-    mount = tmp_path / 'disk'
-    mount.mkdir()
-    subprocess.run(['mount', '-t', 'tmpfs', '-o', 'size=1m', 'tmpfs', str(mount)], check=True)
-    yield mount
-    subprocess.run(['umount', '-l', str(mount)], check=True)
+    with tmpfs(tmp_path / 'disk') as mount:  # 1 MB
+        yield mount
 
 
 def wait_for(process: NodeProcess, words: str, timeout: float, publish=None) -> None:
@@ -114,12 +111,8 @@ def test_the_hosted_loop_goes_on_while_its_bag_is_full(start_node, capture, disk
 @pytest.mark.parametrize('case', ['read-only', 'not empty', 'no room'])
 def test_an_output_that_cannot_be_a_bag_is_refused_in_one_line_before_anything(
         tmp_path, case):
-    mount = tmp_path / 'mount'
-    mount.mkdir()
     options = {'read-only': 'size=1m,ro', 'not empty': 'size=1m', 'no room': 'size=256k'}
-    subprocess.run(['mount', '-t', 'tmpfs', '-o', options[case], 'tmpfs', str(mount)],
-                   check=True)
-    try:
+    with tmpfs(tmp_path / 'mount', options[case]) as mount:
         bag = mount / 'bag'
         if case == 'not empty':
             bag.mkdir()
@@ -134,5 +127,3 @@ def test_an_output_that_cannot_be_a_bag_is_refused_in_one_line_before_anything(
         assert {'read-only': 'Read-only file system', 'not empty': 'exists and is not empty',
                 'no room': 'are needed to finish a bag there'}[case] in errors[0], errors[0]
         assert 'recording' not in out  # refused before it subscribed to anything
-    finally:
-        subprocess.run(['umount', '-l', str(mount)], check=True)

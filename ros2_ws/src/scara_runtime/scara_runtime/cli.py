@@ -7,6 +7,7 @@ prints the whole usage).
 from __future__ import annotations
 
 import argparse
+import re
 
 
 class ArgumentParser(argparse.ArgumentParser):
@@ -14,3 +15,13 @@ class ArgumentParser(argparse.ArgumentParser):
 
     def error(self, message: str):
         self.exit(2, f'{self.prog}: {message} (see {self.prog} --help)\n')
+
+
+def check_patterns(parser: argparse.ArgumentParser, *patterns: str | None) -> None:
+    """Each regular expression given compiles, or the parser's one-line error says why."""
+    for pattern in patterns:
+        if pattern is not None:
+            try:
+                re.compile(pattern)
+            except re.error as error:
+                parser.error(f'regex {pattern!r}: {error}')

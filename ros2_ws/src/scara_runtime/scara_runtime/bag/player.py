@@ -38,7 +38,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import re
 import sys
 import time
 
@@ -50,7 +49,7 @@ from rosbag2_interfaces.srv import (GetRate, IsPaused, Pause, PlayNext, Resume, 
 from rosgraph_msgs.msg import Clock
 
 from .. import rclpy_adapter as rcl
-from ..cli import ArgumentParser
+from ..cli import ArgumentParser, check_patterns
 from ..diagnostics import OK, WARN, Diagnostics
 from ..services import Deferred, serve
 from ..startup import StartupError, plain_arguments, report, run
@@ -106,12 +105,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
                      'number of seconds')
     if args.read_ahead_queue_size < 1:
         parser.error(f'--read-ahead-queue-size {args.read_ahead_queue_size}: expected >= 1')
-    for pattern in (args.regex, args.exclude_regex):
-        if pattern is not None:
-            try:
-                re.compile(pattern)
-            except re.error as error:
-                parser.error(f'regex {pattern!r}: {error}')
+    check_patterns(parser, args.regex, args.exclude_regex)
     remaps = {}
     for item in args.remap:
         source, sep, target = item.partition(':=')

@@ -53,7 +53,7 @@ from rosbag2_interfaces.msg import WriteSplitEvent
 from rosbag2_interfaces.srv import IsPaused, Pause, Resume, SplitBagfile
 
 from .. import rclpy_adapter as rcl
-from ..cli import ArgumentParser
+from ..cli import ArgumentParser, check_patterns
 from ..diagnostics import ERROR, OK, WARN, Diagnostics
 from ..recording import recorded
 from ..startup import StartupError, plain_arguments, report, run
@@ -119,12 +119,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
     if not args.max_bag_duration >= 0.0:
         parser.error(f'--max-bag-duration {args.max_bag_duration:g}: expected a number of '
                      'seconds >= 0')
-    for pattern in (args.regex, args.exclude_regex):
-        if pattern is not None:
-            try:
-                re.compile(pattern)
-            except re.error as error:
-                parser.error(f'regex {pattern!r}: {error}')
+    check_patterns(parser, args.regex, args.exclude_regex)
     if not re.fullmatch(r'[A-Za-z][A-Za-z0-9_]*', args.node_name):
         parser.error(f'--node-name {args.node_name!r}: expected a ROS node name (letters, '
                      'digits and _, a letter first)')
