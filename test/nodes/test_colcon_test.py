@@ -1,10 +1,15 @@
 """`colcon test` runs the suite: scara_testing's pytest configuration points colcon's pytest
-at test/ (one cheap test selected here, so the suite does not run itself)."""
+at test/ (one cheap test selected here, so the suite does not run itself). Among the node
+tests, not the ROS-free ones of --quick: it runs colcon, and colcon's pytest collects the
+whole suite."""
 import shutil
 import subprocess
 import xml.etree.ElementTree as ElementTree
 
+import pytest
 from conftest import ROOT
+
+pytestmark = pytest.mark.ros
 
 
 def _colcon_test(tmp_path) -> subprocess.CompletedProcess:
