@@ -260,12 +260,19 @@ def test_a_loop_the_machine_cannot_keep_is_said_in_one_line(start_launch):
 
 
 @pytest.mark.skipif(NO_THROTTLE is not None, reason=str(NO_THROTTLE))
-def test_a_controller_that_cannot_keep_up_is_said_in_one_line(start_launch):
+def test_a_controller_that_cannot_keep_up_is_said_in_one_line(start_launch, tmp_path):
     """The processes deployment, the controller alone held to 3 % of a CPU: the joint states
     come at 1 kHz and its answers from states older than 2 periods (2 ms) pass 10 %, its
     loop status says ERROR, and the launcher says so once, with the ways out."""
+    # the loop at 250 Hz: on one core of a slow machine three processes at 1 kHz do not
+    # keep their rate even unheld (the simulator's 896 Hz was said first, and the held
+    # controller's answers went safe); at 250 Hz they do, and the controller held to 3 %
+    # still answers late
+    rate = tmp_path / 'rate.yaml'
+    rate.write_text('/**:\n  ros__parameters:\n    rate_hz: 250.0\n')
     output = throttled_run(start_launch, 'computed_torque_controller',
-                           ('the loop cannot keep up',), '--deployment', 'processes')
+                           ('the loop cannot keep up',), '--deployment', 'processes',
+                           '--params-file', str(rate))
     late = [x for x in output.splitlines() if 'the loop cannot keep up' in x]
     assert len(late) == 1, output
     assert 'computed_torque_controller answered' in late[0] and 'older than 2 periods' in \
