@@ -26,7 +26,8 @@ PLAYER = {'pause': ('pause', 'Pause'), 'resume': ('resume', 'Resume'),
 
 #: call.sh recorder ACTION: a bag_recorder's services (rosbag2's names and types)
 RECORDER = {'pause': ('pause', 'Pause'), 'resume': ('resume', 'Resume'),
-            'is-paused': ('is_paused', 'IsPaused'), 'split': ('split_bagfile', 'SplitBagfile')}
+            'is-paused': ('is_paused', 'IsPaused'), 'split': ('split_bagfile', 'SplitBagfile'),
+            'snapshot': ('snapshot', 'Snapshot')}
 
 
 #: call.sh lifecycle ACTION: get, or the transition's label (rcl_lifecycle's)
@@ -90,7 +91,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
     player.add_argument('--node', default='bag_player', help='the player (default bag_player)')
     recorder = commands.add_parser(
         'recorder', help="a bag_recorder's controls (rosbag2's services): pause, resume, "
-        'is-paused, split (begin a new file)')
+        'is-paused, split (begin a new file), snapshot (in snapshot mode: write the buffer)')
     recorder.add_argument('action', choices=sorted(RECORDER))
     recorder.add_argument('--node', default='bag_recorder',
                           help='the recorder (default bag_recorder)')

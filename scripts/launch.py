@@ -23,6 +23,7 @@ import time
 from scara_bringup.suite import BRIDGE, SUITE, VIEWER, layered_parameter_files
 from scara_control.core.parameters import REFERENCE
 from scara_dynamics.core.parameters import SIMULATOR
+from scara_runtime.bag.snapshot import black_box_arguments
 from scara_runtime.cli import ArgumentParser
 from scara_runtime.parameter_files import ParameterFileError, check_readable
 
@@ -32,6 +33,9 @@ DEFAULT_PARAMS = ROOT / 'config' / 'scara.yaml'
 _PR_SET_PDEATHSIG = 1
 
 
+#: The black box's seconds before a fault (--black-box without SECONDS) and after it.
+BLACK_BOX_S = 10.0
+BLACK_BOX_AFTER_S = 2.0
 #: Seconds after the start in which the nodes' "waiting for" lines are relayed (they
 #: come at scara_runtime.input_wait.WAIT_NOTICE_S).
 WAIT_NOTICES_S = 15.0
@@ -68,6 +72,12 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--profile', choices=profile.choices, default=profile.default,
                         help=f'reference profile (default: {profile.default})')
     parser.add_argument('--record', metavar='DIR', help='record every topic to this bag')
+    parser.add_argument('--black-box', type=float, nargs='?', const=BLACK_BOX_S,
+                        metavar='SECONDS', help='a black box: any status on /diagnostics at '
+                        f'ERROR writes the SECONDS ({BLACK_BOX_S:g}) before it and the '
+                        f'{BLACK_BOX_AFTER_S:g} after to a bag (--black-box-dir)')
+    parser.add_argument('--black-box-dir', metavar='DIR', help="the black box's bag "
+                        '(default: black_box_<time> here)')
     parser.add_argument('--view', action='store_true',
                         help='also the viewer: the arm live in the browser (prints the URL)')
     parser.add_argument('--foxglove', action='store_true',
@@ -135,6 +145,20 @@ def parse(argv: list[str]) -> argparse.Namespace:
     if args.record and pathlib.Path(args.record).exists() and any(
             pathlib.Path(args.record).iterdir()):
         parser.error(f'--record {args.record}: exists and is not empty')
+    if args.black_box is not None and not 0.0 < args.black_box <= 3600.0:
+        parser.error(f'--black-box {args.black_box:g}: expected the seconds before a fault, '
+                     'in (0, 3600]')
+    if args.black_box_dir is not None and args.black_box is None:
+        parser.error('--black-box-dir: only with --black-box')
+    if args.black_box is not None:
+        args.black_box_dir = str(pathlib.Path(args.black_box_dir or time.strftime(
+            'black_box_%Y_%m_%d-%H_%M_%S')).resolve())
+        if pathlib.Path(args.black_box_dir).exists() and any(
+                pathlib.Path(args.black_box_dir).iterdir()):
+            parser.error(f'--black-box-dir {args.black_box_dir}: exists and is not empty')
+        if args.record and pathlib.Path(args.record).resolve() == pathlib.Path(
+                args.black_box_dir):
+            parser.error('--black-box-dir: not the --record bag')
     return args
 
 
@@ -278,6 +302,9 @@ def commands(args) -> list[tuple[str, list[str]]]:
         return started
     if args.deployment == 'container':  # the recorder is hosted too
         record = ['--record', str(pathlib.Path(args.record).resolve())] if args.record else []
+        if args.black_box is not None:
+            record += ['--black-box', args.black_box_dir, '--black-box-seconds',
+                       repr(args.black_box), repr(BLACK_BOX_AFTER_S)]
         started += [('scara_container', [executable('scara_bringup', 'scara_container'),
                                          '--nodes', ','.join(n.key for n in suite(args)),
                                          *record, *ros])]
@@ -295,6 +322,7 @@ class Launcher:
         self.log_dir.mkdir(parents=True, exist_ok=True)
         self.nodes: dict[str, subprocess.Popen] = {}
         self.recorder: subprocess.Popen | None = None
+        self.black_box: subprocess.Popen | None = None
         self.stopping = False
 
     def start(self, name: str, command: list[str]) -> subprocess.Popen:
@@ -317,6 +345,19 @@ class Launcher:
                     found.append(line.split('] ', 1)[1])
                     openings.discard(opening)
                     break
+        return found
+
+    @staticmethod
+    def fired(logs, relayed: dict) -> list[str]:
+        """The black box's lines not yet relayed (which status fired, where its bag is)."""
+        found = []
+        for log in logs:
+            if not log.exists():
+                continue
+            lines = [x.split(']: ', 1)[1] for x in log.read_text(errors='replace').splitlines()
+                     if ']: black box: ' in x]
+            found += lines[relayed.get(log, 0):]
+            relayed[log] = len(lines)
         return found
 
     @staticmethod
@@ -380,6 +421,16 @@ class Launcher:
                 executable('scara_runtime', 'bag_recorder'), str(pathlib.Path(
                     args.record).resolve()), '--ros-args', '-r', f'__ns:={args.namespace}',
                 *(['-p', 'use_sim_time:=true'] if args.sim_time else [])])
+        if args.black_box is not None:
+            print(f'[launch] black box: a status at ERROR on /diagnostics writes the '
+                  f'{args.black_box:g} s before it and the {BLACK_BOX_AFTER_S:g} s after to '
+                  f'{args.black_box_dir}', flush=True)
+            if args.deployment == 'processes':
+                self.black_box = self.start('black_box', [
+                    executable('scara_runtime', 'bag_recorder'), *black_box_arguments(
+                        args.black_box_dir, args.black_box, BLACK_BOX_AFTER_S),
+                    '--ros-args', '-r', f'__ns:={args.namespace}',
+                    *(['-p', 'use_sim_time:=true'] if args.sim_time else [])])
         for name, command in commands(args):
             self.nodes[name] = self.start(name, command)
         end = time.monotonic() + args.duration if args.duration else None
@@ -397,15 +448,19 @@ class Launcher:
         urls = ({'[viewer] the arm live: '} if args.view else set()) | (
             {'[foxglove_bridge] Foxglove: '} if args.foxglove else set())
         relayed: set = set()
+        fired: dict = {}  # log: black box lines relayed
+        if self.black_box is not None:
+            logs.append(self.log_dir / 'black_box.log')
         notices_until = time.monotonic() + WAIT_NOTICES_S
         while not self.stopping:
-            for line in self.said(logs, urls):
+            for line in self.said(logs, urls) + self.fired(logs, fired):
                 print(f'[launch] {line}', flush=True)
             if time.monotonic() < notices_until:  # what a subset of the suite waits for
                 for line in self.waiting(logs, relayed):
                     print(f'[launch] {line}', flush=True)
             for name, process in list(self.nodes.items()) + (
-                    [('bag_recorder', self.recorder)] if self.recorder else []):
+                    [('bag_recorder', self.recorder)] if self.recorder else []) + (
+                    [('black_box', self.black_box)] if self.black_box else []):
                 if process.poll() is not None:
                     died = (name, process.returncode)
                     break
@@ -438,6 +493,11 @@ class Launcher:
         clean = self.stop(self.nodes)
         if self.recorder is not None:
             clean = self.stop({'bag_recorder': self.recorder}) and clean
+        if self.black_box is not None:
+            clean = self.stop({'black_box': self.black_box}) and clean
+        if args.black_box is not None:
+            for line in self.fired(logs, fired):  # the seconds after, cut short by the stop
+                print(f'[launch] {line}', flush=True)
         if args.record and (died is None or died[0] not in ('bag_recorder', 'scara_container')):
             print(f'[launch] bag written to {pathlib.Path(args.record).resolve()}', flush=True)
         if startup_error is not None:

@@ -8,6 +8,7 @@ import signal
 import subprocess
 import time
 
+import numpy as np
 import pytest
 import yaml
 from conftest import INSTALL, ROOT
@@ -279,3 +280,59 @@ def test_a_controller_that_cannot_keep_up_is_said_in_one_line(start_launch, tmp_
         late[0] and '--lockstep' in late[0] and 'load' in late[0], late[0]
     assert '--realtime-priority' in late[0], late[0]
     assert 'the loop cannot keep its rate' not in output  # the streams are not held
+
+
+@pytest.mark.parametrize('deployment', ['container', 'processes'])
+def test_the_black_box_keeps_the_seconds_around_a_lost_reference(
+        capture, start_launch, tmp_path, deployment):
+    """launch.sh --black-box 2, in lockstep (no late answer can raise an ERROR first): the
+    reference deactivated, the controller's output goes safe and its loop status says
+    ERROR; the black box's bag holds the 2 s before that status and the 2 s after, the
+    loop going on through both, the reference's last setpoints before it."""
+    from rosgraph_msgs.msg import Clock
+    from test_recorder_options import call_sh
+    from test_recorder_snapshot import read
+
+    box = tmp_path / 'box'
+    launch = start_launch('--lockstep', '--black-box', '2', '--black-box-dir', str(box),
+                          '--deployment', deployment)
+    clock = capture({'/clock': Clock}, f'box_clock_{deployment}')
+    # 5 s simulated: the window before is full (the black box discovers its topics within a
+    # second of the start, on one loaded core too)
+    clock.wait_for('/clock', 5000, timeout=90)
+    asked = call_sh('lifecycle', 'reference_generator', 'deactivate')
+    assert asked.returncode == 0, asked
+    written = '[launch] black box: computed_torque_controller: loop [/scara] ('
+    deadline = time.monotonic() + 60
+    while written not in launch.output():
+        assert time.monotonic() < deadline and launch.process.poll() is None, launch.output()
+        time.sleep(0.1)
+    launch.process.send_signal(signal.SIGINT)
+    assert launch.wait() == 0, launch.output()
+    out = launch.output()
+    assert f'[launch] black box: a status at ERROR on /diagnostics writes the 2 s before it ' \
+        f'and the 2 s after to {box}' in out, out
+    assert '[launch] black box: computed_torque_controller: loop [/scara] is ERROR: safe ' \
+        'output' in out, out
+    assert f'{box}/box_0.mcap' in out
+    info = yaml.safe_load((box / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
+    assert info['relative_file_paths'] == ['box_0.mcap']
+    found = read(box)
+    # the instant it fired: the first ERROR of the controller's loop status (simulated)
+    fired = min(t for t, a in found['/diagnostics'] for s in a.status
+                if s.name == 'computed_torque_controller: loop' and s.level == 2)
+    states = [t for t, _ in found['/scara/joint_states']]
+    # (log times on the recorder's ROS clock: standalone, it takes /clock and the states
+    # over DDS, a few ms apart)
+    before, after = (fired - states[0]) * 1e-9, (states[-1] - fired) * 1e-9
+    assert 1.9 <= before <= 2.0 and 2.0 <= after <= 2.2, (deployment, before, after)
+    stamps = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec
+              for _, m in found['/scara/joint_states']]
+    # every tick of the window, the loop on (a tick whose answer the simulator waited for,
+    # the reference deactivated, is published again while it waits)
+    ticks = np.unique(stamps)
+    missing = [(int(a), int(b)) for a, b in zip(ticks, ticks[1:]) if b - a != 1_000_000]
+    assert np.all(np.diff(stamps) >= 0) and not missing, (deployment, missing)
+    setpoints = [t for t, _ in found['/scara/reference']]
+    assert states[0] <= setpoints[-1] < fired  # the reference stopped before it fired
+    assert len(found['/scara/effort_command']) >= 3900  # answered throughout (safe after)

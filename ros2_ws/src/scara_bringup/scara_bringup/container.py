@@ -40,7 +40,18 @@ def parse(argv: list[str]) -> argparse.Namespace:
                         help='deliver the hosted nodes\' topics to one another over DDS too')
     parser.add_argument('--record', metavar='DIR',
                         help='also record every topic of the namespace to this bag')
+    parser.add_argument('--black-box', metavar='DIR',
+                        help='also a black box to this bag: a status at ERROR on /diagnostics '
+                        'writes the seconds around it (bag.recorder --snapshot-on)')
+    parser.add_argument('--black-box-seconds', type=float, nargs=2, default=[10.0, 2.0],
+                        metavar=('BEFORE', 'AFTER'),
+                        help="the black box's seconds before and after a fault (10 2)")
     args = parser.parse_args(argv[1:])
+    if args.black_box is not None:
+        from scara_runtime.bag.snapshot import black_box_arguments
+        from scara_runtime.bag.recorder import parse as recorder_options
+        args.black_box = recorder_options(black_box_arguments(args.black_box,
+                                                              *args.black_box_seconds))
     names = [n for group in args.nodes for n in group.split(',') if n] or list(LOOP)
     unknown = [n for n in names if n not in _BY_KEY]
     if unknown or len(set(names)) != len(names):
@@ -59,6 +70,9 @@ def main(args=None) -> int:
     if options.record:
         from scara_runtime.bag.recorder import BagRecorder, defaults
         factories.append(lambda: BagRecorder(defaults(options.record)))
+    if options.black_box is not None:
+        from scara_runtime.bag.recorder import BagRecorder as BlackBox
+        factories.append(lambda: BlackBox(options.black_box))
     return run(factories, argv, intra_process=not options.no_intra_process)
 
 

@@ -28,7 +28,8 @@ does not always hand a writer's history to a late reader of the same participant
 The TimeSources of the hosted nodes (use_sim_time) hear the simulator's /clock as one
 call that sets all their clocks (runtime.clock_setter). As with the subscriptions
 above, a publisher that appears outside the process later, on a topic already fed
-in-process, is not heard by the hosted consumers.
+in-process, is not heard by the hosted subscriptions; a raw consumer (bag.raw_topics)
+is moved to DDS then (``detach_raw``), so a recorder hears it.
 
 Callbacks get the publisher's message object: they must not keep or modify it
 (the suite's nodes copy what they keep into arrays). A callback that raises is
@@ -103,6 +104,7 @@ class Fanout:
         self.msg_type = publisher.msg_type
         self.local = local
         self.raw: list = []
+        self._by_callback: dict = {}  # id(callback): its deliver, in raw
         try:
             self.encode = encoder(self.msg_type)
         except ValueError:  # a type runtime.cdr cannot write: rclpy converts it
@@ -125,9 +127,16 @@ class Fanout:
             return False
         deliver = _local_callback(node, callback)
         self.raw.append(deliver)
+        self._by_callback[id(callback)] = deliver
         if self.last is not None:  # latched: what DDS's history gives a late subscriber
             deliver(*self.last)
         return True
+
+    def remove_raw(self, callback) -> None:
+        """``callback`` is fed no more (its consumer takes the topic over DDS now)."""
+        deliver = self._by_callback.pop(id(callback), None)
+        if deliver is not None:
+            self.raw = [d for d in self.raw if d is not deliver]
 
     def _info(self) -> dict:
         now = time.time_ns()
@@ -174,19 +183,27 @@ def connect(nodes: list[Node], wire: bool = True) -> list[str]:
     what a node in a process of its own uses."""
     wired = []
     _HOSTED.clear()
+    # the hosted subscriptions a hosted publisher feeds, taken once per (topic, type): a
+    # topic of several publishers (/diagnostics) feeds each of them from every publisher
+    fed: dict[tuple, tuple[list, list]] = {}  # (topic, type): (deliveries, time sources)
+    if wire:
+        published = {(p.topic_name, p.msg_type) for node in nodes for p in node.publishers}
+        for other in nodes:
+            for sub in list(other.subscriptions):
+                key = (sub.topic_name, sub.msg_type)
+                if sub.raw or key not in published or getattr(sub, 'over_dds', False):
+                    continue
+                deliveries, clocks = fed.setdefault(key, ([], []))
+                source = time_source_of(sub)
+                if source is not None:  # a node's TimeSource: set with the others
+                    clocks.append(source)
+                else:
+                    deliveries.append(_local_callback(other, _with_info(sub)))
+                other.destroy_subscription(sub)
     for node in nodes:
         for publisher in list(node.publishers):
-            local, clocks = [], []
-            for other in nodes if wire else ():
-                for sub in list(other.subscriptions):
-                    if (sub.topic_name == publisher.topic_name
-                            and sub.msg_type is publisher.msg_type and not sub.raw):
-                        source = time_source_of(sub)
-                        if source is not None:  # a node's TimeSource: set with the others
-                            clocks.append(source)
-                        else:
-                            local.append(_local_callback(other, _with_info(sub)))
-                        other.destroy_subscription(sub)
+            deliveries, clocks = fed.get((publisher.topic_name, publisher.msg_type), ([], []))
+            local = list(deliveries)
             if clocks:  # every hosted clock set at once, before any other consumer
                 local.insert(0, _local_callback(node, set_from_clock(clocks)))
             if local:
@@ -198,10 +215,17 @@ def connect(nodes: list[Node], wire: bool = True) -> list[str]:
     return wired
 
 
+def over_dds(subscription: Subscription) -> Subscription:
+    """Leave ``subscription`` on DDS, never fed in-process: it hears the publishers outside
+    the process too, whenever they appear (the black box's /diagnostics)."""
+    subscription.over_dds = True
+    return subscription
+
+
 def local_subscriptions(topic: str) -> int:
     """How many subscriptions of this process are fed ``topic`` in-process (their DDS
     subscriptions are gone: a publisher's matched count does not see them)."""
-    return sum(len(f.local) for f in _HOSTED.get(topic, ()))
+    return max((len(f.local) for f in _HOSTED.get(topic, ())), default=0)
 
 
 def attach_raw(node: Node, topic: str, msg_type, publishers, callback) -> bool:
@@ -215,3 +239,15 @@ def attach_raw(node: Node, topic: str, msg_type, publishers, callback) -> bool:
             or {(p.node_name, p.node_namespace) for p in publishers} != {f.node for f in fanouts}):
         return False
     return all(f.add_raw(node, callback) for f in fanouts)
+
+
+def detach_raw(topic: str, callback) -> None:
+    """Undo ``attach_raw``: ``callback`` gets ``topic`` in-process no more."""
+    for fanout in _HOSTED.get(topic, ()):
+        fanout.remove_raw(callback)
+
+
+def all_hosted(topic: str, publishers) -> bool:
+    """Every one of ``publishers`` (TopicEndpointInfo) is a hosted publisher of ``topic``."""
+    hosted = {f.node for f in _HOSTED.get(topic, ())}
+    return all((p.node_name, p.node_namespace) in hosted for p in publishers)

@@ -127,8 +127,10 @@ class ComputedTorqueController(ManagedNode):
         self.state_pub = self.create_publisher(ControllerState, 'controller_state', PUBLISH_QOS)
         # setpoints first: the StreamExecutor takes ready messages in this order
         self.create_subscription(JointTrajectory, 'trajectory', self.on_trajectory, STREAM_QOS)
-        self.reference_sub = self.create_subscription(JointSetpoint, 'reference',
-                                                      self.on_setpoint, STREAM_QOS)
+        self.create_subscription(JointSetpoint, 'reference', self.on_setpoint, STREAM_QOS)
+        # counted on the graph: hosted in a container, the subscription's own handle is
+        # gone (runtime.intra_process feeds it in-process)
+        self.reference_topic = self.resolve_topic_name('reference')
         self.state_sub = self.create_subscription(JointState, 'joint_states', self.on_state,
                                                   ANSWERED_QOS)
         self.state_sub.batch_callback = self.on_states  # (runtime.stream_executor)
@@ -298,7 +300,7 @@ class ComputedTorqueController(ManagedNode):
         """Lockstep, on the steady clock: the gate's look at the state it holds (answered
         without its setpoint once the reference is gone; a long wait is said, throttled)."""
         decision = self.gate.look(self.supervisor.setpoints.newest_stamp() is not None,
-                                  self.reference_sub.get_publisher_count(),
+                                  self.count_publishers(self.reference_topic),
                                   self.supervisor.settings.timeout_ns)
         if decision is None:
             return

@@ -400,6 +400,20 @@ class BagWriter:
             self.on_split(str(closed), str(self._stream.path))
         return str(closed), str(self._stream.path)
 
+    def write_window(self, messages: list) -> str | None:
+        """A snapshot: ``messages`` ((topic, data, log time, publish time, sequence), in
+        log-time order) as a file of their own, finished at once (readable while the
+        recording goes on); its path, or None when nothing more is written. The next file
+        is begun empty; one still empty when the bag is closed is removed."""
+        if self.files[-1]['count']:
+            self.split()
+        for message in messages:
+            self.write(*message)
+        path = self._stream.path
+        if self.split() is None:
+            return None if self.full is not None or self.broken is not None else str(path)
+        return str(path)
+
     def _split_due(self, log_time_ns: int) -> bool:
         current = self.files[-1]
         if not current['count']:
@@ -482,6 +496,10 @@ class BagWriter:
             except OSError as error:
                 self._break(error)
         self._stream.close()
+        if len(self.files) > 1 and not self.files[-1]['count'] and self.broken is None:
+            # begun after a snapshot (write_window) and never written: not a part of the bag
+            self._stream.path.unlink(missing_ok=True)
+            self.files.pop()
         try:
             self.write_metadata()
         except OSError as error:

@@ -47,18 +47,31 @@ class QueuedBagWriter:
     def directory(self):
         return self.bag.directory
 
+    def _do(self, task) -> None:
+        """``task()`` on the writer's thread, in order with the messages (never dropped)."""
+        with self._ready:
+            self._items.append((None, task))
+            self._ready.notify()
+
     def add_topic(self, topic: str, type_name: str, definition: str, offered_qos: list,
                   type_hash: str = '') -> None:
         """Registered in order with the messages (never dropped)."""
-        with self._ready:
-            self._items.append((None, (topic, type_name, definition, offered_qos, type_hash)))
-            self._ready.notify()
+        self._do(lambda: self.bag.add_topic(topic, type_name, definition, offered_qos,
+                                            type_hash))
 
     def split(self) -> None:
         """Begin the next file, in order with the messages (the writer's thread does it)."""
-        with self._ready:
-            self._items.append((None, None))
-            self._ready.notify()
+        self._do(self.bag.split)
+
+    def write_window(self, messages: list, on_written=None) -> None:
+        """A snapshot's messages as a file of their own (BagWriter.write_window), never
+        dropped (the snapshot buffer bounds them); ``on_written(path, count)`` after, on the
+        writer's thread."""
+        def task():
+            path = self.bag.write_window(messages)
+            if on_written is not None:
+                on_written(path, len(messages))
+        self._do(task)
 
     def write(self, topic: str, data: bytes, log_time_ns: int,
               publish_time_ns: int | None = None, sequence: int | None = None) -> None:
@@ -97,10 +110,7 @@ class QueuedBagWriter:
                 self._items.clear()
             for topic, item in batch:
                 if topic is None:
-                    if item is None:
-                        self.bag.split()
-                    else:
-                        self.bag.add_topic(*item)
+                    item()
                     continue
                 self.bag.write(topic, *item)
                 with self._ready:
@@ -134,6 +144,11 @@ class DirectWriter:
         self.bag = bag
         self.directory = bag.directory
         self.add_topic, self.write, self.split = bag.add_topic, bag.write, bag.split
+
+    def write_window(self, messages: list, on_written=None) -> None:
+        path = self.bag.write_window(messages)
+        if on_written is not None:
+            on_written(path, len(messages))
 
     def close(self) -> dict:
         return self.bag.close()

@@ -12,7 +12,8 @@ A topic that cannot be taken (no definition of its type here) is named once, and
 looked at again.
 Hosted in the scara_container beside the publishers of a topic, a node gets its
 bytes in-process instead (runtime.intra_process.attach_raw): serialized once, no
-DDS write or take.
+DDS write or take. A publisher outside the process that appears later on such a topic
+(a test's, another host's /diagnostics) moves it to DDS, said in one line.
 Each topic taken is said in one line naming the nodes that offer it. The graph may know a
 publisher before the node it belongs to (rmw's ``_NODE_NAME_UNKNOWN_``): the line then
 waits, up to NAMES_WAIT_S, for the names; the subscription does not.
@@ -27,7 +28,7 @@ from typing import Callable
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.qos import (DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy)
-from ..intra_process import attach_raw
+from ..intra_process import all_hosted, attach_raw, detach_raw
 
 from .mcap_writer import (INFINITE, BagError, message_definition, share_msg_reader,
                           split_action_type)
@@ -102,6 +103,7 @@ class RawTopics:
         self.refused: set[str] = set()  # named once, never looked at again
         self.read_msg = share_msg_reader(os.environ.get('AMENT_PREFIX_PATH', '').split(':'))
         self.subscriptions: dict[str, object] = {}
+        self.in_process: dict[str, tuple] = {}  # topic: (qos, type, callback), fed in-process
         self.unnamed: dict[str, tuple[str, float]] = {}  # topic: (its line, since when)
         # the graph is looked at on the steady clock: under simulated time a paused clock
         # would hide new topics, and one flat out would ask the graph many times a second
@@ -128,6 +130,17 @@ class RawTopics:
         node = self.node
         for topic, (head, since) in list(self.unnamed.items()):
             self._say(topic, head, node.get_publishers_info_by_topic(topic), since)
+        for topic, (qos, message_type, callback) in list(self.in_process.items()):
+            publishers = node.get_publishers_info_by_topic(topic)
+            if all_hosted(topic, publishers):
+                continue
+            # a publisher outside the process: the topic is taken over DDS from now on
+            detach_raw(topic, callback)
+            del self.in_process[topic]
+            self.subscriptions[topic] = node.create_subscription(
+                message_type, topic, callback, qos, raw=True)
+            self._say(topic, f'{self.doing} {topic} over DDS now (a publisher outside the '
+                      'process)', publishers)
         for topic, types in node.get_topic_names_and_types():
             if topic in self.subscriptions or topic in self.refused or not self.wants(topic):
                 continue
@@ -164,6 +177,7 @@ class RawTopics:
             callback = self.on_topic(found)
             if attach_raw(node, topic, message_type, publishers, callback):
                 self.subscriptions[topic] = None  # its publishers are hosted beside us
+                self.in_process[topic] = (qos, message_type, callback)
                 self._say(topic, f'{self.doing} {topic} ({type_name}) in-process', publishers)
                 continue
             self.subscriptions[topic] = node.create_subscription(
