@@ -159,6 +159,25 @@ def test_the_topics_are_selected_as_ros2_bag_record_selects_them(ros_client, tmp
         assert topics == [f'/recsel/{n}' for n in expected], (run, topics)
 
 
+@pytest.mark.parametrize('preset', ['fastwrite', 'zstd_small'])
+def test_a_storage_preset_records_every_message_in_its_layout(ros_client, tmp_path, preset):
+    from mcap.reader import make_reader
+
+    bag = tmp_path / preset
+    recorder = start(tmp_path, '/recpreset', str(bag), 'joint_states',
+                     '--storage-preset-profile', preset, '--node-name', f'recorder_{preset}')
+    publisher = publishers(ros_client, '/recpreset', ['joint_states'])['joint_states']
+    matched(publisher, recorder)
+    send(publisher, 0, 300)
+    time.sleep(0.5)
+    assert recorder.stop() == 0, recorder.output()
+    assert seconds(bag, '/recpreset/joint_states') == list(range(300))
+    with open(bag / f'{preset}_0.mcap', 'rb') as f:
+        chunks = make_reader(f).get_summary().chunk_indexes
+    # fastwrite: no chunks; zstd_small: one 4 MiB chunk holds the 300 (~0.3 MB)
+    assert len(chunks) == (0 if preset == 'fastwrite' else 1)
+
+
 @pytest.mark.parametrize('arguments, words', [
     (['--max-bag-size', '-1'], 'expected a number of bytes >= 0'),
     (['--max-bag-duration', 'soon'], "invalid float value: 'soon'"),
@@ -166,6 +185,7 @@ def test_the_topics_are_selected_as_ros2_bag_record_selects_them(ros_client, tmp
     (['--node-name', '9lives'], 'expected a ROS node name'),
     (['--qos-profile-overrides-path', '/nonexistent.yaml'], 'No such file'),
     ([], 'expected an output directory'),
+    (['--storage-preset-profile', 'tiny'], "invalid choice: 'tiny'"),
 ])
 def test_a_bad_option_is_refused_in_one_line(tmp_path, arguments, words):
     output = [] if not arguments else [str(tmp_path / 'bag')]

@@ -32,7 +32,9 @@ import yaml
 from mcap.exceptions import EndOfFile, McapError
 from mcap.reader import NonSeekingReader
 from mcap.records import MessageIndex
-from mcap.writer import CompressionType, Writer
+from mcap.writer import Writer
+
+from .storage import Storage
 
 ROS_DISTRO = 'jazzy'
 #: rmw's infinite duration, as rosbag2 writes it
@@ -294,9 +296,12 @@ class BagWriter:
     def __init__(self, directory, chunk_size: int = 256 * 1024,
                  file_name: str | None = None, fast: bool = True, on_full=None,
                  max_file_bytes: int = 0, max_file_duration_ns: int = 0,
-                 on_split=None) -> None:
+                 on_split=None, storage: Storage | None = None) -> None:
         """``fast`` False: messages go through the mcap library's add_message (the
-        reference the fast path is tested against)."""
+        reference the fast path is tested against). ``storage``: the files' layout (a
+        preset of bag.storage; by default zstd chunks of ``chunk_size``)."""
+        self.storage = storage or Storage(chunk_size=chunk_size)
+        chunk_size = self.storage.chunk_size
         self.directory = pathlib.Path(directory)
         if file_name is None and self.directory.exists() and any(self.directory.iterdir()):
             raise BagError(f'{self.directory}: exists and is not empty (a bag is never '
@@ -325,8 +330,7 @@ class BagWriter:
 
     def _open_file(self, name: str) -> None:
         self._stream = DiskStream(self.directory / name, self.chunk_size, self._full)
-        self._writer = Writer(self._stream, chunk_size=self.chunk_size,
-                              compression=CompressionType.ZSTD)
+        self._writer = self.storage.writer(self._stream)
         self._writer.start(profile='ros2', library='scara-suite bag_recorder')
         self._append = _message_appender(self._writer, self.fast)
         self._schemas: dict[str, int] = {}

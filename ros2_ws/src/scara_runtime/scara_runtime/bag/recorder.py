@@ -74,6 +74,7 @@ from .player import overrides as overrides_of
 from .queued_writer import DEFAULT_MAX_BYTES, DirectWriter, QueuedBagWriter
 from .raw_topics import RawTopic, RawTopics, default_topics, hidden
 from .snapshot import LEVELS, BlackBox, Capture, SnapshotBuffer
+from .storage import PRESETS
 
 
 #: A topic whose last STREAM_SPAN messages came less than STREAM_NS apart on average is a
@@ -119,6 +120,10 @@ def parse(argv: list[str]) -> argparse.Namespace:
                         'the QoS to subscribe those topics with')
     parser.add_argument('--node-name', default='bag_recorder', metavar='NAME',
                         help="the recorder node's name (bag_recorder)")
+    parser.add_argument('--storage-preset-profile', choices=list(PRESETS), default='none',
+                        metavar='PRESET', help="rosbag2's MCAP presets: none (zstd chunks of "
+                        '256 KiB), fastwrite (no chunks, no CRCs), zstd_fast (zstd\'s fastest '
+                        'level, no CRCs), zstd_small (4 MiB chunks, zstd\'s highest level)')
     parser.add_argument('--snapshot-mode', action='store_true',
                         help='hold the last messages in memory (bounded by --max-cache-size '
                         'and --snapshot-duration) and write them only on ~/snapshot')
@@ -185,7 +190,8 @@ class BagRecorder(Node):
             self.disk = BagWriter(output, on_full=self.get_logger().error,
                                   max_file_bytes=options.max_bag_size,
                                   max_file_duration_ns=int(options.max_bag_duration * 1e9),
-                                  on_split=self._on_split)
+                                  on_split=self._on_split,
+                                  storage=PRESETS[options.storage_preset_profile])
         except (BagError, OSError) as error:
             raise StartupError(f'bag {output}: {error}') from None
         # written on a thread of its own: a slow disk never stalls the executor (the loop's,
