@@ -142,9 +142,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
             parser.error('--realtime-priority is for the wall clock: under --sim-time and '
                          '--lockstep the simulation waits for the loop\'s answers instead')
     replay(parser, args, argv)
-    if args.record and pathlib.Path(args.record).exists() and any(
-            pathlib.Path(args.record).iterdir()):
-        parser.error(f'--record {args.record}: exists and is not empty')
+    if args.record and pathlib.Path(args.record).exists():
+        parser.error(f'--record {args.record}: exists (a bag is never written into an '
+                     'existing directory: give a new name)')
     if args.black_box is not None and not 0.0 < args.black_box <= 3600.0:
         parser.error(f'--black-box {args.black_box:g}: expected the seconds before a fault, '
                      'in (0, 3600]')
@@ -153,9 +153,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
     if args.black_box is not None:
         args.black_box_dir = str(pathlib.Path(args.black_box_dir or time.strftime(
             'black_box_%Y_%m_%d-%H_%M_%S')).resolve())
-        if pathlib.Path(args.black_box_dir).exists() and any(
-                pathlib.Path(args.black_box_dir).iterdir()):
-            parser.error(f'--black-box-dir {args.black_box_dir}: exists and is not empty')
+        if pathlib.Path(args.black_box_dir).exists():
+            parser.error(f'--black-box-dir {args.black_box_dir}: exists (a bag is never '
+                         'written into an existing directory: give a new name)')
         if args.record and pathlib.Path(args.record).resolve() == pathlib.Path(
                 args.black_box_dir):
             parser.error('--black-box-dir: not the --record bag')

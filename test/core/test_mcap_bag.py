@@ -107,7 +107,7 @@ def test_the_fast_message_path_writes_the_librarys_own_file(tmp_path):
 
 def test_a_bag_is_never_overwritten(tmp_path):
     write_bag(tmp_path / 'bag', 3)
-    with pytest.raises(BagError, match='not empty'):
+    with pytest.raises(BagError, match='exists'):
         BagWriter(tmp_path / 'bag')
 
 

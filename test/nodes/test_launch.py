@@ -146,8 +146,14 @@ def test_duration_ends_the_run_cleanly(tmp_path, start_launch):
     (['--namespace', 'scara'], 'expected an absolute name'),
     (['--nodes', 'simulator,teleport'], '--nodes simulator,teleport: unknown teleport'),
     (['--nodes', 'state,state'], 'at most once'),
+    (['--record', '{tmp}'], 'exists (a bag is never written into an existing directory'),
+    (['--black-box', '0'], '--black-box 0: expected the seconds before a fault'),
+    (['--black-box-dir', '{tmp}/box'], '--black-box-dir: only with --black-box'),
+    (['--black-box', '--black-box-dir', '{tmp}'], '--black-box-dir {tmp}: exists'),
 ])
 def test_bad_arguments_are_refused(tmp_path, args, words):
+    args = [a.replace('{tmp}', str(tmp_path)) for a in args]
+    words = words.replace('{tmp}', str(tmp_path))
     result = subprocess.run([str(LAUNCH), *args], capture_output=True, text=True, timeout=120)
     assert result.returncode == 2 and words in result.stderr, result.stderr
 

@@ -97,12 +97,16 @@ def test_a_killed_recording_is_recovered(ros_client, tmp_path):
     assert mcap_stamps(bag, '/reckill/joint_states') == stamps
 
 
-def test_an_existing_bag_is_refused(tmp_path):
-    (tmp_path / 'full').mkdir()
-    (tmp_path / 'full' / 'x').write_text('x')
+@pytest.mark.parametrize('empty', [False, True])
+def test_an_existing_directory_is_refused_as_rosbag2_refuses_it(tmp_path, empty):
+    (tmp_path / 'there').mkdir()
+    if not empty:
+        (tmp_path / 'there' / 'x').write_text('x')
     recorder = NodeProcess('scara_runtime', 'bag_recorder', params_file=None,
-                           log_dir=tmp_path, arguments=[str(tmp_path / 'full')])
-    assert recorder.process.wait(30) == 2 and 'not empty' in recorder.output()
+                           log_dir=tmp_path, arguments=[str(tmp_path / 'there')])
+    assert recorder.process.wait(30) == 2
+    assert f'{tmp_path / "there"}: exists' in recorder.output(), recorder.output()
+    assert sorted(p.name for p in (tmp_path / 'there').iterdir()) == ([] if empty else ['x'])
 
 
 @pytest.mark.parametrize('hidden', [False, True])

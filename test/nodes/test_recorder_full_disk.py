@@ -2,7 +2,7 @@
 module is skipped, saying why): the recorder says it in one line naming the file and the
 space, writes no more, stops on SIGTERM with exit 1 and no traceback, and leaves a bag
 rosbags reads, its metadata.yaml true to the file. Hosted in the container, the loop goes
-on at its rate meanwhile. An output that cannot be a bag (read-only, not empty, without
+on at its rate meanwhile. An output that cannot be a bag (read-only, existing, without
 the room to finish one) is refused in one line, exit 2, before anything is recorded."""
 import os
 import signal
@@ -124,6 +124,6 @@ def test_an_output_that_cannot_be_a_bag_is_refused_in_one_line_before_anything(
         errors = [x for x in out.splitlines() if x.startswith('[ERROR]')]
         assert len(errors) == 1 and 'Traceback' not in out, out
         assert str(bag) in errors[0]
-        assert {'read-only': 'Read-only file system', 'not empty': 'exists and is not empty',
+        assert {'read-only': 'Read-only file system', 'not empty': 'exists (a bag is never',
                 'no room': 'are needed to finish a bag there'}[case] in errors[0], errors[0]
         assert 'recording' not in out  # refused before it subscribed to anything

@@ -303,9 +303,9 @@ class BagWriter:
         self.storage = storage or Storage(chunk_size=chunk_size)
         chunk_size = self.storage.chunk_size
         self.directory = pathlib.Path(directory)
-        if file_name is None and self.directory.exists() and any(self.directory.iterdir()):
-            raise BagError(f'{self.directory}: exists and is not empty (a bag is never '
-                           'overwritten)')
+        if file_name is None and self.directory.exists():
+            raise BagError(f'{self.directory}: exists (a bag is never written into an '
+                           'existing directory, as rosbag2 refuses one: give a new name)')
         if max_file_bytes < 0 or max_file_duration_ns < 0:
             raise BagError(f'a split after {max_file_bytes} bytes or '
                            f'{max_file_duration_ns * 1e-9:g} s: expected 0 (never) or more')
