@@ -342,3 +342,25 @@ def test_the_black_box_keeps_the_seconds_around_a_lost_reference(
     setpoints = [t for t, _ in found['/scara/reference']]
     assert states[0] <= setpoints[-1] < fired  # the reference stopped before it fired
     assert len(found['/scara/effort_command']) >= 3900  # answered throughout (safe after)
+
+
+@pytest.mark.parametrize('dh, words', [
+    # joint 3's axis tilted 0.3 rad off joint 2's: outside the SCARA class. By hand, z2 at
+    # q = 0 is Rx(pi/2 + 0.3) z = (0, -cos 0.3, -sin 0.3), joint 2's axis z1 = (0, -1, 0)
+    ({'alpha': [1.5707963267948966, 0.3, 0.0, 0.0]},
+     "joint 3 (joint3): its axis (0, -0.955336, -0.29552) is not parallel to joint 2's "
+     '(0, -1, 0)'),
+    # the rail turned along u: two lifts, no planar rail
+    ({'alpha': [0.0, 0.0, 0.0, 0.0]}, '2 prismatic joints run along the revolute axis'),
+])
+def test_an_arm_outside_the_scara_class_is_refused_in_one_line_before_the_suite_runs(
+        tmp_path, dh, words):
+    arm = tmp_path / 'arm.yaml'
+    arm.write_text(yaml.safe_dump({'/**': {'ros__parameters': {'robot': {'dh': dh}}}}))
+    result = subprocess.run([str(LAUNCH), '--params-file', str(arm), '--log-dir',
+                             str(tmp_path / 'logs'), '--duration', '20'],
+                            capture_output=True, text=True, timeout=120)
+    assert result.returncode == 2, result.stdout + result.stderr
+    assert words in result.stderr and 'Traceback' not in result.stdout + result.stderr, \
+        result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1, result.stderr

@@ -13,6 +13,7 @@
       joint_names: [joint1, joint2, joint3, joint4]
       joint_types: [prismatic, revolute, revolute, prismatic]
       dh:
+        convention: standard                 # A_k = Rz(theta) Tz(d) Tx(a) Rx(alpha); or modified (Craig's)
         a: [0.0, 0.400, 0.250, 0.0]          # m
         d: [0.0, 0.2577, 0.0, 0.0]           # m (offset added to b for prismatic joints)
         alpha: [1.5707963267948966, 0.0, 0.0, 0.0]  # rad

@@ -15,10 +15,9 @@ from typing import Any, Mapping
 import numpy as np
 
 from .limits import JointLimits
+from .scara_class import PRISMATIC, REVOLUTE, STANDARD, NotAScara, classify
 
 NUM_JOINTS = 4
-PRISMATIC = 'prismatic'
-REVOLUTE = 'revolute'
 #: The arm this suite models: rail, shoulder, elbow, quill.
 PRRP = (PRISMATIC, REVOLUTE, REVOLUTE, PRISMATIC)
 #: Link twists the closed forms assume (rad).
@@ -47,6 +46,10 @@ class ParameterSpec:
 PARAMETERS: tuple[ParameterSpec, ...] = (
     ParameterSpec('robot.joint_names', 'string[]', 4, 'joint names, joint order'),
     ParameterSpec('robot.joint_types', 'string[]', 4, 'prismatic | revolute per joint'),
+    ParameterSpec('robot.dh.convention', 'string', 0,
+                  'standard (A_k = Rz(theta_k) Tz(d_k) Tx(a_k) Rx(alpha_k)) or modified '
+                  "(Craig's: row k holds a_{k-1}, alpha_{k-1}, d_k, theta_k; A_k = "
+                  'Rx(alpha_{k-1}) Tx(a_{k-1}) Rz(theta_k) Tz(d_k))', required=False),
     ParameterSpec('robot.dh.a', 'double[]', 4, 'DH link lengths a_k (m)'),
     ParameterSpec('robot.dh.d', 'double[]', 4,
                   'DH offsets d_k (m); added to b_k for prismatic joints'),
@@ -82,6 +85,8 @@ PARAMETERS: tuple[ParameterSpec, ...] = (
                   'initial joint positions (m | rad)'),
 )
 _SPEC = {spec.name: spec for spec in PARAMETERS}
+#: The optional parameters whose default is not zeros.
+_DEFAULTS = {'robot.dh.convention': STANDARD}
 
 
 def _frozen(values: Any, shape: tuple[int, ...]) -> np.ndarray:
@@ -119,6 +124,7 @@ class RobotDescription:
 
     joint_names: tuple[str, ...]
     joint_types: tuple[str, ...]
+    dh_convention: str  # 'standard' | 'modified' (core.scara_class)
     dh_a: np.ndarray
     dh_d: np.ndarray
     dh_alpha: np.ndarray
@@ -156,7 +162,8 @@ class RobotDescription:
         params = self.to_parameters()
         for key, value in changes.items():
             params['robot.' + key] = value
-        return from_parameters(params)
+        return from_parameters(params, any_scara=not (
+            self.joint_types == PRRP and self.dh_convention == STANDARD))
 
     def to_parameters(self) -> dict[str, Any]:
         """The flat ROS parameter mapping this description was built from.
@@ -170,6 +177,7 @@ class RobotDescription:
         return {
             'robot.joint_names': list(self.joint_names),
             'robot.joint_types': list(self.joint_types),
+            'robot.dh.convention': self.dh_convention,
             'robot.dh.a': self.dh_a.tolist(),
             'robot.dh.d': self.dh_d.tolist(),
             'robot.dh.alpha': self.dh_alpha.tolist(),
@@ -200,7 +208,7 @@ def _get(params: Mapping[str, Any], name: str) -> Any:
     spec = _SPEC[name]
     if name not in params or params[name] is None:
         if not spec.required:
-            return [0.0] * spec.length
+            return _DEFAULTS.get(name, [0.0] * spec.length)
         raise ConfigError(f'{name}: missing (expected {spec.description})')
     value = params[name]
     if spec.kind == 'string':
@@ -242,10 +250,13 @@ def _check_inertia(name: str, k: int, tensor: np.ndarray) -> None:
             'break the triangle inequality (I1 + I2 >= I3): not a physical body')
 
 
-def from_parameters(params: Mapping[str, Any]) -> RobotDescription:
+def from_parameters(params: Mapping[str, Any], any_scara: bool = False) -> RobotDescription:
     """Validate a flat ``{'robot.x': value}`` mapping into a RobotDescription.
 
-    Raises ConfigError with one line naming the parameter and its value.
+    Raises ConfigError with one line naming the parameter and its value. An arm outside
+    the SCARA class (core.scara_class) is refused naming the joint and why. Within it,
+    the suite's closed forms are still the seed's PRRP: another arm is refused saying
+    so, unless ``any_scara`` (its chain alone: dh, the generic FK and Jacobian).
     """
     unknown = sorted(k for k in params if k.startswith('robot.') and k not in _SPEC)
     if unknown:
@@ -259,14 +270,23 @@ def from_parameters(params: Mapping[str, Any]) -> RobotDescription:
             raise ConfigError(
                 f'robot.joint_types[{k}] = {kind!r}: unknown joint type '
                 f'(expected {PRISMATIC!r} or {REVOLUTE!r})')
-    if tuple(types) != PRRP:
-        raise ConfigError(
-            f'robot.joint_types = {_fmt(types)}: this suite models a PRRP arm '
-            f'({_fmt(list(PRRP))})')
+    convention = _get(params, 'robot.dh.convention')
     a = _get(params, 'robot.dh.a')
     d = _get(params, 'robot.dh.d')
     alpha = _get(params, 'robot.dh.alpha')
     theta = _get(params, 'robot.dh.theta')
+    try:
+        place = classify(types, convention, a, d, alpha, theta, names)
+    except NotAScara as error:
+        raise ConfigError(str(error)) from None
+    if not any_scara and (tuple(types) != PRRP or convention != STANDARD):
+        raise ConfigError(
+            f'robot.joint_types = {_fmt(types)} ({convention} DH): a SCARA of the class '
+            f'(joints {place.arrangement}: R revolute, L lift, P rail), but the kinematics '
+            'and dynamics here are still the seed\'s PRRP closed forms (standard DH, '
+            f'{_fmt(list(PRRP))}); other arms come with issue 35')
+    if any_scara:
+        return _described(params, names, types, convention, a, d, alpha, theta)
     if np.max(np.abs(alpha - np.array(PRRP_ALPHA))) > 1e-9:
         raise ConfigError(
             f'robot.dh.alpha = {_fmt(alpha)}: the PRRP closed forms need '
@@ -279,7 +299,11 @@ def from_parameters(params: Mapping[str, Any]) -> RobotDescription:
     if a[2] + a[3] <= 0.0:
         raise ConfigError(
             f'robot.dh.a = {_fmt(a)}: the forearm length a[2] + a[3] must be > 0')
+    return _described(params, names, types, convention, a, d, alpha, theta)
 
+
+def _described(params, names, types, convention, a, d, alpha, theta) -> RobotDescription:
+    """The rest of the checks (inertias, friction, limits), then the description."""
     mass = _get(params, 'robot.links.mass')
     for k, m in enumerate(mass):
         if m <= 0.0:
@@ -327,7 +351,7 @@ def from_parameters(params: Mapping[str, Any]) -> RobotDescription:
                 f'[{lower[k]}, {upper[k]}]')
 
     return RobotDescription(
-        joint_names=tuple(names), joint_types=tuple(types),
+        joint_names=tuple(names), joint_types=tuple(types), dh_convention=convention,
         dh_a=_frozen(a, (4,)), dh_d=_frozen(d, (4,)),
         dh_alpha=_frozen(alpha, (4,)), dh_theta=_frozen(theta, (4,)),
         base_frame=_get(params, 'robot.base_frame'),

@@ -1,9 +1,12 @@
 """The Pinocchio twin of the robot, built programmatically from the description.
 
-Each DH transform splits as A_k = J_k(q_k) F_k, with J_k = Rz(q_k) (revolute) or
-Tz(q_k) (prismatic) and the fixed part F_k = Rz(theta_k) Tz(d_k) Tx(a_k) Rx(alpha_k)
+Standard DH: each transform splits as A_k = J_k(q_k) F_k, with J_k = Rz(q_k) (revolute)
+or Tz(q_k) (prismatic) and the fixed part F_k = Rz(theta_k) Tz(d_k) Tx(a_k) Rx(alpha_k)
 at the joint's zero (Rz and Tz commute). Joint k sits at DH frame k-1, placed at
 F_{k-1} on joint k-1; link k's body and DH frame k sit at F_k on joint k.
+Modified DH: A_k = B_k J_k(q_k) E_k with B_k = Rx(alpha_{k-1}) Tx(a_{k-1}) and
+E_k = Rz(theta_k) Tz(d_k): joint k is placed at E_{k-1} B_k on joint k-1, and link k's
+body and DH frame k sit at E_k on it.
 Frames ``frame1``..``frame4`` are the DH frames; the tool frame is frame 4.
 """
 from __future__ import annotations
@@ -11,6 +14,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 from scara_description.core.description import REVOLUTE, RobotDescription
+from scara_description.core.scara_class import MODIFIED, rot_x, rot_z, translation
 
 from .dh import dh_transform
 
@@ -23,9 +27,17 @@ def build_pinocchio_model(description: RobotDescription) -> pin.Model:
     """A pin.Model with joints, inertias, limits, gravity and DH frames of the robot."""
     model = pin.Model()
     model.name = 'scara'
+    modified = description.dh_convention == MODIFIED
     parent = 0
-    placement = pin.SE3.Identity()
+    placement = pin.SE3.Identity()  # of the next joint, on its parent
     for k, name in enumerate(description.joint_names):
+        if modified:  # B_k before the joint
+            placement = placement * _se3(rot_x(description.dh_alpha[k])
+                                         @ translation(x=description.dh_a[k]))
+            fixed = _se3(rot_z(description.dh_theta[k]) @ translation(z=description.dh_d[k]))
+        else:
+            fixed = _se3(dh_transform(description.dh_theta[k], description.dh_d[k],
+                                      description.dh_a[k], description.dh_alpha[k]))
         joint = pin.JointModelRZ() if description.joint_types[k] == REVOLUTE \
             else pin.JointModelPZ()
         joint_id = model.addJoint(
@@ -33,8 +45,6 @@ def build_pinocchio_model(description: RobotDescription) -> pin.Model:
             np.array([description.effort_limit[k]]),
             np.array([description.velocity_limit[k]]),
             np.array([description.lower[k]]), np.array([description.upper[k]]))
-        fixed = _se3(dh_transform(description.dh_theta[k], description.dh_d[k],
-                                  description.dh_a[k], description.dh_alpha[k]))
         inertia = pin.Inertia(float(description.mass[k]), np.array(description.com[k]),
                               np.array(description.inertia[k]))
         model.appendBodyToJoint(joint_id, inertia, fixed)
