@@ -19,7 +19,7 @@ def plant_acceleration(robot, q, qd, tau):
     return pin.aba(model, model.createData(), q, qd, tau)
 
 
-@pytest.mark.parametrize('backend', ['closed_form', 'pinocchio'])
+@pytest.mark.parametrize('backend', ['closed_form', 'generated', 'pinocchio'])
 @pytest.mark.parametrize('trial', range(5))
 def test_error_dynamics_are_exact_on_a_perfect_model(backend, trial):
     rng = np.random.default_rng(100 + trial)
@@ -39,7 +39,7 @@ def test_error_dynamics_are_exact_on_a_perfect_model(backend, trial):
     assert not out.saturated.any()
 
 
-@pytest.mark.parametrize('backend', ['closed_form', 'pinocchio'])
+@pytest.mark.parametrize('backend', ['closed_form', 'generated', 'pinocchio'])
 @pytest.mark.parametrize('trial', range(5))
 def test_each_term_is_pinocchios_with_friction(backend, trial):
     """feedforward = rnea(q, qd, qdd_d) + viscous qd + coulomb sign(qd), feedback =

@@ -14,10 +14,11 @@ ROBOT = load_description(str(CONFIG))
 SEED = 4242
 
 
-def random_robot(rng):
-    """The default arm with random physical inertial data: boxes of random size and
-    mass, rotated arbitrarily (products of inertia), centres of mass offset in x, y, z."""
-    params = ROBOT.to_parameters()
+def random_robot(rng, base=None):
+    """The default arm (or ``base``) with random physical inertial data: boxes of random
+    size and mass, rotated arbitrarily (products of inertia), centres of mass offset in
+    x, y, z; gravity in a random direction."""
+    params = (base or ROBOT).to_parameters()
     mass, com, inertia = [], [], []
     for _ in range(4):
         m = rng.uniform(0.2, 5.0)
@@ -33,7 +34,7 @@ def random_robot(rng):
     params['robot.links.com'] = com
     params['robot.links.inertia'] = inertia
     params['robot.gravity'] = list(rng.normal(scale=5.0, size=3))
-    return from_parameters(params)
+    return from_parameters(params, any_scara=base is not None)
 
 
 def random_state(rng):
@@ -120,7 +121,7 @@ def test_design_sanity_figures():
     # M11 = m1 + m2 + m3 + m4 = 5 + 3 + 2 + 0.5 = 10.5 (every link rides on the rail).
     q = [0.08, 0.3, 0.2, 0.05]
     qd, qdd = [0.1, 0.5, -0.3, 0.05], [0.2, 1.0, -1.0, 0.1]
-    for backend in ('closed_form', 'pinocchio'):
+    for backend in ('closed_form', 'generated', 'pinocchio'):
         model = make_dynamics(ROBOT, backend)
         assert model.mass_matrix(q)[0, 0] == pytest.approx(10.5, abs=1e-12)
         np.testing.assert_allclose(model.inverse_dynamics(q, qd, qdd),

@@ -13,7 +13,8 @@ KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'python3-yam
         'pinocchio': 'pinocchio', 'mcap': 'python3-mcap', 'meshcat': 'python3-meshcat',
         'foxglove': 'python3-foxglove-sdk', 'zstandard': 'python3-zstandard',
         'lz4': 'python3-lz4', 'zmq': 'python3-zmq', 'pytest': 'python3-pytest',
-        'matplotlib': 'python3-matplotlib', 'websockets': 'python3-websockets'}
+        'matplotlib': 'python3-matplotlib', 'websockets': 'python3-websockets',
+        'sympy': 'python3-sympy'}
 
 
 def imported_top_levels(package: str) -> set[str]:

@@ -26,7 +26,7 @@ def _request(q, qd, qdd, backend=''):
                                    accelerations=list(qdd), backend=backend)
 
 
-@pytest.mark.parametrize('backend', ['', 'closed_form', 'pinocchio'])
+@pytest.mark.parametrize('backend', ['', 'closed_form', 'generated', 'pinocchio'])
 def test_answers_match_pinocchio(dynamics, backend):
     executor, client, _ = dynamics
     rng = np.random.default_rng(3)

@@ -107,7 +107,7 @@
 #
 # /**/computed_torque_controller:
 #   ros__parameters:
-#     backend: closed_form              # closed_form | pinocchio
+#     backend: closed_form              # closed_form | generated | pinocchio
 #     gains:
 #       kp: [np.float64(400.0), np.float64(400.0), np.float64(400.0), np.float64(400.0)]  # 1/s^2; 4 values, each >= 0; live
 #       kd: [np.float64(40.0), np.float64(40.0), np.float64(40.0), np.float64(40.0)]  # 1/s; 4 values, each >= 0; live
@@ -155,7 +155,7 @@
 #
 # /**/dynamics_server:
 #   ros__parameters:
-#     backend: closed_form              # closed_form | pinocchio
+#     backend: closed_form              # closed_form | generated | pinocchio
 #
 # /**/viewer:
 #   ros__parameters:

@@ -1,12 +1,16 @@
-"""Choosing a dynamics backend by name: ``closed_form`` or ``pinocchio``."""
+"""Choosing a dynamics backend by name: ``closed_form`` (the seed's hand-derived model),
+``generated`` (the Euler-Lagrange model derived from the description by sympy, compiled
+once per description) or ``pinocchio``."""
 from __future__ import annotations
 
 from scara_description.core.description import RobotDescription
 
 from .closed_form import ClosedFormDynamics
+from .generated import GeneratedDynamics
 from .pinocchio_dynamics import PinocchioDynamics
 
-BACKENDS = {'closed_form': ClosedFormDynamics, 'pinocchio': PinocchioDynamics}
+BACKENDS = {'closed_form': ClosedFormDynamics, 'generated': GeneratedDynamics,
+            'pinocchio': PinocchioDynamics}
 
 
 def make_dynamics(description: RobotDescription, backend: str = 'closed_form'):

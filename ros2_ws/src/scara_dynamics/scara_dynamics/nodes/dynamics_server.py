@@ -27,7 +27,8 @@ class DynamicsServer(Node):
     def __init__(self, **options) -> None:  # options: rclpy Node's (context, ...)
         super().__init__('dynamics_server', **options)
         self.description = declare_robot(self)
-        self.models = {name: make_dynamics(self.description, name) for name in BACKENDS}
+        # built on first use: the generated model is compiled then (~0.6 s), not at start
+        self.models = dict.fromkeys(BACKENDS)
         self.backend = declare(self, DYNAMICS_SERVER['backend'])
         self.diagnostics = Diagnostics(self)
         stats = ServiceStats('compute_dynamics')
@@ -38,9 +39,8 @@ class DynamicsServer(Node):
     def on_dynamics(self, request: ComputeDynamics.Request,
                     response: ComputeDynamics.Response):
         backend = request.backend or self.backend
-        model = self.models.get(backend)
         try:
-            if model is None:
+            if backend not in self.models:
                 raise InputError(f'backend {backend!r}: unknown (expected '
                                  f'{" | ".join(sorted(self.models))})')
             q = joint_vector(request.positions, 'positions')
@@ -49,6 +49,9 @@ class DynamicsServer(Node):
         except InputError as error:
             response.success, response.message = False, str(error)
             return response
+        model = self.models[backend]
+        if model is None:
+            model = self.models[backend] = make_dynamics(self.description, backend)
         mass = model.mass_matrix(q)
         coriolis = model.coriolis(q, qd)
         gravity = model.gravity(q)
