@@ -83,6 +83,12 @@ def standard_product(robot, q):
     return total
 
 
+def pinocchio_twin(robot):
+    """(model, data, the tool frame's id) of the robot's Pinocchio twin."""
+    model = build_pinocchio_model(robot)
+    return model, model.createData(), model.getFrameId(robot.tool_frame)
+
+
 def random_q(robot, rng):
     return rng.uniform(robot.lower, robot.upper)
 
@@ -98,9 +104,7 @@ def test_an_arm_of_the_class_is_placed_in_it(name, robot, arrangement):
 
 @pytest.mark.parametrize('name, robot, arrangement', ARMS, ids=[a[0] for a in ARMS])
 def test_fk_is_the_product_of_the_dh_matrices_and_pinocchios(name, robot, arrangement):
-    model = build_pinocchio_model(robot)
-    data = model.createData()
-    tool = model.getFrameId(robot.tool_frame)
+    model, data, tool = pinocchio_twin(robot)
     rng = np.random.default_rng(35)
     for _ in range(100):
         q = random_q(robot, rng)
@@ -115,9 +119,7 @@ def test_fk_is_the_product_of_the_dh_matrices_and_pinocchios(name, robot, arrang
 
 @pytest.mark.parametrize('name, robot, arrangement', ARMS, ids=[a[0] for a in ARMS])
 def test_the_chain_jacobian_is_pinocchios_and_a_finite_difference(name, robot, arrangement):
-    model = build_pinocchio_model(robot)
-    data = model.createData()
-    tool = model.getFrameId(robot.tool_frame)
+    model, data, tool = pinocchio_twin(robot)
     rng = np.random.default_rng(36)
     h = 1e-6
     for _ in range(50):
