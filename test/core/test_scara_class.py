@@ -295,3 +295,41 @@ def test_a_pose_out_of_reach_has_no_solution():
             axis, axis)
         tilted[:3, :3] = tilt @ tilted[:3, :3]  # a turn about an axis that is not u
         assert inverse_all(robot, tilted) == []
+
+
+def test_the_singularity_measures_are_the_seeds_closed_forms_there():
+    from scara_kinematics.core import jacobian as closed
+    from scara_kinematics.core.singularity import SingularityMeasures
+
+    measures = SingularityMeasures(SEED)
+    model = kinematic_model(SEED)
+    assert measures.largest == pytest.approx(SEED.dh_a[1], rel=1e-12)  # a2, at theta2 = 90
+    for q in np.random.default_rng(40).uniform(SEED.lower, SEED.upper, size=(200, 4)):
+        assert measures.manipulability(q) == pytest.approx(closed.manipulability(model, q),
+                                                           rel=1e-9, abs=1e-15)
+        assert measures.condition_number(q) == pytest.approx(
+            closed.condition_number(model, q), rel=1e-7)
+        for threshold in (0.05, 0.3):
+            assert measures.near_singular(q, threshold) == closed.near_singular(
+                model, q, threshold)
+
+
+@pytest.mark.parametrize('name, robot, arrangement', ARMS[1:], ids=[a[0] for a in ARMS[1:]])
+def test_a_3r_arms_determinant_is_l1_l2_sin_elbow(name, robot, arrangement):
+    """By hand, the planar 3R with a lift: |det Jr| = l1 l2 |sin(elbow)|, l1 and l2 the
+    distances between the revolute axes seen along u, the elbow the turn of the second
+    link from the line of the first; largest l1 l2, and the branch point is singular."""
+    from scara_kinematics.core.dh import joint_frames
+    from scara_kinematics.core.singularity import SingularityMeasures
+
+    measures = SingularityMeasures(robot)
+    u = robot_u(robot)
+    a, b, c = [k for k, r in enumerate(arrangement) if r == 'R']
+    for q in np.random.default_rng(41).uniform(robot.lower, robot.upper, size=(100, 4)):
+        frames = joint_frames(robot, q)
+        pa, pb, pc = (frames[k][:3, 3] - (frames[k][:3, 3] @ u) * u for k in (a, b, c))
+        first, second = pb - pa, pc - pb
+        l1, l2 = np.linalg.norm(first), np.linalg.norm(second)
+        sine = np.cross(first, second) @ u / (l1 * l2)
+        assert measures.manipulability(q) == pytest.approx(l1 * l2 * abs(sine), abs=1e-12)
+    assert measures.largest == pytest.approx(l1 * l2, rel=1e-3)  # (a 5-degree grid)
