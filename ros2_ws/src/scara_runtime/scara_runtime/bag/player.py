@@ -253,7 +253,8 @@ class BagPlayer(Node):
             self.played += ran
         if self.clock_pub is not None and self.next_clock_ns is not None \
                 and now_ns >= self.next_clock_ns and not self.playback.paused:
-            self._publish_clock(self.playback.bag_ns(now_ns))
+            # never past the bag's end: a late wake would put /clock after its last message
+            self._publish_clock(min(self.playback.bag_ns(now_ns), self.last_ns))
             self.next_clock_ns += int(1e9 / self.args.clock)
             if self.next_clock_ns < now_ns:
                 self.next_clock_ns = now_ns + int(1e9 / self.args.clock)
