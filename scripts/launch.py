@@ -348,16 +348,20 @@ class Launcher:
         return found
 
     @staticmethod
-    def fired(logs, relayed: dict) -> list[str]:
-        """The black box's lines not yet relayed (which status fired, where its bag is)."""
+    def fired(logs, read: dict) -> list[str]:
+        """The black box's lines written since the last look (which status fired, where its
+        bag is); ``read``: each log's bytes already looked at (whole lines only)."""
         found = []
         for log in logs:
             if not log.exists():
                 continue
-            lines = [x.split(']: ', 1)[1] for x in log.read_text(errors='replace').splitlines()
-                     if ']: black box: ' in x]
-            found += lines[relayed.get(log, 0):]
-            relayed[log] = len(lines)
+            with open(log, 'rb') as stream:
+                stream.seek(read.get(log, 0))
+                text = stream.read()
+            whole = text[:text.rfind(b'\n') + 1]
+            read[log] = read.get(log, 0) + len(whole)
+            found += [x.split(']: ', 1)[1] for x in whole.decode(errors='replace').splitlines()
+                      if ']: black box: ' in x]
         return found
 
     @staticmethod
@@ -448,7 +452,7 @@ class Launcher:
         urls = ({'[viewer] the arm live: '} if args.view else set()) | (
             {'[foxglove_bridge] Foxglove: '} if args.foxglove else set())
         relayed: set = set()
-        fired: dict = {}  # log: black box lines relayed
+        fired: dict = {}  # log: its bytes looked at for black box lines
         if self.black_box is not None:
             logs.append(self.log_dir / 'black_box.log')
         notices_until = time.monotonic() + WAIT_NOTICES_S

@@ -103,7 +103,8 @@ class RawTopics:
         self.refused: set[str] = set()  # named once, never looked at again
         self.read_msg = share_msg_reader(os.environ.get('AMENT_PREFIX_PATH', '').split(':'))
         self.subscriptions: dict[str, object] = {}
-        self.in_process: dict[str, tuple] = {}  # topic: (qos, type, callback), fed in-process
+        # topic: (qos, type, callback, publishers seen), fed in-process
+        self.in_process: dict[str, tuple] = {}
         self.unnamed: dict[str, tuple[str, float]] = {}  # topic: (its line, since when)
         # the graph is looked at on the steady clock: under simulated time a paused clock
         # would hide new topics, and one flat out would ask the graph many times a second
@@ -130,9 +131,12 @@ class RawTopics:
         node = self.node
         for topic, (head, since) in list(self.unnamed.items()):
             self._say(topic, head, node.get_publishers_info_by_topic(topic), since)
-        for topic, (qos, message_type, callback) in list(self.in_process.items()):
+        for topic, (qos, message_type, callback, count) in list(self.in_process.items()):
+            if node.count_publishers(topic) == count:  # (the cheap look, on the loop's
+                continue                               # executor when hosted)
             publishers = node.get_publishers_info_by_topic(topic)
             if all_hosted(topic, publishers):
+                self.in_process[topic] = (qos, message_type, callback, len(publishers))
                 continue
             # a publisher outside the process: the topic is taken over DDS from now on
             detach_raw(topic, callback)
@@ -177,7 +181,7 @@ class RawTopics:
             callback = self.on_topic(found)
             if attach_raw(node, topic, message_type, publishers, callback):
                 self.subscriptions[topic] = None  # its publishers are hosted beside us
-                self.in_process[topic] = (qos, message_type, callback)
+                self.in_process[topic] = (qos, message_type, callback, len(publishers))
                 self._say(topic, f'{self.doing} {topic} ({type_name}) in-process', publishers)
                 continue
             self.subscriptions[topic] = node.create_subscription(
