@@ -34,7 +34,7 @@ def random_robot(rng, base=None):
     params['robot.links.com'] = com
     params['robot.links.inertia'] = inertia
     params['robot.gravity'] = list(rng.normal(scale=5.0, size=3))
-    return from_parameters(params, any_scara=base is not None)
+    return from_parameters(params)
 
 
 def random_state(rng):

@@ -103,3 +103,27 @@ def test_a_description_of_the_same_arm_shares_the_compiled_model():
     assert first._mass is again._mass  # limits are not in the model: compiled once
     other = GeneratedDynamics(robot.replace(**{'links.mass': [1.0, 2.0, 3.0, 4.0]}))
     assert other._mass is not first._mass  # the inertial set is
+
+
+@pytest.mark.parametrize('name, base, arrangement', ARMS, ids=[a[0] for a in ARMS])
+def test_the_laws_fused_products_are_m_qdd_plus_bias_and_m_v(name, base, arrangement):
+    """law_terms (what the controller calls on floats) against Pinocchio's RNEA and CRBA."""
+    rng = np.random.default_rng(len(name) + 70)
+    robot = random_robot(rng, base) if arrangement != 'PRRL' else random_robot(rng)
+    generated = GeneratedDynamics(robot)
+    model = build_pinocchio_model(robot)
+    data = model.createData()
+    for _ in range(20):
+        q, qd, qdd = state(robot, rng)
+        v = rng.normal(size=4)
+        feedforward, feedback = generated.law_terms(list(q), list(qd), list(qdd), list(v))
+        close(feedforward, pin.rnea(model, data, q, qd, qdd))
+        close(feedback, pin.crba(model, data, q) @ v)
+
+
+def test_the_closed_form_backend_of_another_arm_is_its_generated_model():
+    from scara_dynamics.core.backends import make_dynamics
+
+    assert isinstance(make_dynamics(ARMS[0][1], 'closed_form'), ClosedFormDynamics)
+    for name, robot, _ in OTHERS:
+        assert isinstance(make_dynamics(robot, 'closed_form'), GeneratedDynamics), name

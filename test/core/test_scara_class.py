@@ -30,7 +30,7 @@ def arm(types, a, d, alpha, theta, convention='standard', **more):
                    'robot.limits.lower': [-2.0 if t == 'revolute' else 0.0 for t in types],
                    'robot.limits.upper': [2.0 if t == 'revolute' else 0.3 for t in types],
                    'robot.initial_positions': [0.0] * 4, **more})
-    return from_parameters(params, any_scara=True)
+    return from_parameters(params)
 
 
 #: (name, arm, its arrangement: R revolute, L lift, P rail)
@@ -150,7 +150,7 @@ def refused(words, **changes):
     params = SEED.to_parameters()
     params.update(changes)
     with pytest.raises(ConfigError) as error:
-        from_parameters(params, any_scara=True)
+        from_parameters(params)
     assert words in str(error.value), str(error.value)
     assert '\n' not in str(error.value)
     return str(error.value)
@@ -177,12 +177,11 @@ def test_an_arm_outside_the_class_is_refused_naming_the_joint_and_why():
             **{'robot.dh.convention': 'craig'})
 
 
-def test_another_arm_of_the_class_is_refused_where_the_suite_would_run_it():
-    params = ARMS[1][1].to_parameters()
-    with pytest.raises(ConfigError) as error:
-        from_parameters(params)
-    line = str(error.value)
-    assert 'a SCARA of the class (joints RRLR' in line and 'issue 35' in line, line
+def test_every_arm_of_the_class_is_accepted_and_only_the_seeds_shape_takes_its_closed_forms():
+    for name, robot, _ in ARMS:
+        again = from_parameters(robot.to_parameters())
+        assert again.seed_shaped == (name == 'seed PRRP'), name
+        assert (kinematic_model(again).chain is None) == again.seed_shaped, name
 
 
 def robot_u(robot):

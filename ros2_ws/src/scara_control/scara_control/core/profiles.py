@@ -7,7 +7,8 @@
   then the same quintic along straight lines in tool coordinates through the others,
   solved by the analytic IK; the elbow branch is kept continuous (the solution
   nearest the previous sample), qd = Jr^-1 xd and qdd = Jr^-1 (xdd - Jr' qd) with Jr
-  the (vx, vy, vz, wy) rows of the Jacobian and wy = -gamma';
+  the task rows (xdot, ydot, zdot, gamma dot) of the Jacobian (jacobian.task_jacobian:
+  on the seed (vx, vy, vz, -wy); on any other arm gamma is its turn about u);
 - ``excitation``: the finite Fourier series of core.excitation (for identification),
   reached from q0 by a quintic, then repeated; periodic, at rest at each period's ends;
 - ``hold``: q0 at rest.
@@ -25,14 +26,13 @@ from scara_description.core.description import RobotDescription
 from scara_description.core.limits import LIMIT_TOLERANCE
 from scara_kinematics.core.forward import forward
 from scara_kinematics.core.inverse import joint_distance, solve_position_gamma
-from scara_kinematics.core.jacobian import TASK_ROWS, jacobian, jacobian_dot
+from scara_kinematics.core.jacobian import task_jacobian, task_jacobian_dot
 from scara_kinematics.core.model import kinematic_model
 
 from .excitation import DEFAULT_ACCELERATION, ExcitationError, excitation_series
 
 PROFILES = ('sine', 'quintic', 'cartesian', 'excitation', 'hold')
 _ZERO = np.zeros(4)
-_TASK_ROWS = list(TASK_ROWS)  # built once: the cartesian profile samples at 1 kHz
 
 
 class ProfileError(ValueError):
@@ -171,16 +171,14 @@ class CartesianProfile:
                                f'{t:.3f} s is out of reach by {excess:.3g} m')
         q = min(solutions, key=lambda s: joint_distance(self.model, s, self.previous))
         self.previous = q
-        jr = jacobian(self.model, q)[_TASK_ROWS]
-        task_velocity = np.array([xd[0], xd[1], xd[2], -xd[3]])
-        task_acceleration = np.array([xdd[0], xdd[1], xdd[2], -xdd[3]])
+        jr = task_jacobian(self.model, q)
         try:
-            qd = np.linalg.solve(jr, task_velocity)
-            jr_dot = jacobian_dot(self.model, q, qd)[_TASK_ROWS]
-            qdd = np.linalg.solve(jr, task_acceleration - jr_dot @ qd)
+            qd = np.linalg.solve(jr, xd)
+            qdd = np.linalg.solve(jr, xdd - task_jacobian_dot(self.model, q, qd) @ qd)
         except np.linalg.LinAlgError:
-            raise ProfileError(f'cartesian: singular arm (sin theta2 = 0) at t = {t:.3f} s, '
-                               f'q = {np.round(q, 6).tolist()}') from None
+            raise ProfileError(f'cartesian: singular arm (its planar arm stretched or '
+                               f'folded) at t = {t:.3f} s, q = {np.round(q, 6).tolist()}'
+                               ) from None
         return q, qd, qdd
 
 

@@ -20,7 +20,7 @@ from .scara_class import PRISMATIC, REVOLUTE, STANDARD, NotAScara, classify
 NUM_JOINTS = 4
 #: The arm this suite models: rail, shoulder, elbow, quill.
 PRRP = (PRISMATIC, REVOLUTE, REVOLUTE, PRISMATIC)
-#: Link twists the closed forms assume (rad).
+#: Link twists the seed's closed forms assume (rad).
 PRRP_ALPHA = (math.pi / 2, 0.0, 0.0, 0.0)
 _ANGLE_TOL = 1e-12
 
@@ -115,7 +115,8 @@ def inertia_matrix(ixx: float, iyy: float, izz: float,
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class RobotDescription:
-    """The PRRP SCARA, validated, in SI units; arrays are read-only.
+    """A SCARA of the class (core.scara_class), validated, in SI units; arrays are
+    read-only.
 
     Inertial data are held in DH frame k: ``com[k]`` (m) and ``inertia[k]``
     (3x3 about the centre of mass, kg*m^2), already moved from the link frame
@@ -143,6 +144,11 @@ class RobotDescription:
     effort_limit: np.ndarray
     initial_positions: np.ndarray
 
+    @functools.cached_property
+    def seed_shaped(self) -> bool:
+        """The seed's closed forms hold for this arm (``seed_shaped``)."""
+        return seed_shaped(self)
+
     @property
     def is_revolute(self) -> np.ndarray:
         """Boolean mask of the revolute joints, joint order."""
@@ -162,8 +168,7 @@ class RobotDescription:
         params = self.to_parameters()
         for key, value in changes.items():
             params['robot.' + key] = value
-        return from_parameters(params, any_scara=not (
-            self.joint_types == PRRP and self.dh_convention == STANDARD))
+        return from_parameters(params)
 
     def to_parameters(self) -> dict[str, Any]:
         """The flat ROS parameter mapping this description was built from.
@@ -250,13 +255,12 @@ def _check_inertia(name: str, k: int, tensor: np.ndarray) -> None:
             'break the triangle inequality (I1 + I2 >= I3): not a physical body')
 
 
-def from_parameters(params: Mapping[str, Any], any_scara: bool = False) -> RobotDescription:
+def from_parameters(params: Mapping[str, Any]) -> RobotDescription:
     """Validate a flat ``{'robot.x': value}`` mapping into a RobotDescription.
 
     Raises ConfigError with one line naming the parameter and its value. An arm outside
-    the SCARA class (core.scara_class) is refused naming the joint and why. Within it,
-    the suite's closed forms are still the seed's PRRP: another arm is refused saying
-    so, unless ``any_scara`` (its chain alone: dh, the generic FK and Jacobian).
+    the SCARA class (core.scara_class) is refused naming the joint and why; every arm of
+    the class is accepted.
     """
     unknown = sorted(k for k in params if k.startswith('robot.') and k not in _SPEC)
     if unknown:
@@ -276,30 +280,22 @@ def from_parameters(params: Mapping[str, Any], any_scara: bool = False) -> Robot
     alpha = _get(params, 'robot.dh.alpha')
     theta = _get(params, 'robot.dh.theta')
     try:
-        place = classify(types, convention, a, d, alpha, theta, names)
+        classify(types, convention, a, d, alpha, theta, names)
     except NotAScara as error:
         raise ConfigError(str(error)) from None
-    if not any_scara and (tuple(types) != PRRP or convention != STANDARD):
-        raise ConfigError(
-            f'robot.joint_types = {_fmt(types)} ({convention} DH): a SCARA of the class '
-            f'(joints {place.arrangement}: R revolute, L lift, P rail), but the kinematics '
-            'and dynamics here are still the seed\'s PRRP closed forms (standard DH, '
-            f'{_fmt(list(PRRP))}); other arms come with issue 35')
-    if any_scara:
-        return _described(params, names, types, convention, a, d, alpha, theta)
-    if np.max(np.abs(alpha - np.array(PRRP_ALPHA))) > 1e-9:
-        raise ConfigError(
-            f'robot.dh.alpha = {_fmt(alpha)}: the PRRP closed forms need '
-            '[pi/2, 0, 0, 0]')
-    if abs(theta[0]) > _ANGLE_TOL or abs(theta[3]) > _ANGLE_TOL:
-        raise ConfigError(
-            f'robot.dh.theta = {_fmt(theta)}: the prismatic joints 1 and 4 need theta 0')
-    if a[1] <= 0.0:
-        raise ConfigError(f'robot.dh.a[1] = {a[1]}: the upper arm length must be > 0')
-    if a[2] + a[3] <= 0.0:
-        raise ConfigError(
-            f'robot.dh.a = {_fmt(a)}: the forearm length a[2] + a[3] must be > 0')
     return _described(params, names, types, convention, a, d, alpha, theta)
+
+
+def seed_shaped(description: 'RobotDescription') -> bool:
+    """True when the seed's hand-derived closed forms hold for the arm: a PRRP in
+    standard DH with alpha = [pi/2, 0, 0, 0], theta_1 = theta_4 = 0, a2 > 0 and a
+    forearm a3 + a4 > 0. Every other arm of the class takes the chain's routes
+    (scara_kinematics.core.chain_kinematics, scara_dynamics.core.generated)."""
+    d = description
+    return (d.joint_types == PRRP and d.dh_convention == STANDARD
+            and float(np.max(np.abs(d.dh_alpha - np.array(PRRP_ALPHA)))) <= 1e-9
+            and abs(d.dh_theta[0]) <= _ANGLE_TOL and abs(d.dh_theta[3]) <= _ANGLE_TOL
+            and d.dh_a[1] > 0.0 and d.dh_a[2] + d.dh_a[3] > 0.0)
 
 
 def _described(params, names, types, convention, a, d, alpha, theta) -> RobotDescription:

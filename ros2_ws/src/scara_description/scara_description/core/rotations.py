@@ -62,3 +62,27 @@ def wrap_angle(angle: float) -> float:
     """Angle wrapped into (-pi, pi]."""
     wrapped = math.remainder(angle, 2.0 * math.pi)
     return math.pi if wrapped == -math.pi else wrapped
+
+
+def rotation_quaternion(rotation) -> tuple[float, float, float, float]:
+    """Unit quaternion (x, y, z, w) of a rotation matrix, w >= 0 (Shepperd's method: the
+    largest of the four squares is taken first, so no division by a small number)."""
+    r = np.asarray(rotation, dtype=float)
+    trace = r[0, 0] + r[1, 1] + r[2, 2]
+    squares = (trace, r[0, 0], r[1, 1], r[2, 2])
+    k = int(np.argmax(squares))
+    if k == 0:
+        s = 2.0 * math.sqrt(max(1.0 + trace, 0.0))
+        q = (r[2, 1] - r[1, 2]) / s, (r[0, 2] - r[2, 0]) / s, (r[1, 0] - r[0, 1]) / s, s / 4
+    elif k == 1:
+        s = 2.0 * math.sqrt(max(1.0 + r[0, 0] - r[1, 1] - r[2, 2], 0.0))
+        q = s / 4, (r[0, 1] + r[1, 0]) / s, (r[0, 2] + r[2, 0]) / s, (r[2, 1] - r[1, 2]) / s
+    elif k == 2:
+        s = 2.0 * math.sqrt(max(1.0 + r[1, 1] - r[0, 0] - r[2, 2], 0.0))
+        q = (r[0, 1] + r[1, 0]) / s, s / 4, (r[1, 2] + r[2, 1]) / s, (r[0, 2] - r[2, 0]) / s
+    else:
+        s = 2.0 * math.sqrt(max(1.0 + r[2, 2] - r[0, 0] - r[1, 1], 0.0))
+        q = (r[0, 2] + r[2, 0]) / s, (r[1, 2] + r[2, 1]) / s, s / 4, (r[1, 0] - r[0, 1]) / s
+    sign = -1.0 if q[3] < 0.0 else 1.0
+    norm = math.sqrt(sum(v * v for v in q))
+    return tuple(float(sign * v / norm) for v in q)

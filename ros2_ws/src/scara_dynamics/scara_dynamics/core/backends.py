@@ -1,6 +1,7 @@
-"""Choosing a dynamics backend by name: ``closed_form`` (the seed's hand-derived model),
-``generated`` (the Euler-Lagrange model derived from the description by sympy, compiled
-once per description) or ``pinocchio``."""
+"""Choosing a dynamics backend by name: ``closed_form`` (the closed-form Euler-Lagrange
+model: the seed's hand-derived one, or for any other arm the one generated from its
+description), ``generated`` (the model derived from the description by sympy, compiled
+once per description, on every arm) or ``pinocchio``."""
 from __future__ import annotations
 
 from scara_description.core.description import RobotDescription
@@ -20,4 +21,6 @@ def make_dynamics(description: RobotDescription, backend: str = 'closed_form'):
     except KeyError:
         raise ValueError(f'unknown backend {backend!r} (expected one of '
                          f'{", ".join(sorted(BACKENDS))})') from None
+    if cls is ClosedFormDynamics and not description.seed_shaped:
+        cls = GeneratedDynamics  # the hand-derived model holds for the seed's PRRP alone
     return cls(description)

@@ -44,10 +44,7 @@ def _number(value: float):
 
 
 def _cos_sin(angle):
-    if isinstance(angle, (int, float)):  # a constant of the table
-        return _number(math.cos(angle)), _number(math.sin(angle))
-    sp = _sympy()
-    return sp.cos(angle), sp.sin(angle)
+    return _number(math.cos(angle)), _number(math.sin(angle))
 
 
 def _rx(alpha):
@@ -55,8 +52,7 @@ def _rx(alpha):
     return _sympy().Matrix([[1, 0, 0, 0], [0, c, -s, 0], [0, s, c, 0], [0, 0, 0, 1]])
 
 
-def _rz(theta):
-    c, s = _cos_sin(theta)
+def _rz(c, s):
     return _sympy().Matrix([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
 
 
@@ -64,28 +60,67 @@ def _move(x=0, y=0, z=0):
     return _sympy().Matrix([[1, 0, 0, x], [0, 1, 0, y], [0, 0, 1, z], [0, 0, 0, 1]])
 
 
+class _Symbols:
+    """q, qd and, for each revolute joint k, c_k = cos q_k and s_k = sin q_k: the model is a
+    polynomial in them (and in the prismatic q_k), reduced by s_k^2 = 1 - c_k^2."""
+
+    def __init__(self, description: RobotDescription) -> None:
+        sp = _sympy()
+        self.q = sp.symbols('q1:5', real=True)
+        self.qd = sp.symbols('qd1:5', real=True)
+        self.revolute = [k for k in range(4) if description.joint_types[k] == REVOLUTE]
+        self.c = {k: sp.Symbol(f'c{k + 1}', real=True) for k in self.revolute}
+        self.s = {k: sp.Symbol(f's{k + 1}', real=True) for k in self.revolute}
+
+    def reduce(self, expression, tolerance: float = 1e-13):
+        """Expanded, s_k^2 -> 1 - c_k^2, terms below ``tolerance`` of the largest dropped
+        (the 1e-17 left of a cos(pi/2) the table's numbers carry)."""
+        sp = _sympy()
+        expression = sp.expand(expression)
+        for k in self.revolute:
+            s, c = self.s[k], self.c[k]
+            expression = sp.expand(expression.replace(
+                lambda e: e.is_Pow and e.base == s and e.exp >= 2,
+                lambda e: s ** (e.exp % 2) * (1 - c * c) ** (e.exp // 2)))
+        terms = sp.Add.make_args(expression)
+        largest = max((abs(float(t.as_coeff_Mul()[0])) for t in terms), default=0.0)
+        kept = [t for t in terms if abs(float(t.as_coeff_Mul()[0])) > tolerance * largest]
+        return sp.Add(*kept)
+
+    def diff(self, expression, k: int):
+        """d/dq_k: through c_k and s_k for a revolute joint (dc = -s dq, ds = c dq)."""
+        if k in self.c:
+            c, s = self.c[k], self.s[k]
+            return self.reduce(-s * expression.diff(c) + c * expression.diff(s))
+        return self.reduce(expression.diff(self.q[k]))
+
+
 def derive(description: RobotDescription):
-    """(q, qd, M, C qd, g) as sympy expressions of q = q1..q4, qd = qd1..qd4."""
+    """(symbols, M, C qd, g): polynomials in c_k, s_k of the revolute joints, the prismatic
+    q_k and qd (the _Symbols of the description)."""
     sp = _sympy()
-    q = sp.symbols('q1:5', real=True)
-    qd = sp.symbols('qd1:5', real=True)
+    symbols = _Symbols(description)
+    q = symbols.q
     modified = description.dh_convention == MODIFIED
     current = sp.eye(4)
     axes = []  # joint k's axis in frame 0, for the links after it
     links = []
     for k in range(4):
         revolute = description.joint_types[k] == REVOLUTE
-        theta = (_number(description.dh_theta[k]) + q[k] if revolute
-                 else float(description.dh_theta[k]))
+        # Rz(theta_k + q_k) = Rz(theta_k) Rz(q_k): the table's angle, then the joint's
+        turn = _rz(*_cos_sin(float(description.dh_theta[k])))
+        if revolute:
+            turn = turn * _rz(symbols.c[k], symbols.s[k])
         d = _number(description.dh_d[k]) + (0 if revolute else q[k])
         a, alpha = _number(description.dh_a[k]), float(description.dh_alpha[k])
         if modified:
             current = current * _rx(alpha) * _move(x=a)
             axes.append(current[:3, 2] if revolute else None)
-            current = current * _rz(theta) * _move(z=d)
+            current = current * turn * _move(z=d)
         else:
             axes.append(current[:3, 2] if revolute else None)
-            current = current * _rz(theta) * _move(z=d) * _move(x=a) * _rx(alpha)
+            current = current * turn * _move(z=d) * _move(x=a) * _rx(alpha)
+        current = current.applyfunc(symbols.reduce)
         links.append(current)
     gravity = sp.Matrix([_number(v) for v in description.gravity])
     mass_matrix = sp.zeros(4, 4)
@@ -94,7 +129,8 @@ def derive(description: RobotDescription):
         rotation = transform[:3, :3]
         centre = rotation * sp.Matrix([_number(v) for v in description.com[k]]) \
             + transform[:3, 3]
-        jv = centre.jacobian(q)
+        jv = sp.Matrix.hstack(*[centre.applyfunc(lambda e, j=j: symbols.diff(e, j))
+                                for j in range(4)])
         jw = sp.zeros(3, 4)
         for j in range(k + 1):
             if axes[j] is not None:
@@ -104,12 +140,42 @@ def derive(description: RobotDescription):
         mass = _number(description.mass[k])
         mass_matrix += mass * jv.T * jv + jw.T * inertia * jw
         gravity_torque += -mass * jv.T * gravity
-    derivatives = [mass_matrix.diff(q[j]) for j in range(4)]
-    velocity = sp.Matrix(qd)
-    rate = sum((derivatives[j] * qd[j] for j in range(4)), sp.zeros(4, 4))
+    mass_matrix = mass_matrix.applyfunc(symbols.reduce)
+    gravity_torque = gravity_torque.applyfunc(symbols.reduce)
+    derivatives = [mass_matrix.applyfunc(lambda e, j=j: symbols.diff(e, j)) for j in range(4)]
+    velocity = sp.Matrix(symbols.qd)
+    rate = sum((derivatives[j] * symbols.qd[j] for j in range(4)), sp.zeros(4, 4))
     coriolis = rate * velocity - sp.Matrix(
         [(velocity.T * derivatives[i] * velocity)[0] / 2 for i in range(4)])
-    return q, qd, mass_matrix, coriolis, gravity_torque
+    return symbols, mass_matrix, coriolis.applyfunc(symbols.reduce), gravity_torque
+
+
+def _function(symbols: _Symbols, arguments: tuple[str, ...], outputs, shape: str):
+    """Python source of f(*arguments) -> outputs (sympy expressions), common subexpressions
+    shared, the cosines and sines of the revolute joints taken once: plain float arithmetic
+    (on 4 values it costs less than numpy's calls). ``shape``: 'lists' returns lists of the
+    output groups, 'flat' one list."""
+    sp = _sympy()
+    flat = [e for group in outputs for e in group]
+    assignments, reduced = sp.cse(flat, symbols=sp.numbered_symbols('t'), order='none')
+    lines = [f'def generated({", ".join(arguments)}):']
+    names = {'q': symbols.q, 'qd': symbols.qd}
+    for name in arguments:
+        variables = names.get(name) or sp.symbols(f'{name}1:5', real=True)
+        lines.append(f'    {", ".join(map(str, variables))}, = {name}')
+    for k in symbols.revolute:
+        lines.append(f'    c{k + 1} = cos(q{k + 1}); s{k + 1} = sin(q{k + 1})')
+    for symbol, expression in assignments:
+        lines.append(f'    {symbol} = {sp.pycode(expression, fully_qualified_modules=False)}')
+    code = [sp.pycode(e, fully_qualified_modules=False) for e in reduced]
+    groups, at = [], 0
+    for group in outputs:
+        groups.append('[' + ', '.join(code[at:at + len(group)]) + ']')
+        at += len(group)
+    lines.append('    return ' + (', '.join(groups) if shape == 'lists' else groups[0]))
+    namespace = {'cos': math.cos, 'sin': math.sin}
+    exec('\n'.join(lines), namespace)  # the source is ours: printed by sympy from the model
+    return namespace['generated']
 
 
 def _key(description: RobotDescription) -> str:
@@ -129,10 +195,18 @@ def _compiled(description: RobotDescription) -> tuple:
     key = _key(description)
     if key not in _COMPILED:
         sp = _sympy()
-        q, qd, mass_matrix, coriolis, gravity = derive(description)
-        _COMPILED[key] = (sp.lambdify([q], mass_matrix, 'numpy', cse=True),
-                          sp.lambdify([q, qd], coriolis, 'numpy', cse=True),
-                          sp.lambdify([q], gravity, 'numpy', cse=True))
+        symbols, mass_matrix, coriolis, gravity = derive(description)
+        qdd = sp.Matrix(sp.symbols('qdd1:5', real=True))
+        v = sp.Matrix(sp.symbols('v1:5', real=True))
+        # the computed-torque law's two products with M, as closed_form.law_terms
+        feedforward = mass_matrix * qdd + coriolis + gravity
+        feedback = mass_matrix * v
+        _COMPILED[key] = (
+            _function(symbols, ('q',), [list(mass_matrix)], 'flat'),
+            _function(symbols, ('q', 'qd'), [list(coriolis)], 'flat'),
+            _function(symbols, ('q',), [list(gravity)], 'flat'),
+            _function(symbols, ('q', 'qd', 'qdd', 'v'), [list(feedforward), list(feedback)],
+                      'lists'))
     return _COMPILED[key]
 
 
@@ -144,17 +218,21 @@ class GeneratedDynamics:
 
     def __init__(self, description: RobotDescription) -> None:
         self.description = description
-        self._mass, self._coriolis, self._gravity = _compiled(description)
+        self._mass, self._coriolis, self._gravity, self._law = _compiled(description)
 
     def mass_matrix(self, q) -> np.ndarray:
-        return np.array(self._mass(tuple(q)), dtype=float)
+        return np.array(self._mass(tuple(q)), dtype=float).reshape(4, 4)
 
     def coriolis(self, q, qd) -> np.ndarray:
         """C(q, qd) qd (N, N m)."""
-        return np.array(self._coriolis(tuple(q), tuple(qd)), dtype=float).reshape(4)
+        return np.array(self._coriolis(tuple(q), tuple(qd)), dtype=float)
 
     def gravity(self, q) -> np.ndarray:
-        return np.array(self._gravity(tuple(q)), dtype=float).reshape(4)
+        return np.array(self._gravity(tuple(q)), dtype=float)
+
+    def law_terms(self, q, qd, qdd, v) -> tuple[list[float], list[float]]:
+        """(M qdd + C qd + g, M v) on plain floats (sequences of 4), for the control law."""
+        return self._law(tuple(q), tuple(qd), tuple(qdd), tuple(v))
 
     def inverse_dynamics(self, q, qd, qdd) -> np.ndarray:
         return (self.mass_matrix(q) @ np.asarray(qdd, dtype=float) + self.coriolis(q, qd)

@@ -1,8 +1,12 @@
-"""Vectorised FK, IK and Jacobians over N x 4 arrays (workspace studies; no loop per row)."""
+"""Vectorised FK, IK and Jacobians over N x 4 arrays (workspace studies; no loop per row).
+
+The seed's PRRP in closed form; any other arm of the class from its chain (dh's batched
+product; its IK row by row, core.scara_ik's closed forms)."""
 from __future__ import annotations
 
 import numpy as np
 
+from .dh import chain_jacobian_batch, dh_chain_batch
 from .model import KinematicModel
 
 
@@ -17,6 +21,11 @@ def forward_batch(model: KinematicModel, q) -> tuple[np.ndarray, np.ndarray]:
     The rotation of row i is Rx(pi/2) Rz(gamma[i]) (``rotations.arm_rotation``).
     """
     q = np.asarray(q, dtype=float)
+    if model.chain is not None:
+        tool = dh_chain_batch(model.description, q)[-1]
+        chain = model.chain
+        gamma = chain.gamma0 + q[:, chain.revolute] @ chain.signs[chain.revolute]
+        return tool[:, :3, 3].copy(), gamma
     theta2, gamma = _angles(model, q)
     forearm = model.forearm
     position = np.empty((q.shape[0], 3))
@@ -37,6 +46,8 @@ def inverse_batch(model: KinematicModel, position, gamma, reach_tolerance: float
     """
     position = np.asarray(position, dtype=float)
     gamma = np.asarray(gamma, dtype=float)
+    if model.chain is not None:
+        return _inverse_rows(model, position, gamma)
     forearm = model.forearm
     u = position[:, 0] - model.a1 - forearm * np.cos(gamma)
     reachable = np.abs(u) - model.a2 <= reach_tolerance
@@ -59,6 +70,8 @@ def inverse_batch(model: KinematicModel, position, gamma, reach_tolerance: float
 def jacobian_batch(model: KinematicModel, q) -> np.ndarray:
     """Geometric Jacobians (N, 6, 4) in frame 0 for q (N, 4)."""
     q = np.asarray(q, dtype=float)
+    if model.chain is not None:
+        return chain_jacobian_batch(model.description, q)
     theta2, gamma = _angles(model, q)
     forearm = model.forearm
     lsg = forearm * np.sin(gamma)
@@ -73,3 +86,18 @@ def jacobian_batch(model: KinematicModel, q) -> np.ndarray:
     j[:, 4, 1] = -1.0
     j[:, 4, 2] = -1.0
     return j
+
+
+def _inverse_rows(model: KinematicModel, position, gamma):
+    """inverse_batch of an arm of the chain: its (at most two) solutions row by row, the
+    second equal to the first where there is one alone."""
+    solutions = np.full((position.shape[0], 2, 4), np.nan)
+    reachable = np.zeros(position.shape[0], dtype=bool)
+    for i, (point, angle) in enumerate(zip(position, gamma)):
+        found, _ = model.chain.solve(*point.tolist(), float(angle))
+        if found:
+            reachable[i] = True
+            solutions[i, 0] = found[0]
+            solutions[i, 1] = found[-1]
+    within = reachable[:, None] & ~model.limits.outside(solutions).any(axis=2)
+    return solutions, reachable, within

@@ -74,3 +74,60 @@ def chain_jacobian(description: RobotDescription, q: np.ndarray) -> np.ndarray:
         else:
             columns.append(np.concatenate([z, np.zeros(3)]))
     return np.array(columns).T
+
+
+def link_transforms(convention: str, theta: np.ndarray, d: np.ndarray, a: float,
+                    alpha: float) -> np.ndarray:
+    """(N, 4, 4): A_k of one row of the table for N values of theta_k and d_k at once."""
+    ct, st = np.cos(theta), np.sin(theta)
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    out = np.zeros(theta.shape + (4, 4))
+    out[..., 3, 3] = 1.0
+    if convention == MODIFIED:  # Rx(alpha) Tx(a) Rz(theta) Tz(d)
+        out[..., 0, 0], out[..., 0, 1], out[..., 0, 3] = ct, -st, a
+        out[..., 1, 0], out[..., 1, 1], out[..., 1, 2], out[..., 1, 3] = (
+            st * ca, ct * ca, -sa, -sa * d)
+        out[..., 2, 0], out[..., 2, 1], out[..., 2, 2], out[..., 2, 3] = (
+            st * sa, ct * sa, ca, ca * d)
+        return out
+    # Rz(theta) Tz(d) Tx(a) Rx(alpha)
+    out[..., 0, 0], out[..., 0, 1], out[..., 0, 2], out[..., 0, 3] = ct, -st * ca, st * sa, a * ct
+    out[..., 1, 0], out[..., 1, 1], out[..., 1, 2], out[..., 1, 3] = st, ct * ca, -ct * sa, a * st
+    out[..., 2, 1], out[..., 2, 2], out[..., 2, 3] = sa, ca, d
+    return out
+
+
+def dh_chain_batch(description: RobotDescription, q) -> list[np.ndarray]:
+    """dh_chain over N joint vectors (N, 4): the transforms 0T1 .. 0T4, (N, 4, 4) each."""
+    q = np.asarray(q, dtype=float)
+    current = np.broadcast_to(np.eye(4), (q.shape[0], 4, 4))
+    transforms = []
+    for k in range(4):
+        revolute = description.joint_types[k] == REVOLUTE
+        theta = description.dh_theta[k] + (q[:, k] if revolute else 0.0 * q[:, k])
+        d = description.dh_d[k] + (0.0 * q[:, k] if revolute else q[:, k])
+        current = current @ link_transforms(description.dh_convention, theta, d,
+                                            float(description.dh_a[k]),
+                                            float(description.dh_alpha[k]))
+        transforms.append(current)
+    return transforms
+
+
+def chain_jacobian_batch(description: RobotDescription, q) -> np.ndarray:
+    """chain_jacobian over N joint vectors: (N, 6, 4)."""
+    q = np.asarray(q, dtype=float)
+    chain = dh_chain_batch(description, q)
+    if description.dh_convention == MODIFIED:
+        frames = chain
+    else:
+        frames = [np.broadcast_to(np.eye(4), (q.shape[0], 4, 4))] + chain[:3]
+    tool = chain[-1][:, :3, 3]
+    j = np.zeros((q.shape[0], 6, 4))
+    for k, frame in enumerate(frames):
+        z, origin = frame[:, :3, 2], frame[:, :3, 3]
+        if description.joint_types[k] == REVOLUTE:
+            j[:, :3, k] = np.cross(z, tool - origin)
+            j[:, 3:, k] = z
+        else:
+            j[:, :3, k] = z
+    return j

@@ -1,4 +1,5 @@
-"""Closed-form forward kinematics of the PRRP SCARA (base frame 0, SI units)."""
+"""Forward kinematics (base frame 0, SI units): the seed's PRRP in closed form, any other
+arm of the class from its chain (``model.chain``, core.chain_kinematics)."""
 from __future__ import annotations
 
 import math
@@ -31,8 +32,11 @@ def forward(model: KinematicModel, q) -> ToolPose:
     """Tool pose at joint positions q = [b1 (m), theta2 (rad), theta3 (rad), b4 (m)].
 
     p = (a1 + a2 c2 + (a3 + a4) c_gamma, -(d2 + d3 + b4), b1 + a2 s2 + (a3 + a4) s_gamma),
-    R = Rx(pi/2) Rz(gamma).
+    R = Rx(pi/2) Rz(gamma). Another arm: its DH chain, gamma its turn about u.
     """
+    if model.chain is not None:
+        chain = model.chain
+        return ToolPose(*chain.pose(chain.tool(q)), chain.gamma(q))
     theta2 = q[1] + model.theta2_offset
     gamma = theta2 + q[2] + model.theta3_offset
     c_gamma = math.cos(gamma)
@@ -49,6 +53,8 @@ def forward(model: KinematicModel, q) -> ToolPose:
 
 def frames(model: KinematicModel, q) -> list[Pose]:
     """Poses of DH frames 1..4 in frame 0."""
+    if model.chain is not None:
+        return [Pose(*model.chain.pose(frame)) for frame in model.chain.frames(q)]
     b1 = q[0] + model.b1_offset
     theta2 = q[1] + model.theta2_offset
     gamma = theta2 + q[2] + model.theta3_offset

@@ -8,6 +8,9 @@ A tool pose (p, R) is reachable when R = Rx(pi/2) Rz(gamma) for some gamma and
     b1     = z - a2 sin theta2 - (a3 + a4) sin gamma
     b4     = -(d2 + d3) - y
 less the DH offsets. Two solutions in general, one at |cos theta2| = 1.
+Any other arm of the class answers from its chain (``model.chain``: core.scara_ik's
+closed forms, every solution, the same result and reasons), its rotation family the
+turns about its axis u.
 """
 from __future__ import annotations
 
@@ -95,6 +98,8 @@ def solve_position_gamma(model: KinematicModel, x: float, y: float, z: float, ga
 
     Returns (solutions, reach_excess): an empty list with the excess (m) when out of reach.
     """
+    if model.chain is not None:
+        return model.chain.solve(x, y, z, gamma)
     forearm = model.forearm
     cg, sg = math.cos(gamma), math.sin(gamma)
     u = x - model.a1 - forearm * cg
@@ -122,22 +127,29 @@ def inverse(model: KinematicModel, position, rotation, seed=None, ignore_limits:
     ``ignore_limits``), the one nearest ``seed`` (revolute distances modulo
     2 pi), or the first in order when there is no seed.
     """
-    gamma, orientation_error = orientation_residual(rotation)
+    chain = model.chain
+    if chain is not None:
+        gamma, orientation_error = chain.orientation_residual(rotation)
+    else:
+        gamma, orientation_error = orientation_residual(rotation)
     if orientation_error > tolerances.orientation:
+        family = ('the tool turns about u = (' + ', '.join(f'{v:.6g}' for v in chain.u)
+                  + ') alone' if chain is not None else
+                  'the tool z axis must be -y0 (rotation Rx(pi/2) Rz(gamma))')
         return IKResult(
             False, ORIENTATION,
-            f'orientation is not reachable: the tool z axis must be -y0 (rotation '
-            f'Rx(pi/2) Rz(gamma)); it is off by {orientation_error:.3g} '
+            f'orientation is not reachable: {family}; it is off by {orientation_error:.3g} '
             f'(Frobenius norm, tolerance {tolerances.orientation:g})',
             orientation_error=orientation_error)
     x, y, z = position.tolist() if isinstance(position, np.ndarray) else map(float, position)
     raw, excess = solve_position_gamma(model, x, y, z, gamma, tolerances)
     if not raw:
+        need = (f'the planar arm cannot reach the point at gamma = {gamma:.6g} rad'
+                if chain is not None else
+                f'the wrist at x = {x:.6g} m, gamma = {gamma:.6g} rad needs '
+                f'|x - a1 - (a3 + a4) cos gamma| <= a2 = {model.a2:g} m')
         return IKResult(
-            False, UNREACHABLE,
-            f'position out of reach by {excess:.6g} m: the wrist at x = {x:.6g} m, '
-            f'gamma = {gamma:.6g} rad needs |x - a1 - (a3 + a4) cos gamma| <= a2 = '
-            f'{model.a2:g} m',
+            False, UNREACHABLE, f'position out of reach by {excess:.6g} m: {need}',
             reach_excess=excess, orientation_error=orientation_error)
     solutions = tuple(IKSolution(q, model.limits.contains(q)) for q in raw)
     candidates = [s.positions for s in solutions if ignore_limits or s.within_limits]

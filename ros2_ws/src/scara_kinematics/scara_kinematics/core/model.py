@@ -2,6 +2,9 @@
 
 Built once from a RobotDescription (like a Pinocchio ``Model``); the free
 functions in ``forward``, ``inverse`` and ``jacobian`` take it as first argument.
+For the seed's PRRP (``description.seed_shaped``) they are the hand-derived closed
+forms; for every other arm of the class ``chain`` holds its ChainKinematics
+(core.chain_kinematics) and they answer from it, in the same shapes.
 """
 from __future__ import annotations
 
@@ -10,6 +13,8 @@ import dataclasses
 import numpy as np
 from scara_description.core.description import RobotDescription
 from scara_description.core.limits import JointLimits
+
+from .chain_kinematics import ChainKinematics
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -34,10 +39,17 @@ class KinematicModel:
     theta3_offset: float
     limits: JointLimits
     revolute: np.ndarray  # bool mask
+    #: the chain's routes, for an arm the closed forms do not hold for (None on the seed)
+    chain: ChainKinematics | None = None
 
 
-def kinematic_model(description: RobotDescription) -> KinematicModel:
-    """Build the closed-form kinematic model of a validated description."""
+def kinematic_model(description: RobotDescription, chain: bool | None = None
+                    ) -> KinematicModel:
+    """Build the kinematic model of a validated description: the closed forms for the
+    seed's PRRP, the chain's routes for any other arm (``chain=True`` forces them, a
+    second route on the seed)."""
+    if chain is None:
+        chain = not description.seed_shaped
     a = description.dh_a
     d = description.dh_d
     theta = description.dh_theta
@@ -49,4 +61,5 @@ def kinematic_model(description: RobotDescription) -> KinematicModel:
         theta2_offset=float(theta[1]), theta3_offset=float(theta[2]),
         limits=description.limits,
         revolute=description.is_revolute,
+        chain=ChainKinematics(description) if chain else None,
     )

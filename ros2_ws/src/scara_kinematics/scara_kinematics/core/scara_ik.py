@@ -133,11 +133,18 @@ def inverse_all(description: RobotDescription, target: np.ndarray,
                 chain: PlanarChain | None = None) -> list[np.ndarray]:
     """Every joint vector whose tool pose (DH frame 4 in frame 0) is ``target`` (4x4):
     [] when the pose is out of reach (a rotation not about u, or no planar solution)."""
+    return inverse_with_reach(description, target, chain)[0]
+
+
+def inverse_with_reach(description: RobotDescription, target: np.ndarray,
+                       chain: PlanarChain | None = None) -> tuple[list[np.ndarray], float]:
+    """(inverse_all's solutions, how far (m) the planar arm misses the target's point):
+    the excess is 0 with solutions, > 0 without (inf for a rotation not about u)."""
     chain = chain or planar_chain(description)
     u, e1, e2 = chain.u, chain.e1, chain.e2
     turn = target[:3, :3] @ chain.tool0[:3, :3].T
     if np.linalg.norm(turn @ u - u) > CHECK_TOL:
-        return []  # the tool can only turn about u
+        return [], math.inf  # the tool can only turn about u
     psi = math.atan2(e2 @ turn @ e1, e1 @ turn @ e1)
     q = np.zeros(4)
     q[chain.lift] = chain.signs[chain.lift] * float(u @ (target[:3, 3] - chain.tool0[:3, 3]))
@@ -157,7 +164,38 @@ def inverse_all(description: RobotDescription, target: np.ndarray,
         candidate = q.copy()
         candidate[planar] = values
         solutions.append(candidate)
-    return _checked(description, target, solutions)
+    solutions = _checked(description, target, solutions)
+    if solutions:
+        return solutions, 0.0
+    return [], max(_reach_excess(chain, planar, roles, psi, moved), 0.0)
+
+
+def _perpendicular(direction: np.ndarray, vector: np.ndarray) -> float:
+    """Distance of ``vector``'s tip from the line through 0 along ``direction``."""
+    unit = direction / np.linalg.norm(direction)
+    return abs(float(unit[0] * vector[1] - unit[1] * vector[0]))
+
+
+def _reach_excess(chain, planar, roles, psi, moved) -> float:
+    """How far the target's point lies outside what the planar arm reaches (m): the
+    distance each case of _planar_solutions needs, less the nearest the arm gets."""
+    p = [chain.points[k] for k in planar]
+    revolute = [i for i, r in enumerate(roles) if r == 'revolute']
+    if len(revolute) == 3:  # |W - c_a| must lie in [|l1 - l2|, l1 + l2]
+        c_a, c_b, c_c = p
+        reach = float(np.linalg.norm(moved(c_c) - c_a))
+        l1, l2 = float(np.linalg.norm(c_b - c_a)), float(np.linalg.norm(c_c - c_b))
+        return max(reach - (l1 + l2), abs(l1 - l2) - reach)
+    rail = roles.index('rail')
+    a, b = revolute
+    c_a, c_b, r = p[a], p[b], p[rail]
+    w = moved(c_b)
+    length = float(np.linalg.norm(c_b - c_a))
+    if rail == 0:  # |w - d r - c_a| = |c_b - c_a| for some d
+        return _perpendicular(r, w - c_a) - length
+    if rail == 1:  # |c_b - c_a + d r| = |w - c_a| for some d
+        return _perpendicular(r, c_b - c_a) - float(np.linalg.norm(w - c_a))
+    return _perpendicular(_rot(psi) @ r, w - c_a) - length
 
 
 def _planar_solutions(chain, planar, roles, psi, moved):

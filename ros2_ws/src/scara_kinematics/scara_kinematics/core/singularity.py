@@ -6,15 +6,16 @@ Jacobian (dh.chain_jacobian), in the plane's basis (e1, e2) of scara_ik.planar_c
     Jr = [e1 . v; e2 . v; u . v; u . w]   (4x4).
 The lift gives the height alone, so |det Jr| is the planar arm's determinant: a2 |sin
 theta2| on the seed (jacobian.py), l1 l2 |sin theta_elbow| on a planar 3R. Near a
-singularity is below ``threshold`` of the arm's largest |det Jr|, found once per arm over
-a 5-degree grid of its planar revolute joints (the determinant depends on their angles
-to one another and to the rail only): on the seed, |sin theta2| < threshold, as
-jacobian.near_singular says. (The grid costs about a second an arm: fine for the core,
-to be made cheaper before a node builds it at start.)
+singularity is below ``threshold`` of the arm's largest |det Jr|: on the seed, |sin
+theta2| < threshold, as jacobian.near_singular says. The determinant is twice the area
+of the triangle of the planar arm's three joints (3R), or the rail's direction dotted
+with the link between the revolute joints (a rail and 2R), so it depends on the planar
+arm's middle joint alone: an angle (3R, P R R, R R P: a sinusoid of it, whose largest is
+the hypot of its values at 0 and pi/2) or a rail's slide (R P R: a line, largest at a
+limit).
 """
 from __future__ import annotations
 
-import itertools
 import math
 
 import numpy as np
@@ -22,9 +23,6 @@ from scara_description.core.description import RobotDescription
 
 from .dh import chain_jacobian
 from .scara_ik import planar_chain
-
-#: The grid over which the largest |det Jr| is found (rad).
-GRID = np.radians(np.arange(-180.0, 180.0, 5.0))
 
 
 class SingularityMeasures:
@@ -34,16 +32,24 @@ class SingularityMeasures:
         self.description = description
         chain = planar_chain(description)
         self.rows = np.vstack([chain.e1, chain.e2, chain.u])
-        revolute = [k for k, r in enumerate(chain.roles) if r == 'revolute']
-        # without a rail the first revolute joint turns the whole planar arm (no angle of
-        # it matters); with one, its angle to the rail does
-        varied = revolute if 'rail' in chain.roles else revolute[1:]
-        largest = 0.0
-        for angles in itertools.product(GRID, repeat=len(varied)):
-            q = np.zeros(4)
-            q[varied] = angles
-            largest = max(largest, self.manipulability(q))
-        self.largest = largest
+        planar = [k for k, r in enumerate(chain.roles) if r != 'lift']
+        roles = [chain.roles[k] for k in planar]
+        self.largest = self._largest(planar, roles)
+
+    def _largest(self, planar: list[int], roles: list[str]) -> float:
+        at = np.zeros(4)
+        middle = planar[1]  # the planar arm's middle joint
+        if roles[1] == 'rail':  # R P R: |det Jr| is a line in the slide
+            values = []
+            for end in (self.description.lower[middle], self.description.upper[middle]):
+                at[middle] = end
+                values.append(self.manipulability(at))
+            return max(values)
+        # 3R, P R R or R R P: a sinusoid of the middle joint's angle
+        at[middle] = math.pi / 2
+        quarter = self.manipulability(at)
+        at[middle] = 0.0
+        return math.hypot(self.manipulability(at), quarter)
 
     def task_jacobian(self, q) -> np.ndarray:
         j = chain_jacobian(self.description, q)

@@ -12,6 +12,11 @@ the task Jacobian Jr is its (vx, vy, vz, wy) rows, whose determinant is a2 sin t
 Maps are 2-D histograms: in the arm plane (x0, z0), the section along the quill
 (x0, y0), and over the joint plane (theta2, theta3), each cell holding the count of
 configurations, the largest manipulability and the smallest condition number met.
+Any other arm of the class: its task rows (core.singularity: the plane across u, the
+height, the turn), the angular row scaled by the sum of its link lengths |a_k|, the arm
+plane the two axes of frame 0 across u, the section one of them and u's, the joint plane
+its first two revolute joints, the spans the box of its tool over a grid of its limits,
+near singular below 1 % of its largest |det Jr|.
 No rclpy import here.
 """
 from __future__ import annotations
@@ -68,12 +73,19 @@ def task_measures(model: KinematicModel, q: np.ndarray):
     """(tool positions (N, 3), |det Jr|, positional manipulability, cond of scaled Jr)."""
     position, _ = forward_batch(model, q)
     j = jacobian_batch(model, q)
-    task = j[:, _TASK, :]
+    if model.chain is None:
+        task = j[:, _TASK, :]
+        length = model.forearm
+    else:
+        rows = model.chain.singularity.rows
+        task = np.concatenate([rows @ j[:, :3, :], (rows[2] @ j[:, 3:, :])[:, None, :]],
+                              axis=1)
+        length = float(np.abs(model.description.dh_a).sum())
     w = np.abs(np.linalg.det(task))
     jv = j[:, :3, :]
     positional = np.sqrt(np.maximum(np.linalg.det(jv @ jv.transpose(0, 2, 1)), 0.0))
     scaled = task.copy()
-    scaled[:, 3, :] *= model.forearm
+    scaled[:, 3, :] *= length
     singular = np.linalg.svd(scaled, compute_uv=False)
     with np.errstate(divide='ignore'):
         condition = np.where(singular[:, -1] > 1e-12 * singular[:, 0],
@@ -86,19 +98,16 @@ def workspace_maps(model: KinematicModel, count: int = 1_000_000, bins: int = 20
     """The maps and summary figures over ``count`` random configurations (chunked)."""
     rng = np.random.default_rng(seed)
     lower, upper = np.asarray(model.limits.lower), np.asarray(model.limits.upper)
-    reach = model.a2 + abs(model.forearm)
-    x_span = (model.a1 - reach, model.a1 + reach)
-    z_span = (lower[0] + model.b1_offset - reach, upper[0] + model.b1_offset + reach)
-    y_span = (-(model.y_offset + model.b4_offset) - upper[3],
-              -(model.y_offset + model.b4_offset) - lower[3])
+    plane, section, joints, spans, labels = _layout(model)
+    names = 'x0', 'y0', 'z0'
     maps = {
-        'arm_plane': Map.empty(('x0 (m)', 'z0 (m)'), (x_span[0], z_span[0]),
-                               (x_span[1], z_span[1]), bins),
-        'quill_section': Map.empty(('x0 (m)', 'y0 (m)'), (x_span[0], y_span[0]),
-                                   (x_span[1], y_span[1]), bins),
-        'joint_plane': Map.empty(('theta2 (rad)', 'theta3 (rad)'), (lower[1], lower[2]),
-                                 (upper[1], upper[2]), bins),
+        'arm_plane': Map.empty(tuple(f'{names[i]} (m)' for i in plane),
+                               spans[plane, 0], spans[plane, 1], bins),
+        'quill_section': Map.empty(tuple(f'{names[i]} (m)' for i in section),
+                                   spans[section, 0], spans[section, 1], bins),
+        'joint_plane': Map.empty(labels, lower[joints], upper[joints], bins),
     }
+    largest = model.a2 if model.chain is None else model.chain.singularity.largest
     stats = {'w': [], 'positional': [], 'condition': []}
     low_box, high_box = np.full(3, np.inf), np.full(3, -np.inf)
     singular_points = []
@@ -107,14 +116,15 @@ def workspace_maps(model: KinematicModel, count: int = 1_000_000, bins: int = 20
         n = min(_CHUNK, count - start)
         q = lower + (upper - lower) * rng.random((n, 4))
         position, w, positional, condition = task_measures(model, q)
-        maps['arm_plane'].add(position[:, 0], position[:, 2], w, condition)
-        maps['quill_section'].add(position[:, 0], position[:, 1], w, condition)
-        maps['joint_plane'].add(q[:, 1], q[:, 2], w, condition)
+        maps['arm_plane'].add(position[:, plane[0]], position[:, plane[1]], w, condition)
+        maps['quill_section'].add(position[:, section[0]], position[:, section[1]], w,
+                                  condition)
+        maps['joint_plane'].add(q[:, joints[0]], q[:, joints[1]], w, condition)
         low_box = np.minimum(low_box, position.min(axis=0))
         high_box = np.maximum(high_box, position.max(axis=0))
-        close = np.abs(np.sin(q[:, 1] + model.theta2_offset)) < 0.01
+        close = w < 0.01 * largest  # the seed: |sin theta2| < 0.01, as w = a2 |sin theta2|
         near += int(close.sum())
-        singular_points.append(position[close][:, [0, 2]])
+        singular_points.append(position[close][:, plane])
         for name, values in (('w', w), ('positional', positional), ('condition', condition)):
             stats[name].append(values[::50])  # a 2 % subsample for the quantiles
     cell = {name: float(np.diff(m.edges[0])[0] * np.diff(m.edges[1])[0])
@@ -134,7 +144,35 @@ def workspace_maps(model: KinematicModel, count: int = 1_000_000, bins: int = 20
                 np.concatenate(stats['positional']))),
             'condition_median': float(np.median(finite)),
             'condition_p95': float(np.quantile(finite, 0.95)),
-            'share_near_singular': near / count,  # |sin theta2| < 0.01
-            'singular_set': 'sin(theta2) = 0: theta2 in {-pi, 0, pi} (+ DH offset)',
+            'share_near_singular': near / count,  # |det Jr| below 1 % of its largest
+            'singular_set': ('sin(theta2) = 0: theta2 in {-pi, 0, pi} (+ DH offset)'
+                             if model.chain is None else
+                             '|det Jr| = 0: the planar arm stretched or folded'),
         },
     }
+
+
+def _layout(model: KinematicModel):
+    """(arm plane axes, section axes, joint-plane joints, (3, 2) spans of x0 y0 z0 (m),
+    joint-plane labels) of the maps."""
+    lower, upper = np.asarray(model.limits.lower), np.asarray(model.limits.upper)
+    if model.chain is None:  # the seed: the spans in closed form
+        reach = model.a2 + abs(model.forearm)
+        spans = np.array([
+            (model.a1 - reach, model.a1 + reach),
+            (-(model.y_offset + model.b4_offset) - upper[3],
+             -(model.y_offset + model.b4_offset) - lower[3]),
+            (lower[0] + model.b1_offset - reach, upper[0] + model.b1_offset + reach)])
+        return [0, 2], [0, 1], [1, 2], spans, ('theta2 (rad)', 'theta3 (rad)')
+    along = int(np.argmax(np.abs(model.chain.u)))
+    plane = [i for i in range(3) if i != along]
+    revolute = [int(k) for k in np.flatnonzero(model.revolute)[:2]]
+    grid = [np.linspace(lower[k], upper[k], 17 if model.revolute[k] else 2) for k in range(4)]
+    q = np.stack(np.meshgrid(*grid, indexing='ij'), axis=-1).reshape(-1, 4)
+    position, _ = forward_batch(model, q)
+    low, high = position.min(axis=0), position.max(axis=0)
+    margin = 0.05 * float(np.max(high - low)) + 1e-3
+    spans = np.column_stack([low - margin, high + margin])
+    names = model.description.joint_names
+    labels = tuple(f'{names[k]} (rad)' for k in revolute)
+    return plane, [plane[0], along], revolute, spans, labels
