@@ -51,3 +51,28 @@ def test_the_chain_of_transforms_is_the_forward_kinematics():
             placed = links[f'link{k + 1}'] @ origin
             np.testing.assert_allclose(placed[:3, 3], frame.position, atol=1e-12)
             np.testing.assert_allclose(placed[:3, :3], frame.rotation, atol=1e-12)
+
+
+def test_another_arms_tree_chains_to_its_dh_frames():
+    """Modified and standard DH arms of the class: /tf's chain from base_link is the DH
+    product at every link (link k carries DH frame k where dh_frame_on_link puts it)."""
+    from scara_description.core.robot_tree import dh_frame_on_link
+    from scara_kinematics.core.dh import dh_chain
+    from test_scara_class import ARMS
+
+    for name, robot, _ in ARMS[1:]:
+        joints = tree_joints(robot)
+        rng = np.random.default_rng(9)
+        for _ in range(30):
+            q = rng.uniform(robot.lower, robot.upper)
+            chain, links = np.eye(4), {}
+            for joint in joints:
+                value = 0.0 if joint.index is None else q[joint.index]
+                chain = chain @ homogeneous(*joint_transform(joint, value))
+                links[joint.child] = chain
+            product = dh_chain(robot, q)
+            for k in range(4):
+                np.testing.assert_allclose(links[f'link{k + 1}'] @ dh_frame_on_link(robot, k),
+                                           product[k], atol=1e-12, err_msg=name)
+            np.testing.assert_allclose(links[robot.tool_frame], product[-1], atol=1e-12,
+                                       err_msg=name)

@@ -111,3 +111,52 @@ def test_yourdfpy_reads_the_frames_of_the_dh_table():
         pose = forward(kinematic_model(robot), q)
         np.testing.assert_allclose(tool[:3, 3], pose.position, atol=1e-12)
         np.testing.assert_allclose(tool[:3, :3], pose.rotation, atol=1e-12)
+
+
+def other_arms():
+    from test_scara_class import ARMS
+
+    return ARMS[1:]
+
+
+@pytest.mark.parametrize('name, robot, arrangement', other_arms(),
+                         ids=[a[0] for a in other_arms()])
+def test_another_arms_urdf_is_its_chain_to_pinocchio_and_yourdfpy(
+        name, robot, arrangement, tmp_path):
+    """The URDF of an RRPR (standard and modified DH) and a lift-first PRRR: Pinocchio reads
+    it into the description's dynamics (the generated model, a second route), yourdfpy
+    into its DH frames and tool, and every link draws something, each with a material."""
+    import xml.etree.ElementTree as ElementTree
+
+    import yourdfpy
+    from scara_description.core.urdf import urdf_text
+    from scara_dynamics.core.generated import GeneratedDynamics
+    from scara_kinematics.core.dh import dh_chain
+    from scara_description.core.robot_tree import dh_frame_on_link
+
+    path = tmp_path / 'arm.urdf'
+    path.write_text(urdf_text(robot))
+    model = pin.buildModelFromUrdf(str(path))
+    model.gravity.linear = np.array(robot.gravity)
+    data = model.createData()
+    generated = GeneratedDynamics(robot)
+    urdf = yourdfpy.URDF.load(str(path), load_meshes=False)
+    rng = np.random.default_rng(6)
+    for _ in range(30):
+        q = rng.uniform(robot.lower, robot.upper)
+        qd, qdd = rng.uniform(-2, 2, 4), rng.uniform(-5, 5, 4)
+        np.testing.assert_allclose(pin.rnea(model, data, q, qd, qdd),
+                                   generated.inverse_dynamics(q, qd, qdd), atol=1e-9)
+        urdf.update_cfg(q)
+        chain = dh_chain(robot, q)
+        for k in range(4):
+            link = urdf.get_transform(f'link{k + 1}', robot.base_frame)
+            np.testing.assert_allclose(link @ dh_frame_on_link(robot, k), chain[k],
+                                       atol=1e-12)
+        tool = urdf.get_transform(robot.tool_frame, robot.base_frame)
+        np.testing.assert_allclose(tool, chain[-1], atol=1e-12)
+    root = ElementTree.fromstring(path.read_text())
+    for link in root.findall('link')[:5]:
+        visuals = link.findall('visual')
+        assert visuals and all(v.find('material') is not None for v in visuals), \
+            link.get('name')

@@ -1,12 +1,17 @@
 """The robot as a tree of links and joints, as the URDF and /tf name them. No rclpy here.
 
-Links: the base frame (``base_link``), ``link1`` .. ``link4`` (the frame of joint k,
-DH frame k-1 moved by q_k) and the tool frame (``tool0``, DH frame 4). Joint k's
-origin on its parent is the fixed part of the DH transform before it,
-F_{k-1} = Rz(theta) Tz(d) Tx(a) Rx(alpha): xyz = (a cos theta, a sin theta, d),
-rpy = (alpha, 0, theta); it then turns (revolute) or slides (prismatic) along its
-z axis by q_k. ``tool0`` is fixed at F_4 on ``link4``. core.urdf writes these
-joints; nodes.state_publisher publishes their transforms.
+Links: the base frame (``base_link``), ``link1`` .. ``link4`` (the frame joint k moves)
+and the tool frame (``tool0``, DH frame 4). A joint's motion is a turn about, or a slide
+along, its frame's z axis, so each DH transform splits into a fixed part and the motion:
+- standard DH, A_k = Rz(theta_k + q) Tz(d_k) Tx(a_k) Rx(alpha_k) = Rz(q) F_k with
+  F_k = Rz(theta_k) Tz(d_k) Tx(a_k) Rx(alpha_k) (Tz(q) F_k for a prismatic joint): link k
+  is DH frame k-1 moved by q_k, joint k+1's origin on it is F_k (xyz = (a cos theta,
+  a sin theta, d), rpy = (alpha, 0, theta)), DH frame k sits at F_k on link k, and
+  ``tool0`` is fixed at F_4 on ``link4``;
+- modified DH (Craig's), A_k = Rx(alpha_{k-1}) Tx(a_{k-1}) Rz(theta_k) Tz(d_k) Rz(q)
+  (Tz(q) for a prismatic joint): joint k's origin on its parent is that fixed part B_k,
+  link k is DH frame k itself, and ``tool0`` coincides with ``link4``.
+core.urdf writes these joints; nodes.state_publisher publishes their transforms.
 """
 from __future__ import annotations
 
@@ -16,6 +21,36 @@ import math
 import numpy as np
 from .description import REVOLUTE, RobotDescription
 from .rotations import quaternion_multiply, rpy_quaternion
+from .scara_class import MODIFIED, link_transform
+
+
+def rotation_rpy(rotation: np.ndarray) -> tuple[float, float, float]:
+    """(roll, pitch, yaw) with rotation = Rz(yaw) Ry(pitch) Rx(roll) (URDF's convention);
+    at pitch = +-pi/2 the roll is taken 0."""
+    r = np.asarray(rotation, dtype=float)
+    pitch = math.atan2(-r[2, 0], math.hypot(r[0, 0], r[1, 0]))
+    if math.hypot(r[0, 0], r[1, 0]) < 1e-12:
+        return 0.0, pitch, math.atan2(-r[0, 1], r[1, 1])
+    return (math.atan2(r[2, 1], r[2, 2]), pitch, math.atan2(r[1, 0], r[0, 0]))
+
+
+def fixed_part(description: RobotDescription, k: int) -> np.ndarray:
+    """Row k's transform at q_k = 0 (4x4): F_k (standard) or B_k (modified)."""
+    d = description
+    return link_transform(d.dh_convention, float(d.dh_theta[k]), float(d.dh_d[k]),
+                          float(d.dh_a[k]), float(d.dh_alpha[k]))
+
+
+def dh_frame_on_link(description: RobotDescription, k: int) -> np.ndarray:
+    """DH frame k+1 (k = 0..3) in link k+1's frame: F_{k+1} (standard) or the identity."""
+    if description.dh_convention == MODIFIED:
+        return np.eye(4)
+    return fixed_part(description, k)
+
+
+def _origin(matrix: np.ndarray) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    xyz = tuple(float(v) for v in matrix[:3, 3])
+    return xyz, rotation_rpy(matrix[:3, :3])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -34,18 +69,31 @@ class TreeJoint:
 def tree_joints(description: RobotDescription) -> list[TreeJoint]:
     """The four moving joints in joint order, then the tool's fixed joint."""
     d = description
+    modified = d.dh_convention == MODIFIED
     joints = []
-    parent, xyz, rpy = d.base_frame, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0)
+    parent, origin = d.base_frame, np.eye(4)
     for k in range(4):
         kind = 'revolute' if d.joint_types[k] == REVOLUTE else 'prismatic'
+        if modified:
+            origin = fixed_part(d, k)
+        xyz, rpy = _joint_origin(d, k, origin)
         joints.append(TreeJoint(d.joint_names[k], kind, parent, f'link{k + 1}', xyz, rpy, k))
-        theta, dk, a, alpha = (float(v) for v in (d.dh_theta[k], d.dh_d[k], d.dh_a[k],
-                                                  d.dh_alpha[k]))
         parent = f'link{k + 1}'
-        xyz, rpy = (a * math.cos(theta), a * math.sin(theta), dk), (alpha, 0.0, theta)
+        origin = np.eye(4) if modified else fixed_part(d, k)
+    xyz, rpy = _joint_origin(d, 4, origin)
     joints.append(TreeJoint(f'{d.tool_frame}_joint', 'fixed', parent, d.tool_frame, xyz, rpy,
                             None))
     return joints
+
+
+def _joint_origin(d: RobotDescription, k: int, origin: np.ndarray):
+    """xyz and rpy of joint k's origin (k = 4: the tool's); the standard table's in the
+    form the seed's URDF has always had, (a cos theta, a sin theta, d), (alpha, 0, theta)."""
+    if d.dh_convention == MODIFIED or k == 0:
+        return _origin(origin)
+    theta, dk, a, alpha = (float(v) for v in (d.dh_theta[k - 1], d.dh_d[k - 1],
+                                              d.dh_a[k - 1], d.dh_alpha[k - 1]))
+    return (a * math.cos(theta), a * math.sin(theta), dk), (alpha, 0.0, theta)
 
 
 def joint_transform(joint: TreeJoint, value: float = 0.0

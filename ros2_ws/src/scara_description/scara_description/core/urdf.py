@@ -1,16 +1,18 @@
 """URDF of the robot, generated from the description (no rclpy).
 
-Joint k's frame is DH frame k-1 (moving with q_k); the fixed part of each DH
-transform, F_k = Rz(theta_k) Tz(d_k) Tx(a_k) Rx(alpha_k), is the origin of joint
-k+1 on link k (xyz = (a cos theta, a sin theta, d), rpy = (alpha, 0, theta)), and
-link k's inertial sits at F_k with its DH-frame centre of mass and inertia.
+The joints and links are core.robot_tree's (either DH convention): link k's inertial
+sits where DH frame k is on it (F_k in standard DH, the link's own frame in modified),
+with its DH-frame centre of mass and inertia.
 
 Every moving link and the base draw (``<visual>``, the same shapes as
 ``<collision>``): boxes and cylinders sized from the DH table and the limits, one
 material each, each ending where the next joint starts: the rail (base_link) along
 z0 over the rail's travel, the carriage (link1) around it, the upper arm (link2) a
 column of d2 then a beam of a2 to the elbow, the forearm (link3) a beam of a3 + a4
-to the quill, the quill (link4) a rod of its travel ending at the tool (tool0).
+to the quill, the quill (link4) a rod of its travel ending at the tool (tool0). Any
+other arm of the class draws from its chain: on each link a beam to where DH frame k's
+offset d ends and another on to the next joint (modified DH: along a, then along d), a
+rod of its travel on each prismatic joint's link, and a disc under the base.
 """
 from __future__ import annotations
 
@@ -18,8 +20,9 @@ import math
 
 import numpy as np
 from .description import RobotDescription
+from .scara_class import MODIFIED
 
-from .robot_tree import tree_joints
+from .robot_tree import dh_frame_on_link, rotation_rpy, tree_joints
 
 
 def _num(value: float) -> str:
@@ -60,6 +63,57 @@ def _shapes(d: RobotDescription) -> list[list[tuple[str, str, tuple, tuple]]]:
     ]
 
 
+def _beam(start, end, width: float):
+    """A box of ``width`` from ``start`` to ``end`` (link frame): (geometry, size, xyz, rpy),
+    or None when they meet."""
+    start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    along = end - start
+    length = float(np.linalg.norm(along))
+    if length < 1e-9:
+        return None
+    z = along / length
+    x = np.cross([0.0, 1.0, 0.0], z) if abs(z[1]) < 0.9 else np.cross(z, [1.0, 0.0, 0.0])
+    x /= np.linalg.norm(x)
+    rotation = np.column_stack([x, np.cross(z, x), z])
+    return ('box', f'size="{_vec((width, width, length))}"', tuple((start + end) / 2),
+            rotation_rpy(rotation))
+
+
+def _chain_shapes(d: RobotDescription) -> list[list[tuple[str, str, tuple, tuple]]]:
+    """Per link (base_link, link1..link4) of any arm: beams along the chain (see above)."""
+    modified = d.dh_convention == MODIFIED
+    shapes = [[('cylinder', f'radius="{_num(2 * _BEAM)}" length="{_num(_BEAM / 2)}"',
+                (0.0, 0.0, -_BEAM / 4), (0.0, 0.0, 0.0))]]
+    for k in range(4):
+        link = []
+        if modified:  # the next joint's origin B_{k+1}: along a_k, then along the rotated d
+            if k < 3:
+                a, alpha, dk = (float(d.dh_a[k + 1]), float(d.dh_alpha[k + 1]),
+                                float(d.dh_d[k + 1]))
+                corner = (a, 0.0, 0.0)
+                end = (a, -math.sin(alpha) * dk, math.cos(alpha) * dk)
+            else:
+                corner = end = (0.0, 0.0, 0.0)
+        else:  # F_k: along d, then along a
+            theta, dk, a = float(d.dh_theta[k]), float(d.dh_d[k]), float(d.dh_a[k])
+            corner = (0.0, 0.0, dk)
+            end = (a * math.cos(theta), a * math.sin(theta), dk)
+        width = _BEAM * (1.0 - 0.15 * k)
+        for start, stop in (((0.0, 0.0, 0.0), corner), (corner, end)):
+            beam = _beam(start, stop, width)
+            if beam is not None:
+                link.append(beam)
+        if d.joint_types[k] != 'revolute':  # the rod it slides on: its travel behind it
+            travel = float(d.upper[k] - d.lower[k]) + _BEAM
+            link.append(('cylinder', f'radius="{_num(width / 3)}" length="{_num(travel)}"',
+                         (0.0, 0.0, -travel / 2), (0.0, 0.0, 0.0)))
+        if not link:
+            link.append(('sphere', f'radius="{_num(width / 2)}"', (0.0, 0.0, 0.0),
+                         (0.0, 0.0, 0.0)))
+        shapes.append(link)
+    return shapes
+
+
 def _geometry(shapes, material: str) -> list[str]:
     lines = []
     for tag in ('visual', 'collision'):
@@ -75,7 +129,7 @@ def _geometry(shapes, material: str) -> list[str]:
 def urdf_text(description: RobotDescription, name: str = 'scara') -> str:
     """The URDF document (a string) of ``description``."""
     d = description
-    shapes = _shapes(d)
+    shapes = _shapes(d) if d.seed_shaped else _chain_shapes(d)
     lines = ['<?xml version="1.0"?>',
              '<!-- Generated from config/scara.yaml by scripts/generate_urdf.py: do not edit. -->',
              f'<robot name="{name}">']
@@ -85,14 +139,9 @@ def urdf_text(description: RobotDescription, name: str = 'scara') -> str:
               '  </link>']
     joints = tree_joints(d)
     for k, joint in enumerate(joints[:4]):
-        theta, alpha = d.dh_theta[k], d.dh_alpha[k]
-        fixed_xyz = joints[k + 1].xyz  # the next joint's origin: F_k on this link
-        rotation = np.array([[math.cos(theta), -math.sin(theta) * math.cos(alpha),
-                              math.sin(theta) * math.sin(alpha)],
-                             [math.sin(theta), math.cos(theta) * math.cos(alpha),
-                              -math.cos(theta) * math.sin(alpha)],
-                             [0.0, math.sin(alpha), math.cos(alpha)]])
-        centre = rotation @ d.com[k] + np.array(fixed_xyz)
+        frame = dh_frame_on_link(d, k)  # DH frame k on this link
+        centre = frame[:3, :3] @ d.com[k] + frame[:3, 3]
+        frame_rpy = rotation_rpy(frame[:3, :3])
         inertia = d.inertia[k]
         lines += [
             f'  <joint name="{joint.name}" type="{joint.kind}">',
@@ -103,7 +152,7 @@ def urdf_text(description: RobotDescription, name: str = 'scara') -> str:
             f'effort="{_num(d.effort_limit[k])}" velocity="{_num(d.velocity_limit[k])}"/>',
             '  </joint>',
             f'  <link name="{joint.child}">', '    <inertial>',
-            f'      <origin xyz="{_vec(centre)}" rpy="{_vec(joints[k + 1].rpy)}"/>',
+            f'      <origin xyz="{_vec(centre)}" rpy="{_vec(frame_rpy)}"/>',
             f'      <mass value="{_num(d.mass[k])}"/>',
             f'      <inertia ixx="{_num(inertia[0, 0])}" ixy="{_num(inertia[0, 1])}" '
             f'ixz="{_num(inertia[0, 2])}" iyy="{_num(inertia[1, 1])}" '
