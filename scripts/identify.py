@@ -26,7 +26,6 @@ from scara_runtime.cli import ArgumentParser
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CONFIG = ROOT / 'config' / 'scara.yaml'
-JOINTS = ('F1 (N)', 'tau2 (N·m)', 'tau3 (N·m)', 'F4 (N)')
 
 
 class BagError(ValueError):
@@ -88,7 +87,14 @@ def rms(error: np.ndarray) -> np.ndarray:
     return np.sqrt((error ** 2).mean(axis=0))
 
 
-def plot(path: pathlib.Path, runs) -> None:
+def effort_names(robot) -> list[str]:
+    """'F1 (N)', 'tau2 (N·m)', ...: each joint's effort as the plots and lines name it."""
+    return [('tau' if kind == 'revolute' else 'F') + f'{k + 1} '
+            + ('(N·m)' if kind == 'revolute' else '(N)')
+            for k, kind in enumerate(robot.joint_types)]
+
+
+def plot(path: pathlib.Path, runs, names: list[str]) -> None:
     import matplotlib
 
     matplotlib.use('Agg')
@@ -101,7 +107,7 @@ def plot(path: pathlib.Path, runs) -> None:
             ax = axes[joint, column]
             ax.plot(samples.t, samples.tau[:, joint], '.', ms=2, label='measured')
             ax.plot(samples.t, predicted[:, joint], '.', ms=2, label='predicted')
-            ax.set_ylabel(JOINTS[joint])
+            ax.set_ylabel(names[joint])
             ax.grid(True, alpha=0.3)
         axes[0, column].set_title(title)
         axes[0, column].legend(loc='upper right', markerscale=4)
@@ -120,6 +126,8 @@ def main(argv: list[str]) -> int:
     parser.add_argument('--plot', type=pathlib.Path, help='PNG of measured vs predicted')
     parser.add_argument('--prior', type=pathlib.Path, default=CONFIG,
                         help='the config the bag was recorded with (default config/scara.yaml)')
+    parser.add_argument('--arm', metavar='NAME', help='the arm preset the bag was recorded '
+                        'with (config/arms/NAME.yaml, layered over --prior)')
     parser.add_argument('--namespace', default='/scara', help='the suite namespace (/scara)')
     parser.add_argument('--node', help='write the block for this node only (e.g. '
                         'computed_torque_controller), not for every node (/**)')
@@ -127,14 +135,20 @@ def main(argv: list[str]) -> int:
 
     from scara_dynamics.core.identification import IdentificationError, identify
     from scara_dynamics.core.physical_parameters import ConsistencyError, complete
-    from scara_dynamics.core.regressor import Regressor
+    from scara_dynamics.core.regressor import make_regressor
     from scara_description.core.description import ConfigError, load_description
     from scara_runtime.parameter_files import robot_parameter_file
+    from scara_description.arms import UnknownArm, arm_file
+
+    try:
+        presets = [] if args.arm is None else [arm_file(args.arm, ROOT / 'config' / 'arms')]
+    except UnknownArm as error:
+        parser.error(f'--arm {error}')
 
     topic = args.namespace.rstrip('/') + '/joint_states'
     started = time.perf_counter()
     try:
-        prior = load_description(str(args.prior))
+        prior = load_description(str(args.prior), *presets)
         samples = samples_of(args.bag, topic, prior)
         result = identify(prior, samples)
         completion = complete(prior, result.base, result.beta, result.std)
@@ -143,7 +157,7 @@ def main(argv: list[str]) -> int:
         print(f'identify.sh: error: {error}', file=sys.stderr)
         return 2
     elapsed = time.perf_counter() - started
-    regressor = Regressor(prior)
+    regressor = make_regressor(prior)
     predicted = result.predict(regressor, samples.q, samples.qd, samples.qdd)
     span = samples.t[-1] - samples.t[0]
     print(f'{args.bag}: {len(samples)} samples over {span:.1f} s after filtering '
@@ -154,15 +168,16 @@ def main(argv: list[str]) -> int:
     for value, std, name in zip(result.beta, result.std, result.base.names):
         print(f'{value:14.6g} {std:10.2g}  {name}')
     runs = [(f'{args.bag.name}: identification', samples, predicted)]
+    names = effort_names(prior)
     reference = rms(samples.tau)
     error = rms(samples.tau - predicted)
     print('effort prediction RMS per joint: ' + ', '.join(
-        f'{JOINTS[j]} {error[j]:.4g} ({100 * error[j] / reference[j]:.2f} %)' for j in range(4)))
+        f'{names[j]} {error[j]:.4g} ({100 * error[j] / reference[j]:.2f} %)' for j in range(4)))
     if validation is not None:
         predicted_v = result.predict(regressor, validation.q, validation.qd, validation.qdd)
         error_v, reference_v = rms(validation.tau - predicted_v), rms(validation.tau)
         print(f'on {args.validate}: ' + ', '.join(
-            f'{JOINTS[j]} {error_v[j]:.4g} ({100 * error_v[j] / reference_v[j]:.2f} %)'
+            f'{names[j]} {error_v[j]:.4g} ({100 * error_v[j] / reference_v[j]:.2f} %)'
             for j in range(4)))
         runs.append((f'{args.validate.name}: validation', validation, predicted_v))
     for note in completion.notes:
@@ -182,7 +197,7 @@ def main(argv: list[str]) -> int:
               f'{np.round(d.viscous, 4).tolist()}, Coulomb {np.round(d.coulomb, 4).tolist()}')
     image = args.plot or (args.out.with_suffix('.png') if args.out else
                           args.bag.with_name(args.bag.name + '_identify.png'))
-    plot(image, runs)
+    plot(image, runs, names)
     print(f'wrote {image}')
     return 0
 

@@ -21,6 +21,7 @@ import sys
 import time
 
 from scara_bringup.suite import BRIDGE, SUITE, VIEWER, layered_parameter_files
+from scara_description.arms import UnknownArm, arm_file, arm_names
 from scara_control.core.parameters import REFERENCE
 from scara_dynamics.core.parameters import SIMULATOR
 from scara_runtime.bag.snapshot import black_box_arguments
@@ -30,6 +31,7 @@ from scara_runtime.parameter_files import ParameterFileError, check_readable
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 INSTALL = ROOT / 'ros2_ws' / 'install'
 DEFAULT_PARAMS = ROOT / 'config' / 'scara.yaml'
+ARMS = ROOT / 'config' / 'arms'
 _PR_SET_PDEATHSIG = 1
 
 
@@ -61,6 +63,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--params-file', action='append', default=[], metavar='FILE',
                         help='a ROS 2 parameter file applied on top of config/scara.yaml; '
                         'may be given several times, later files winning')
+    parser.add_argument('--arm', metavar='NAME', help='an arm preset, config/arms/NAME.yaml '
+                        f'({", ".join(arm_names(ARMS))}), layered over config/scara.yaml '
+                        'and under any --params-file (default: the seed)')
     parser.add_argument('--no-default-params', action='store_true',
                         help='start from nothing instead of config/scara.yaml')
     parser.add_argument('--print-params', action='store_true',
@@ -119,8 +124,14 @@ def parse(argv: list[str]) -> argparse.Namespace:
                         help="with --replay: play the bag's topic FROM as TO (another "
                         "robot's /arm/joint_states as /scara/joint_states)")
     args = parser.parse_args(argv)
+    presets = []
+    if args.arm is not None:
+        try:
+            presets = [arm_file(args.arm, ARMS)]
+        except UnknownArm as error:
+            parser.error(f'--arm {error}')
     args.params_files = [str(pathlib.Path(f).resolve()) for f in layered_parameter_files(
-        str(DEFAULT_PARAMS), args.params_file, not args.no_default_params)]
+        str(DEFAULT_PARAMS), presets + args.params_file, not args.no_default_params)]
     for path in args.params_file:
         try:
             check_readable(path)

@@ -25,8 +25,23 @@ from scara_runtime.cli import ArgumentParser  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 CONFIG = ROOT / 'config' / 'scara.yaml'
-EFFORTS = [('F1', 'N'), ('tau2', 'N·m'), ('tau3', 'N·m'), ('F4', 'N')]
-JOINTS = [('b1', 'm'), ('theta2', 'rad'), ('theta3', 'rad'), ('b4', 'm')]
+
+
+def effort_labels(robot) -> tuple[list[str], list[str]]:
+    """(names, units) of the joints' efforts: F1, tau2, tau3, F4 on the seed."""
+    kinds = robot.joint_types
+    names = [('tau' if kind == 'revolute' else 'F') + f'{k + 1}' for k, kind in enumerate(kinds)]
+    return names, ['N·m' if kind == 'revolute' else 'N' for kind in kinds]
+
+
+def joint_labels(robot) -> tuple[list[str], list[str]]:
+    """(names, units) of the joints' positions: the description's names."""
+    kinds = robot.joint_types
+    return list(robot.joint_names), ['rad' if kind == 'revolute' else 'm' for kind in kinds]
+
+
+def _labels(pair, suffix: str = '') -> list[str]:
+    return [f'{name}{suffix} ({unit})' for name, unit in zip(*pair)]
 
 
 def read_bag(bag: pathlib.Path, namespace: str = '/scara') -> dict:
@@ -48,19 +63,16 @@ def read_bag(bag: pathlib.Path, namespace: str = '/scara') -> dict:
     return {topic.rsplit('/', 1)[1]: sorted(v, key=lambda x: x[0]) for topic, v in out.items()}
 
 
-def effort_figures(data: dict) -> dict | None:
+def effort_figures(data: dict, robot) -> dict | None:
     """Matched (t, simulator effort, closed form, Pinocchio, q, q_ref) or None."""
-    from scara_dynamics.core.closed_form import ClosedFormDynamics
-    from scara_dynamics.core.pinocchio_dynamics import PinocchioDynamics
-    from scara_description.core.description import load_description
+    from scara_dynamics.core.backends import make_dynamics
 
     refs = {stamp: msg for stamp, msg in data['reference']}
     pairs = [(stamp, state, refs[stamp]) for stamp, state in data['joint_states']
              if stamp in refs]
     if not pairs:
         return None
-    robot = load_description(str(CONFIG))
-    closed, pinocchio = ClosedFormDynamics(robot), PinocchioDynamics(robot)
+    closed, pinocchio = make_dynamics(robot, 'closed_form'), make_dynamics(robot, 'pinocchio')
     t0 = pairs[0][0]
     rows = {'t': [], 'sim': [], 'closed': [], 'pin': [], 'q': [], 'q_ref': []}
     for stamp, state, ref in pairs:
@@ -96,16 +108,16 @@ def plot_joints(t, curves, axes_labels, path: pathlib.Path, title: str) -> None:
     plt.close(figure)
 
 
-def plot_efforts(rows: dict, path: pathlib.Path, title: str) -> None:
+def plot_efforts(rows: dict, path: pathlib.Path, title: str, robot) -> None:
     plot_joints(rows['t'], [('simulator (joint_states.effort)', rows['sim']),
                             ('closed-form model', rows['closed']),
                             ('Pinocchio (rnea)', rows['pin'])],
-                [f'{name} ({unit})' for name, unit in EFFORTS], path, title)
+                _labels(effort_labels(robot)), path, title)
 
 
-def plot_positions(rows: dict, path: pathlib.Path, title: str) -> None:
+def plot_positions(rows: dict, path: pathlib.Path, title: str, robot) -> None:
     plot_joints(rows['t'], [('reference', rows['q_ref']), ('simulator', rows['q'])],
-                [f'{name} ({unit})' for name, unit in JOINTS], path, title)
+                _labels(joint_labels(robot)), path, title)
 
 
 def tracking(data: dict, transient: float):
@@ -121,25 +133,31 @@ def tracking(data: dict, transient: float):
     return t, error, np.sqrt(np.mean(judged ** 2, axis=0))
 
 
-def plot_tracking(t, error, path: pathlib.Path, title: str) -> None:
-    plot_joints(t, [('e = q_ref - q', error)],
-                [f'{name} error ({unit})' for name, unit in JOINTS], path, title)
+def plot_tracking(t, error, path: pathlib.Path, title: str, robot) -> None:
+    plot_joints(t, [('e = q_ref - q', error)], _labels(joint_labels(robot), ' error'), path,
+                title)
 
 
-def plot_bag(bag, outdir, name: str = '', transient: float = 3.0) -> dict:
-    """Write the plots of ``bag`` into ``outdir``; return the figures."""
+def plot_bag(bag, outdir, name: str = '', transient: float = 3.0, robot=None) -> dict:
+    """Write the plots of ``bag`` into ``outdir``; return the figures. ``robot``: the arm
+    the bag was recorded with (default config/scara.yaml's)."""
+    if robot is None:
+        from scara_description.core.description import load_description
+
+        robot = load_description(str(CONFIG))
     bag, outdir = pathlib.Path(bag), pathlib.Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     prefix = f'{name}_' if name else ''
     data = read_bag(bag)
     result = {'bag': str(bag), 'counts': {k: len(v) for k, v in data.items()}, 'plots': []}
-    rows = effort_figures(data)
+    rows = effort_figures(data, robot)
     if rows is not None:
         path = outdir / f'{prefix}efforts.png'
-        plot_efforts(rows, path, f'Joint efforts along the reference ({bag.name})')
+        plot_efforts(rows, path, f'Joint efforts along the reference ({bag.name})', robot)
         result['plots'].append(path.name)
         path = outdir / f'{prefix}positions.png'
-        plot_positions(rows, path, f'Joint positions: reference and simulator ({bag.name})')
+        plot_positions(rows, path, f'Joint positions: reference and simulator ({bag.name})',
+                       robot)
         result['plots'].append(path.name)
         result['max_sim_vs_closed_form'] = np.abs(rows['sim'] - rows['closed']).max(0).tolist()
         result['max_sim_vs_pinocchio'] = np.abs(rows['sim'] - rows['pin']).max(0).tolist()
@@ -150,7 +168,7 @@ def plot_bag(bag, outdir, name: str = '', transient: float = 3.0) -> dict:
     if found is not None:
         t, error, rms = found
         path = outdir / f'{prefix}tracking.png'
-        plot_tracking(t, error, path, f'Computed-torque tracking error ({bag.name})')
+        plot_tracking(t, error, path, f'Computed-torque tracking error ({bag.name})', robot)
         result['plots'].append(path.name)
         result['transient_s'] = transient
         if rms is None:

@@ -6,7 +6,7 @@ import pathlib
 import subprocess
 import sys
 
-from plot_bag import EFFORTS, JOINTS, plot_bag  # scripts/plot_bag.py, beside this script
+from plot_bag import effort_labels, joint_labels, plot_bag  # scripts/plot_bag.py, beside it
 from scara_runtime.cli import ArgumentParser
 from scara_runtime.parameter_files import ParameterFileError, check_readable
 
@@ -43,6 +43,8 @@ def parse(argv: list[str]):
                         help='parameter file on top of config/scara.yaml (repeatable)')
     parser.add_argument('--no-default-params', action='store_true',
                         help='start from nothing instead of config/scara.yaml')
+    parser.add_argument('--arm', metavar='NAME', help='an arm preset (config/arms/NAME.yaml), '
+                        'as launch.sh --arm')
     parser.add_argument('--sim-time', action='store_true',
                         help='both experiments on the simulator\'s clock (SCARA_VERIFY_SECONDS '
                         'then counts simulated seconds), as launch.sh --sim-time')
@@ -69,7 +71,8 @@ def parse(argv: list[str]):
     if not args.seconds > 0:
         parser.error(f'SCARA_VERIFY_SECONDS = {args.seconds:g}: expected a positive number')
     args.launch = [a for path in args.params_file for a in ('--params-file', path)] + (
-        ['--no-default-params'] if args.no_default_params else [])
+        ['--no-default-params'] if args.no_default_params else []) + (
+        ['--arm', args.arm] if args.arm is not None else [])  # launch.sh checks the name
     if args.sim_time or args.lockstep or args.real_time_factor is not None:
         args.launch.append('--sim-time')
     if args.real_time_factor is not None:
@@ -77,17 +80,33 @@ def parse(argv: list[str]):
     return outdir, args
 
 
+def robot_of(args):
+    """The arm the launches run: the files layered as launch.sh layers them."""
+    from scara_description.arms import UnknownArm, arm_file
+    from scara_description.core.description import ConfigError, load_description
+
+    try:
+        files = ([] if args.no_default_params else [str(ROOT / 'config' / 'scara.yaml')]) + (
+            [] if args.arm is None else [arm_file(args.arm, ROOT / 'config' / 'arms')]) + \
+            list(args.params_file)
+        return load_description(*files)
+    except (UnknownArm, ConfigError) as error:
+        print(f'verify.sh: error: {error}', file=sys.stderr)
+        raise SystemExit(2) from None
+
+
 def main(argv: list[str]) -> int:
     outdir, args = parse(argv)
+    robot = robot_of(args)
     outdir.mkdir(parents=True, exist_ok=True)
     seconds = args.seconds
     kinematic = plot_bag(run(outdir, 'kinematic', 'kinematic', seconds, args.launch), outdir,
-                         'kinematic')
+                         'kinematic', robot=robot)
     closed_loop = args.launch + (['--lockstep'] if args.lockstep else [])
     closed = plot_bag(run(outdir, 'closed_loop', 'dynamic', seconds, closed_loop), outdir,
-                      'closed_loop', transient=min(3.0, seconds / 2))
-    names = [n for n, _ in EFFORTS]
-    units = [u for _, u in EFFORTS]
+                      'closed_loop', transient=min(3.0, seconds / 2), robot=robot)
+    names, units = effort_labels(robot)
+    joints = list(zip(*joint_labels(robot)))
     rms = closed.get('tracking_rms') or [float('nan')] * 4  # nan: undefined, FAIL
     ok = (max(kinematic['max_sim_vs_closed_form']) <= 1e-6
           and max(kinematic['max_closed_form_vs_pinocchio']) <= 1e-9
@@ -108,7 +127,7 @@ def main(argv: list[str]) -> int:
         '', '![efforts](kinematic_efforts.png)', '',
         '## 2. Closed loop (dynamic simulator, computed-torque controller)', '',
         f"Tracking RMS after {closed.get('transient_s', 0):g} s: "
-        + ', '.join(f'{j} {v:.2e} {u}' for (j, u), v in zip(JOINTS, rms))
+        + ', '.join(f'{j} {v:.2e} {u}' for (j, u), v in zip(joints, rms))
         + f' (target <= {TARGET_RMS:g}).', '',
         '![tracking](closed_loop_tracking.png) ![efforts](closed_loop_efforts.png)', '',
         f"Result: {'PASS' if ok else 'FAIL'}", '']

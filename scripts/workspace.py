@@ -98,6 +98,8 @@ def main(argv: list[str]) -> int:
     parser.add_argument('--seed', type=int, default=0, help='random seed (0)')
     parser.add_argument('--params-file', type=pathlib.Path,
                         default=ROOT / 'config' / 'scara.yaml', help='the robot (config)')
+    parser.add_argument('--arm', metavar='NAME', help='an arm preset (config/arms/NAME.yaml) '
+                        'layered over the robot of --params-file')
     args = parser.parse_args(argv)
     if args.configurations < 1000:
         parser.error(f'--configurations {args.configurations}: expected at least 1000')
@@ -108,8 +110,14 @@ def main(argv: list[str]) -> int:
     from scara_kinematics.core.model import kinematic_model
     from scara_kinematics.core.workspace import workspace_maps
 
+    from scara_description.arms import UnknownArm, arm_file
+
     try:
-        model = kinematic_model(load_description(str(args.params_file)))
+        presets = [] if args.arm is None else [arm_file(args.arm, ROOT / 'config' / 'arms')]
+    except UnknownArm as error:
+        parser.error(f'--arm {error}')
+    try:
+        model = kinematic_model(load_description(str(args.params_file), *presets))
     except ConfigError as error:
         print(f'workspace.sh: error: {error}', file=sys.stderr)
         return 2

@@ -58,7 +58,7 @@ def _evaluate(bag: pathlib.Path, prior, truth) -> dict:
     spec.loader.exec_module(script)
     from scara_dynamics.core.identification import identify
     from scara_dynamics.core.physical_parameters import complete
-    from scara_dynamics.core.regressor import Regressor, standard_parameters
+    from scara_dynamics.core.regressor import make_regressor, standard_parameters
 
     started = time.perf_counter()
     samples = script.samples_of(bag, '/scara/joint_states', prior)
@@ -70,7 +70,7 @@ def _evaluate(bag: pathlib.Path, prior, truth) -> dict:
     q = prior.lower + (prior.upper - prior.lower) * rng.random((n, 4))
     qd = prior.velocity_limit * rng.uniform(-1.0, 1.0, (n, 4))
     qdd = rng.uniform(-5.0, 5.0, (n, 4))
-    regressor = Regressor(prior)
+    regressor = make_regressor(prior)
     true_tau = regressor(q, qd, qdd) @ standard_parameters(truth)
     error = result.predict(regressor, q, qd, qdd) - true_tau
     relative = np.sqrt((error ** 2).mean(0)) / np.sqrt((true_tau ** 2).mean(0))

@@ -177,3 +177,38 @@ def test_gaps_in_the_record_cut_it_and_too_short_a_record_is_named():
         prepare(stamps[:40], q[:40], qd[:40], effort[:40])
     with pytest.raises(IdentificationError, match='too short a record'):
         identify(PRIOR, prepare(stamps[:300], q[:300], qd[:300], effort[:300]))
+
+
+def test_on_the_cobra_600_a_hidden_inertial_set_is_recovered():
+    """Identification on an arm that is not the seed (the RRPR Cobra 600 preset): its
+    regressor (Pinocchio's moved to the DH frames) gives the generated model's torques,
+    and a noise-free excitation run of a hidden inertial set, closed in the loop offline,
+    gives back its base parameters and its torques on held-out states."""
+    from scara_description.arms import arm_file
+    from scara_dynamics.core.backends import make_dynamics
+    from scara_dynamics.core.regressor import make_regressor
+
+    prior = load_description(str(CONFIG), arm_file('cobra600', CONFIG.parent / 'arms'))
+    truth = prior.replace(**{
+        'links.mass': [9.0, 4.2, 1.9, 0.7],
+        'links.com': [-0.15, 0.01, 0.0, -0.12, -0.01, 0.02, 0.0, 0.0, -0.08, 0.0, 0.005, 0.01],
+        'friction.viscous': [1.0, 0.5, 4.0, 0.05], 'friction.coulomb': [0.5, 0.3, 2.0, 0.02]})
+    regressor, dynamics = make_regressor(truth), make_dynamics(truth)
+    pi = standard_parameters(truth)
+    rng = np.random.default_rng(35)
+    for q, qd, qdd in zip(*random_states(20, truth, rng)):
+        friction = truth.viscous * qd + truth.coulomb * np.sign(qd)
+        np.testing.assert_allclose(regressor(q, qd, qdd) @ pi,
+                                   dynamics.inverse_dynamics(q, qd, qdd) + friction,
+                                   atol=1e-9)
+    # three harmonics: the four joints reverse less often than with five (a reversal's
+    # window is dropped), so 16 s keep some 400 samples for the 16 base parameters
+    profile = checked_profile('excitation', prior, 1e-3, base_frequency=0.2, harmonics=3,
+                              acceleration=[8.0, 10.0, 1.5, 10.0])
+    samples = prepare(*closed_loop(truth, prior, profile, 16.0, seed=4), prior)
+    result = identify(prior, samples)
+    np.testing.assert_allclose(result.beta, result.base.of(pi), rtol=5e-3, atol=1e-4)
+    q, qd, qdd = random_states(2000, truth, np.random.default_rng(12))
+    expected = make_regressor(prior)(q, qd, qdd) @ pi
+    error = result.predict(make_regressor(prior), q, qd, qdd) - expected
+    assert np.max(np.sqrt((error ** 2).mean(0)) / np.sqrt((expected ** 2).mean(0))) < 1e-4

@@ -1,3 +1,5 @@
+import glob
+
 from setuptools import find_packages, setup
 
 package_name = 'scara_description'
@@ -10,6 +12,7 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', ['config/scara.yaml']),
+        ('share/' + package_name + '/config/arms', sorted(glob.glob('config/arms/*.yaml'))),
     ],
     install_requires=['setuptools'],
     zip_safe=True,

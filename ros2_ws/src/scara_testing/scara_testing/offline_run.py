@@ -10,14 +10,13 @@ from __future__ import annotations
 
 import numpy as np
 from scara_control.core.control_law import ComputedTorqueLaw, critically_damped
-from scara_dynamics.core.closed_form import ClosedFormDynamics
+from scara_dynamics.core.backends import make_dynamics
 from scara_dynamics.core.simulator import JointSimulator, SimulatorSettings
 
 
 def supervised_law(robot, timeout: float = 0.1):
     """A ControllerSupervisor over the computed-torque law as the controller node builds
     it (kp 400, kd 40, a gravity-compensated safe output after ``timeout`` s)."""
-    from scara_dynamics.core.backends import make_dynamics
     from scara_control.core.supervisor import ControllerSettings, ControllerSupervisor
 
     settings = ControllerSettings.from_values({
@@ -36,7 +35,7 @@ def closed_loop(truth, model, profile, seconds: float, rate_hz: float = 1000.0,
     sim = JointSimulator(truth, SimulatorSettings(viscous=tuple(truth.viscous),
                                                   coulomb=tuple(truth.coulomb)))
     kp, kd = critically_damped(20.0)
-    law = ComputedTorqueLaw(ClosedFormDynamics(model), kp, kd, model.effort_limit,
+    law = ComputedTorqueLaw(make_dynamics(model, 'closed_form'), kp, kd, model.effort_limit,
                             friction=(model.viscous, model.coulomb))
     dt = 1.0 / rate_hz
     count = int(round(seconds * rate_hz))

@@ -117,8 +117,8 @@ def series_condition(description: RobotDescription, series: FourierSeries,
     of ``series``, sampled ``samples`` times."""
     # imported here: scipy costs every node that samples profiles 0.2 s at start
     from scara_dynamics.core.base_parameters import base_parameters
-    from scara_dynamics.core.regressor import Regressor
+    from scara_dynamics.core.regressor import make_regressor
 
     t = np.arange(samples) * (2.0 * math.pi / series.omega / samples)
-    return condition_number(base_parameters(description), Regressor(description),
+    return condition_number(base_parameters(description), make_regressor(description),
                             *series.sample_many(t))

@@ -412,10 +412,14 @@ def parameters_from_yaml(path: str, node_name: str | None = None) -> dict[str, A
     return flat
 
 
-def load_description(path: str) -> RobotDescription:
-    """Load and validate the robot of a ROS 2 parameter file (no ROS needed)."""
+def load_description(path: str, *more: str) -> RobotDescription:
+    """Load and validate the robot of a ROS 2 parameter file (no ROS needed); with
+    ``more`` files, layered as several ``--params-file`` are (later values winning), e.g.
+    config/scara.yaml then an arm preset."""
     params = parameters_from_yaml(path)
+    for extra in more:
+        params.update(parameters_from_yaml(extra))
     try:
         return from_parameters(params)
     except ConfigError as error:
-        raise ConfigError(f'{path}: {error}') from None
+        raise ConfigError(f'{", ".join((path, *more))}: {error}') from None

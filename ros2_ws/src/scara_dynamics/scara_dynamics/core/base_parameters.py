@@ -34,7 +34,7 @@ import numpy as np
 import scipy.linalg
 from scara_description.core.description import RobotDescription
 
-from .regressor import NUM_STANDARD, STANDARD_NAMES, Regressor
+from .regressor import NUM_STANDARD, STANDARD_NAMES, make_regressor
 
 _SAMPLES = 400
 _RANK_TOLERANCE = 1e-9  # relative to the largest |R_ii|
@@ -82,7 +82,7 @@ def base_parameters(description: RobotDescription, seed: int = 0) -> BaseParamet
     q = description.lower + span * rng.random((_SAMPLES, 4))
     qd = description.velocity_limit * rng.uniform(-1.0, 1.0, (_SAMPLES, 4))
     qdd = rng.uniform(-5.0, 5.0, (_SAMPLES, 4))
-    y = Regressor(description)(q, qd, qdd).reshape(-1, NUM_STANDARD)
+    y = make_regressor(description)(q, qd, qdd).reshape(-1, NUM_STANDARD)
     _, r, pivots = scipy.linalg.qr(y, mode='economic', pivoting=True)
     diagonal = np.abs(np.diag(r))
     rank = int(np.sum(diagonal > _RANK_TOLERANCE * diagonal[0]))

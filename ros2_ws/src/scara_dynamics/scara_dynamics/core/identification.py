@@ -41,7 +41,7 @@ import scipy.signal
 from scara_description.core.description import RobotDescription
 
 from .base_parameters import BaseParameters, base_parameters
-from .regressor import Regressor
+from .regressor import make_regressor
 
 #: The filter's defaults: 51 samples (51 ms at 1 kHz), cubic; one sample in 25 kept.
 #: Kept samples less than a window apart share measurements, so their residuals are
@@ -90,7 +90,7 @@ class Identification:
     residual_rms: np.ndarray  # per joint, on the identification samples (N | N m)
     samples: int
 
-    def predict(self, regressor: Regressor, q, qd, qdd) -> np.ndarray:
+    def predict(self, regressor, q, qd, qdd) -> np.ndarray:
         """tau = Y_b beta for N x 4 states."""
         return self.base.regressor(regressor(q, qd, qdd)) @ self.beta
 
@@ -213,7 +213,7 @@ def identify(prior: RobotDescription, samples: Samples,
         raise IdentificationError(
             f'{len(samples)} samples after filtering: too short a record (at least '
             f'{MIN_SAMPLES_PER_PARAMETER * base.rank} needed for {base.rank} base parameters)')
-    regressor = Regressor(prior)
+    regressor = make_regressor(prior)
     y = base.regressor(regressor(samples.q, samples.qd, samples.qdd))  # (N, 4, r)
     tau = samples.tau
     stacked = y.reshape(-1, base.rank)

@@ -25,7 +25,8 @@ w = qdd, v = qd, gamma = theta2 + theta3 and g_F = (gx, gy, gz) gravity in frame
 gives the 4 x 9 matrix Y_L with tau = Y_L L (``lumped_regressor``); then
 Y = [Y_L A | diag(qd) | diag(sign qd)]. ``pinocchio_regressor`` is the twin, from
 ``pin.computeJointTorqueRegressor`` with its joint-frame parameters moved to DH frame
-k (test/core/test_identification.py proves the two equal).
+k (test/core/test_identification.py proves the two equal); on any other arm of the class
+it is the regressor (``ChainRegressor``; ``make_regressor`` chooses).
 No rclpy import here.
 """
 from __future__ import annotations
@@ -197,24 +198,59 @@ def _skew(v) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
+def _frame_changes(description: RobotDescription) -> list[np.ndarray]:
+    """Per link, T (10 x 10) from the parameters in DH frame k to those in the frame of
+    Pinocchio's joint k (where its regressor's columns are)."""
+    from scara_kinematics.core.pinocchio_model import body_placement
+
+    changes = []
+    for k in range(4):
+        placement = body_placement(description, k)
+        changes.append(frame_change(placement[:3, :3], placement[:3, 3]))
+    return changes
+
+
 def pinocchio_regressor(description: RobotDescription, q, qd, qdd) -> np.ndarray:
     """The twin: Pinocchio's joint-torque regressor (parameters of body k in the frame of
     joint k) times the change to DH frame k, plus the same friction columns (4 x 48)."""
-    import pinocchio as pin
-    from scara_kinematics.core.dh import dh_transform
-    from scara_kinematics.core.pinocchio_model import build_pinocchio_model
+    return ChainRegressor(description)(q, qd, qdd)
 
-    model = build_pinocchio_model(description)
-    data = model.createData()
-    y_joint = pin.computeJointTorqueRegressor(
-        model, data, *(np.asarray(x, dtype=float) for x in (q, qd, qdd)))
-    y = np.zeros((4, NUM_STANDARD))
-    for k in range(4):
-        fixed = dh_transform(description.dh_theta[k], description.dh_d[k],
-                             description.dh_a[k], description.dh_alpha[k])
-        y[:, 10 * k:10 * k + 10] = y_joint[:, 10 * k:10 * k + 10] @ frame_change(
-            fixed[:3, :3], fixed[:3, 3])
-    qd = np.asarray(qd, dtype=float)
-    y[np.arange(4), INERTIAL + np.arange(4)] = qd
-    y[np.arange(4), INERTIAL + 4 + np.arange(4)] = np.sign(qd)
-    return y
+
+class ChainRegressor:
+    """Y(q, qd, qdd) of any arm of the class, from Pinocchio's joint-torque regressor
+    (computeJointTorqueRegressor, one sample at a time) moved to the DH frames: the
+    regressor of every arm but the seed's PRRP, whose closed form (Regressor) is written
+    out."""
+
+    def __init__(self, description: RobotDescription) -> None:
+        import pinocchio as pin
+        from scara_kinematics.core.pinocchio_model import build_pinocchio_model
+
+        self._pin = pin
+        self.description = description
+        self.model = build_pinocchio_model(description)
+        self.data = self.model.createData()
+        changes = _frame_changes(description)
+        self.change = np.zeros((INERTIAL, INERTIAL))
+        for k in range(4):
+            self.change[10 * k:10 * k + 10, 10 * k:10 * k + 10] = changes[k]
+
+    def __call__(self, q, qd, qdd) -> np.ndarray:
+        """Y, (N, 4, 48) for N x 4 inputs (or (4, 48) for one sample): tau = Y pi."""
+        single = np.ndim(q) == 1
+        q, qd, qdd = (np.atleast_2d(np.asarray(x, dtype=float)) for x in (q, qd, qdd))
+        y = np.zeros((q.shape[0], 4, NUM_STANDARD))
+        regressor = self._pin.computeJointTorqueRegressor
+        for i in range(q.shape[0]):
+            y[i, :, :INERTIAL] = regressor(self.model, self.data, q[i], qd[i], qdd[i])
+        y[:, :, :INERTIAL] = y[:, :, :INERTIAL] @ self.change
+        joints = np.arange(4)
+        y[:, joints, INERTIAL + joints] = qd
+        y[:, joints, INERTIAL + 4 + joints] = np.sign(qd)
+        return y[0] if single else y
+
+
+def make_regressor(description: RobotDescription):
+    """The arm's regressor: the written-out closed form on the seed, the chain's on any
+    other arm of the class."""
+    return Regressor(description) if description.seed_shaped else ChainRegressor(description)

@@ -23,6 +23,16 @@ def _se3(matrix: np.ndarray) -> pin.SE3:
     return pin.SE3(np.array(matrix[:3, :3]), np.array(matrix[:3, 3]))
 
 
+def body_placement(description: RobotDescription, k: int) -> np.ndarray:
+    """DH frame k+1 (k = 0..3) in the frame of Pinocchio's joint k+1 (4x4): what follows the
+    joint's motion in its row, Rz(theta) Tz(d) Tx(a) Rx(alpha) (standard) or Rz(theta)
+    Tz(d) (modified). Link k+1's inertia is given in DH frame k+1, so it sits there."""
+    d = description
+    if d.dh_convention == MODIFIED:
+        return rot_z(d.dh_theta[k]) @ translation(z=d.dh_d[k])
+    return dh_transform(d.dh_theta[k], d.dh_d[k], d.dh_a[k], d.dh_alpha[k])
+
+
 def build_pinocchio_model(description: RobotDescription) -> pin.Model:
     """A pin.Model with joints, inertias, limits, gravity and DH frames of the robot."""
     model = pin.Model()
@@ -34,10 +44,7 @@ def build_pinocchio_model(description: RobotDescription) -> pin.Model:
         if modified:  # B_k before the joint
             placement = placement * _se3(rot_x(description.dh_alpha[k])
                                          @ translation(x=description.dh_a[k]))
-            fixed = _se3(rot_z(description.dh_theta[k]) @ translation(z=description.dh_d[k]))
-        else:
-            fixed = _se3(dh_transform(description.dh_theta[k], description.dh_d[k],
-                                      description.dh_a[k], description.dh_alpha[k]))
+        fixed = _se3(body_placement(description, k))
         joint = pin.JointModelRZ() if description.joint_types[k] == REVOLUTE \
             else pin.JointModelPZ()
         joint_id = model.addJoint(
