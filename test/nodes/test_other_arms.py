@@ -1,0 +1,171 @@
+"""The suite on arms other than the seed, over DDS (issue 35): for each preset of
+config/arms (the Cobra 600, an RRPR in standard DH; the same arm in modified DH; a
+lift-first PRRR), one scara_container hosts the reference, the simulator, the controller
+(its closed_form model generated from the description), the kinematics server and the
+state publisher, in lockstep on the simulator's clock. The loop tracks the preset's sine
+within 1e-3 (judged on the simulator's joint states against the reference topic), the
+services answer as a product of DH matrices written here and the IK
+returns the joints it came from, robot_description is the arm's URDF, and a trajectory
+on the controller's topic is followed to its end."""
+import signal
+import time
+
+import numpy as np
+import pytest
+from builtin_interfaces.msg import Duration
+from conftest import CONFIG, ROOT
+from scara_description.arms import arm_file
+from scara_description.core.description import load_description
+from scara_description.core.urdf import urdf_text
+from scara_interfaces.msg import JointSetpoint
+from scara_interfaces.srv import ComputeFK, ComputeIK
+from scara_runtime.qos import STREAM_QOS
+from scara_runtime.services import call
+from scara_testing.ros import NodeProcess, service_client, stamp_of
+from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
+
+pytestmark = pytest.mark.ros
+PRESETS = ('cobra600', 'cobra600_modified', 'lift_first_prrr')
+LOCKSTEP = ('-p', 'use_sim_time:=true', '-p', 'clock.publish:=true', '-p', 'lockstep:=true')
+TOPICS = {'/scara/joint_states': JointState, '/scara/reference': JointSetpoint}
+
+
+def dh_product(robot, q):
+    """0T4 as the DH conventions define it, written out here: standard A_k = Rz(theta)
+    Tz(d) Tx(a) Rx(alpha), modified A_k = Rx(alpha) Tx(a) Rz(theta) Tz(d)."""
+    def rz(t):
+        return np.array([[np.cos(t), -np.sin(t), 0, 0], [np.sin(t), np.cos(t), 0, 0],
+                         [0, 0, 1, 0], [0, 0, 0, 1]])
+
+    def rx(t):
+        return np.array([[1, 0, 0, 0], [0, np.cos(t), -np.sin(t), 0],
+                         [0, np.sin(t), np.cos(t), 0], [0, 0, 0, 1]])
+
+    def move(x=0.0, z=0.0):
+        m = np.eye(4)
+        m[0, 3], m[2, 3] = x, z
+        return m
+    total = np.eye(4)
+    for k in range(4):
+        revolute = robot.joint_types[k] == 'revolute'
+        theta = robot.dh_theta[k] + (q[k] if revolute else 0.0)
+        d = robot.dh_d[k] + (0.0 if revolute else q[k])
+        a, alpha = robot.dh_a[k], robot.dh_alpha[k]
+        if robot.dh_convention == 'modified':
+            total = total @ rx(alpha) @ move(x=a) @ rz(theta) @ move(z=d)
+        else:
+            total = total @ rz(theta) @ move(z=d) @ move(x=a) @ rx(alpha)
+    return total
+
+
+class Arm:
+    """The preset's suite in one container, and what the test hears of it."""
+
+    def __init__(self, name, capture, log_dir):
+        self.name = name
+        self.preset = arm_file(name, ROOT / 'config' / 'arms')
+        self.robot = load_description(str(CONFIG), self.preset)
+        self.process = NodeProcess(
+            'scara_bringup', 'scara_container', '--params-file', self.preset, *LOCKSTEP,
+            log_dir=log_dir,
+            arguments=('--nodes', 'reference,simulator,controller,kinematics,state'))
+        self.rx = capture({**TOPICS, '/scara/robot_description': String}, f'arm_{name}',
+                          latched=('/scara/robot_description',))
+        self.rx.wait_for_publishers()
+
+    def settle(self, seconds):
+        """Until ``seconds`` of simulated time have passed (1 ms a joint state)."""
+        self.rx.wait_for('/scara/joint_states', self.rx.count('/scara/joint_states')
+                         + int(seconds * 1000), timeout=30 + 10 * seconds)
+        assert self.process.alive(), self.process.output()[-3000:]
+
+    def close(self):
+        code = self.process.stop(signal.SIGTERM)
+        assert code == 0, f'exit {code}:\n{self.process.output()[-3000:]}'
+
+
+@pytest.fixture(scope='module', params=PRESETS)
+def arm(request, capture, tmp_path_factory):
+    arm = Arm(request.param, capture, tmp_path_factory.mktemp(f'{request.param}-logs'))
+    arm.settle(3.0)  # the transient of the start
+    yield arm
+    arm.close()
+
+
+def test_the_loop_tracks_the_presets_sine_within_1e_3(arm):
+    marks = {topic: arm.rx.count(topic) for topic in TOPICS}
+    arm.settle(2.0)
+    refs = {stamp_of(m): np.array(m.position)
+            for _, m in arm.rx.messages('/scara/reference', marks['/scara/reference'])}
+    states = [(stamp_of(m), np.array(m.position))
+              for _, m in arm.rx.messages('/scara/joint_states', marks['/scara/joint_states'])]
+    # lockstep: the state of tick n carries the stamp of the setpoint it answers
+    errors = np.array([refs[stamp] - q for stamp, q in states if stamp in refs])
+    assert len(errors) > 1000, f'{len(errors)} matched states of {len(states)}'
+    rms = np.sqrt((errors ** 2).mean(axis=0))
+    assert np.all(rms <= 1e-3), f'{arm.name}: RMS tracking error {rms}'
+    moved = np.ptp([q for _, q in states], axis=0)
+    assert np.all(moved > 0.01), f'{arm.name}: a joint stood still ({moved})'
+
+
+def test_fk_and_ik_answer_for_the_arms_chain(arm, ros_client):
+    executor = ros_client[1]
+    fk = service_client(ros_client, ComputeFK, '/scara/compute_fk')
+    ik = service_client(ros_client, ComputeIK, '/scara/compute_ik')
+    robot = arm.robot
+    rng = np.random.default_rng(35)
+    for _ in range(10):
+        q = rng.uniform(robot.lower, robot.upper)
+        answer = call(executor, fk, ComputeFK.Request(positions=list(q)))
+        assert answer.success, answer.message
+        p, o = answer.pose.pose.position, answer.pose.pose.orientation
+        product = dh_product(robot, q)
+        np.testing.assert_allclose([p.x, p.y, p.z], product[:3, 3], atol=1e-12)
+        request = ComputeIK.Request(seed_positions=list(q), ignore_limits=True)
+        request.pose.position, request.pose.orientation = p, o
+        solved = call(executor, ik, request)
+        assert solved.success, solved.message
+        wrapped = np.array(solved.positions) - q
+        wrapped[robot.is_revolute] = np.remainder(wrapped[robot.is_revolute] + np.pi,
+                                                  2 * np.pi) - np.pi
+        np.testing.assert_allclose(wrapped, 0.0, atol=1e-7)
+    # a point beyond the arm's reach is refused, saying so
+    request = ComputeIK.Request()
+    request.pose.position.x = 5.0
+    request.pose.orientation = o
+    refused = call(executor, ik, request)
+    assert not refused.success and 'out of reach' in refused.message
+
+
+def test_robot_description_is_the_arms_urdf(arm):
+    arm.rx.wait_for('/scara/robot_description', 1)
+    _, latched = arm.rx.messages('/scara/robot_description')[-1]
+    assert latched.data == urdf_text(arm.robot)
+
+
+def test_a_trajectory_is_followed_to_its_end(arm, ros_client):
+    node = ros_client[0]
+    publisher = node.create_publisher(JointTrajectory, '/scara/trajectory', STREAM_QOS)
+    deadline = time.monotonic() + 10.0
+    while publisher.get_subscription_count() == 0:
+        assert time.monotonic() < deadline
+        time.sleep(0.05)
+    robot = arm.robot
+    final = np.clip(robot.initial_positions + np.array([0.1, 0.1, 0.02, 0.1]), robot.lower,
+                    robot.upper)
+    msg = JointTrajectory(joint_names=list(robot.joint_names))
+    for t, q in ((1.0, (robot.initial_positions + final) / 2), (2.0, final)):
+        point = JointTrajectoryPoint(positions=[float(v) for v in q], velocities=[0.0] * 4,
+                                     accelerations=[0.0] * 4)
+        point.time_from_start = Duration(sec=int(t))
+        msg.points.append(point)
+    publisher.publish(msg)
+    arm.settle(3.0)
+    start = arm.rx.count('/scara/joint_states')
+    arm.settle(0.2)
+    q = np.array([m.position for _, m in arm.rx.messages('/scara/joint_states', start)])
+    error = np.abs(q - final).max(axis=0)
+    assert np.all(error <= 1e-3), f'{arm.name}: |q - final| = {error}'
+    node.destroy_publisher(publisher)
