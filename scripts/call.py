@@ -34,13 +34,38 @@ RECORDER = {'pause': ('pause', 'Pause'), 'resume': ('resume', 'Resume'),
 LIFECYCLE = ('get', 'configure', 'activate', 'deactivate', 'cleanup', 'shutdown')
 
 
-def _joint_names() -> list[str]:
-    """The joint names of the suite's default description (the installed config/scara.yaml)."""
-    from ament_index_python.packages import get_package_share_directory
-    from scara_description.core.description import load_description
+ROOT = pathlib.Path(__file__).resolve().parents[1]
 
-    share = pathlib.Path(get_package_share_directory('scara_description'))
-    return list(load_description(share / 'config' / 'scara.yaml').joint_names)
+
+def _description(parser: argparse.ArgumentParser, args: argparse.Namespace):
+    """The arm the suite runs, as launch.sh layers it: the installed config/scara.yaml, the
+    --arm preset, then each --params-file; a bad one exits 2 saying why."""
+    from ament_index_python.packages import get_package_share_directory
+    from scara_description.arms import UnknownArm, arm_file
+    from scara_description.core.description import ConfigError, load_description
+
+    share = pathlib.Path(get_package_share_directory('scara_description')) / 'config'
+    try:
+        files = [str(share / 'scara.yaml')] + (
+            [] if args.arm is None else [arm_file(args.arm, ROOT / 'config' / 'arms')]) + \
+            list(args.params_file)
+        return load_description(*files)
+    except UnknownArm as error:
+        parser.error(f'--arm {error}')
+    except ConfigError as error:
+        parser.error(str(error))
+
+
+def tool_quaternion(description, gamma: float) -> tuple[float, float, float, float]:
+    """The tool's orientation at tool angle ``gamma``: the seed's Rx(pi/2) Rz(gamma), any
+    other arm's turn about its axis u (scara_kinematics.core.chain_kinematics)."""
+    from scara_description.core.rotations import rotation_quaternion
+    from scara_kinematics.core.model import kinematic_model
+
+    model = kinematic_model(description)
+    if model.chain is None:
+        return arm_quaternion(gamma)
+    return rotation_quaternion(model.chain.turn(gamma))
 
 
 def _numbers(parser: argparse.ArgumentParser, where: str, text: list[str], count: int,
@@ -63,21 +88,27 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--namespace', default='/scara', help='namespace (default /scara)')
     parser.add_argument('--timeout', type=float, default=10.0,
                         help='seconds to wait for the service and its answer (default 10)')
+    parser.add_argument('--arm', metavar='NAME', help='the arm preset the suite runs '
+                        '(config/arms/NAME.yaml, as launch.sh --arm): its joints and tool')
+    parser.add_argument('--params-file', action='append', default=[], metavar='FILE',
+                        help='the parameter files the suite runs with, as launch.sh\'s')
     commands = parser.add_subparsers(dest='command', required=True)
-    fk = commands.add_parser('fk', help='forward kinematics: b1 theta2 theta3 b4 (m, rad)')
+    fk = commands.add_parser('fk', help='forward kinematics: the joint positions in joint '
+                             'order (m | rad; the seed: b1 theta2 theta3 b4)')
     fk.add_argument('q', nargs='*', metavar='Q')
     ik = commands.add_parser('ik', help='inverse kinematics: x y z (m) gamma (rad)')
     ik.add_argument('target', nargs='*', metavar='X')
     ik.add_argument('--seed', nargs='*', metavar='Q', default=None)
     ik.add_argument('--ignore-limits', action='store_true')
-    jac = commands.add_parser('jacobian', help='Jacobian: b1 theta2 theta3 b4 (m, rad)')
+    jac = commands.add_parser('jacobian', help='Jacobian: the joint positions in joint order '
+                              '(m | rad)')
     jac.add_argument('q', nargs='*', metavar='Q')
     goal = commands.add_parser(
         'trajectory', help='a follow_joint_trajectory goal through waypoints (Ctrl-C cancels)')
     goal.add_argument('--point', action='append', nargs='*', required=True,
                       metavar='T Q',
                       help='a waypoint: seconds from the start, then the joint positions '
-                      '(m, rad, rad, m); repeat for each')
+                      '(m | rad, joint order); repeat for each')
     goal.add_argument('--goal-tolerance', type=float, default=0.0, metavar='TOL',
                       help='position tolerance at the end, every joint (default: the '
                       'controller\'s)')
@@ -103,7 +134,8 @@ def parse(argv: list[str]) -> argparse.Namespace:
     managed.add_argument('action', nargs='?', default='get', choices=LIFECYCLE)
     args = parser.parse_args(argv)
     if args.command in ('fk', 'jacobian', 'ik', 'trajectory'):
-        names = _joint_names()
+        args.description = _description(parser, args)
+        names = list(args.description.joint_names)
         joints = f'{len(names)} joint positions ({" ".join(names)})'
         if args.command in ('fk', 'jacobian'):
             args.q = _numbers(parser, args.command, args.q, len(names), joints)
@@ -164,7 +196,7 @@ def request_for(args: argparse.Namespace):
     request = ComputeIK.Request(ignore_limits=args.ignore_limits)
     request.pose.position.x, request.pose.position.y, request.pose.position.z = x, y, z
     o = request.pose.orientation
-    o.x, o.y, o.z, o.w = arm_quaternion(gamma)
+    o.x, o.y, o.z, o.w = tool_quaternion(args.description, gamma)
     if args.seed is not None:
         request.seed_positions = args.seed
     return ComputeIK, 'compute_ik', request
@@ -191,7 +223,7 @@ def show(command: str, response) -> None:
     elif command == 'ik':
         print(f'error_code: {response.error_code}')
         if response.success:
-            print(f'chosen [b1, theta2, theta3, b4]: {_fmt(response.positions)}')
+            print(f'chosen: {_fmt(response.positions)}')
         for k, solution in enumerate(response.solutions):
             flag = 'within limits' if solution.within_limits else 'OUTSIDE limits'
             print(f'solution {k}: {_fmt(solution.positions)}  {flag}')
@@ -212,7 +244,7 @@ def follow(args) -> int:
     from trajectory_msgs.msg import JointTrajectoryPoint
 
     goal = FollowJointTrajectory.Goal()
-    goal.trajectory.joint_names = ['joint1', 'joint2', 'joint3', 'joint4']
+    goal.trajectory.joint_names = list(args.description.joint_names)
     for t, *q in args.point:
         point = JointTrajectoryPoint(positions=q)
         set_stamp(point.time_from_start, int(round(t * 1e9)))

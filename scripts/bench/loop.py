@@ -37,10 +37,12 @@ def _executable(name: str) -> str:
     return str(INSTALL / package / 'lib' / package / name)
 
 
-def _start(name: str, *args: str) -> subprocess.Popen:
-    return subprocess.Popen([_executable(name), *args, '--ros-args', '--params-file',
-                             str(CONFIG), '-r', '__ns:=/scara'],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+def _start(name: str, *args: str, params=(), env=None) -> subprocess.Popen:
+    """``params``: parameter files layered over config/scara.yaml (an arm preset)."""
+    files = [a for path in (CONFIG, *params) for a in ('--params-file', str(path))]
+    return subprocess.Popen([_executable(name), *args, '--ros-args', *files, '-r',
+                             '__ns:=/scara'], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, env=env)
 
 
 def _cpu_seconds(pid: int) -> float:
@@ -92,12 +94,13 @@ def _stamp(msg) -> int:
     return stamp_ns(msg.header.stamp)
 
 
-def measure(deployment: str, seconds: float, observer: Observer) -> dict:
+def measure(deployment: str, seconds: float, observer: Observer, params=()) -> dict:
     if deployment == 'container':
         processes = {'scara_container': _start('scara_container', '--nodes',
-                                               'reference,simulator,controller,state')}
+                                               'reference,simulator,controller,state',
+                                               params=params)}
     else:
-        processes = {name: _start(name) for name in
+        processes = {name: _start(name, params=params) for name in
                      ('reference_generator', 'joint_state_simulator',
                       'computed_torque_controller', 'state_publisher')}
     try:

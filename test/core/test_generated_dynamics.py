@@ -127,3 +127,40 @@ def test_the_closed_form_backend_of_another_arm_is_its_generated_model():
     assert isinstance(make_dynamics(ARMS[0][1], 'closed_form'), ClosedFormDynamics)
     for name, robot, _ in OTHERS:
         assert isinstance(make_dynamics(robot, 'closed_form'), GeneratedDynamics), name
+
+
+def test_a_second_process_reads_the_printed_model_from_the_disk_cache(tmp_path):
+    """The first start derives (sympy) and writes the cache; a second process of the same
+    arm loads it without importing sympy, and gives the same torques; a damaged file is
+    derived again."""
+    import json
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+    script = '''
+import sys, json
+from scara_description.arms import arm_file
+from scara_description.core.description import load_description
+from scara_dynamics.core.generated import GeneratedDynamics
+robot = load_description(sys.argv[1], arm_file('cobra600', sys.argv[2]))
+tau = GeneratedDynamics(robot).inverse_dynamics([0.1, 0.2, 0.05, 0.3], [1, 2, 0.1, 3],
+                                                [4, 5, 0.6, 7])
+print(json.dumps({'sympy': 'sympy' in sys.modules, 'tau': list(tau)}))
+'''
+    env = {**__import__('os').environ, 'SCARA_GENERATED_CACHE': str(tmp_path)}
+
+    def start():
+        result = subprocess.run([sys.executable, '-c', script, str(ROOT / 'config' / 'scara.yaml'),
+                                 str(ROOT / 'config' / 'arms')], capture_output=True,
+                                text=True, env=env, timeout=120)
+        assert result.returncode == 0, result.stderr
+        return json.loads(result.stdout)
+    first = start()
+    files = list(tmp_path.glob('*.json'))
+    assert first['sympy'] and len(files) == 1
+    second = start()
+    assert not second['sympy'] and second['tau'] == first['tau']
+    files[0].write_text('{"mass_matrix": "def generated(:"}')  # damaged
+    third = start()
+    assert third['sympy'] and third['tau'] == first['tau']

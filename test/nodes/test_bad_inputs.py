@@ -158,6 +158,9 @@ def test_launch_with_a_malformed_file_starts_nothing_and_says_why_in_one_line(fi
     ('verify.sh', ['/tmp/never-a-report', '--params-file', '/absent.yaml'], 'no such file'),
     ('verify.sh', [], 'the following arguments are required: OUTDIR'),
     ('call.sh', ['fk', '0', '0', 'nan', '0'], 'every value must be a finite number'),
+    ('call.sh', ['--arm', 'epson', 'fk', '0', '0', '0', '0'],
+     "--arm 'epson': no such arm preset (config/arms has cobra600, "),
+    ('launch.sh', ['--arm', 'epson'], "--arm 'epson': no such arm preset"),
     ('call.sh', ['--timeout', '-1', 'fk', '0', '0', '0', '0'], 'expected a positive number'),
     # the default arm's joints are joint1 .. joint4 (config/scara.yaml, DESIGN §1)
     ('call.sh', ['fk', '1', '2'],

@@ -139,6 +139,26 @@ def test_fk_and_ik_answer_for_the_arms_chain(arm, ros_client):
     assert not refused.success and 'out of reach' in refused.message
 
 
+def test_call_sh_asks_the_arms_ik_with_its_own_joints_and_tool(arm):
+    """call.sh --arm: the tool angle becomes the arm's own orientation (a turn about its
+    axis), and the joint count is the arm's: the IK answers with the joints of the pose."""
+    import subprocess
+
+    from scara_kinematics.core.forward import forward
+    from scara_kinematics.core.model import kinematic_model
+
+    q = (arm.robot.lower + arm.robot.upper) / 2 + 0.1
+    tool = forward(kinematic_model(arm.robot), q)
+    words = [f'{v:.17g}' for v in (*tool.position, tool.gamma)]
+    result = subprocess.run(
+        [str(ROOT / 'scripts' / 'call.sh'), '--arm', arm.name, 'ik', *words, '--seed',
+         *[f'{v:.17g}' for v in q]], capture_output=True, text=True, timeout=120)
+    assert result.returncode == 0, result.stdout + result.stderr
+    chosen = [line for line in result.stdout.splitlines() if line.startswith('chosen: ')]
+    values = np.array(chosen[0].split('[')[1].rstrip(']').split(','), dtype=float)
+    np.testing.assert_allclose(values, q, atol=1e-6)
+
+
 def test_robot_description_is_the_arms_urdf(arm):
     arm.rx.wait_for('/scara/robot_description', 1)
     _, latched = arm.rx.messages('/scara/robot_description')[-1]

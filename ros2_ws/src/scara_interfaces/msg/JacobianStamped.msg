@@ -14,8 +14,10 @@ float64[] data
 # Time derivative dJ/dt (same shape and layout), from the state's velocities.
 # Empty when the JointState carried no velocities.
 float64[] data_dot
-# Yoshikawa manipulability sqrt(det(Jr Jr^T)) of the 4 independent task rows
-# (vx, vy, vz, wy), = a2 |sin theta2| (m); 0 at a singularity.
+# Yoshikawa manipulability sqrt(det(Jr Jr^T)) = |det Jr| of the 4 independent task rows
+# (the plane across u, the height along u, the turn about u; the seed: vx, vy, vz, wy,
+# = a2 |sin theta2| (m)); 0 at a singularity.
 float64 manipulability
-# True when |sin(theta2)| is below the node's singularity threshold (det Jr = a2 sin theta2).
+# True when |det Jr| is below the node's singularity threshold times the arm's largest
+# (the seed: |sin theta2| below it, as det Jr = a2 sin theta2).
 bool near_singular

@@ -1,5 +1,5 @@
-# One inverse-kinematics solution of the PRRP SCARA.
-# Joint order [b1, theta2, theta3, b4]: b1, b4 in m; theta2, theta3 in rad.
+# One inverse-kinematics solution.
+# Joint order robot.joint_names: prismatic joints in m, revolute joints in rad.
 float64[] positions
 # True when every joint lies within robot.limits.lower/upper.
 bool within_limits

@@ -11,14 +11,23 @@ the Lagrangian's equations M qdd + C qd + g = tau written through the Jacobians 
 seed's hand-derived closed form, closed_form.py, is this model on the seed; the tests
 show it, and show Pinocchio's RNEA and CRBA equal to it on other arms). The numbers of
 the description are in the expressions before they are differentiated, so what is
-compiled is the arm's own model, common subexpressions shared. sympy is imported when a
-model is first derived (about 0.6 s for one of these arms, then ~40 us a tau here).
+compiled is the arm's own model: polynomials in the cosines and sines of its revolute
+joints (reduced by s^2 = 1 - c^2), common subexpressions shared, printed as Python
+arithmetic on floats (a few microseconds a call: on the seed less than the hand-derived
+form). sympy is imported when a model is first derived (0.3 to 1.5 s for these arms);
+the printed functions are kept in memory per description and on disk
+(``$XDG_CACHE_HOME/scara_suite/generated``, ``~/.cache`` by default; SCARA_GENERATED_CACHE
+names another directory, ``off`` none), so a second start of the same arm derives
+nothing.
 """
 from __future__ import annotations
 
 import hashlib
 import json
 import math
+import os
+import pathlib
+import tempfile
 
 import numpy as np
 from scara_description.core.description import REVOLUTE, RobotDescription
@@ -150,7 +159,7 @@ def derive(description: RobotDescription):
     return symbols, mass_matrix, coriolis.applyfunc(symbols.reduce), gravity_torque
 
 
-def _function(symbols: _Symbols, arguments: tuple[str, ...], outputs, shape: str):
+def _function(symbols: _Symbols, arguments: tuple[str, ...], outputs, shape: str) -> str:
     """Python source of f(*arguments) -> outputs (sympy expressions), common subexpressions
     shared, the cosines and sines of the revolute joints taken once: plain float arithmetic
     (on 4 values it costs less than numpy's calls). ``shape``: 'lists' returns lists of the
@@ -173,41 +182,117 @@ def _function(symbols: _Symbols, arguments: tuple[str, ...], outputs, shape: str
         groups.append('[' + ', '.join(code[at:at + len(group)]) + ']')
         at += len(group)
     lines.append('    return ' + (', '.join(groups) if shape == 'lists' else groups[0]))
+    return '\n'.join(lines)
+
+
+def _load(source: str):
+    """The function printed in ``source`` (ours: written by _function, from the model)."""
     namespace = {'cos': math.cos, 'sin': math.sin}
-    exec('\n'.join(lines), namespace)  # the source is ours: printed by sympy from the model
+    exec(source, namespace)
     return namespace['generated']
 
 
+#: Bump when what _function prints changes: the disk cache then derives again.
+GENERATOR_VERSION = 2
+
+
 def _key(description: RobotDescription) -> str:
-    """What the model depends on: the chain and the inertial set (not limits, friction)."""
+    """What the model depends on: the chain and the inertial set (not limits, friction),
+    and the generator's version."""
     params = description.to_parameters()
     used = {k: v for k, v in params.items() if k.startswith(('robot.dh.', 'robot.links.',
                                                              'robot.gravity',
                                                              'robot.joint_types'))}
+    used['generator'] = GENERATOR_VERSION
     return hashlib.sha256(json.dumps(used, sort_keys=True).encode()).hexdigest()
 
 
 #: compiled models by _key: a description of the same chain and inertias shares one
 _COMPILED: dict[str, tuple] = {}
+_NAMES = ('mass_matrix', 'coriolis', 'gravity', 'law_terms', 'inverse_dynamics')
+
+
+def cache_directory() -> pathlib.Path | None:
+    """Where printed models are kept between processes, or None (SCARA_GENERATED_CACHE=off)."""
+    chosen = os.environ.get('SCARA_GENERATED_CACHE')
+    if chosen == 'off':
+        return None
+    if chosen:
+        return pathlib.Path(chosen)
+    base = os.environ.get('XDG_CACHE_HOME') or os.path.join(os.path.expanduser('~'), '.cache')
+    return pathlib.Path(base) / 'scara_suite' / 'generated'
+
+
+def _read_cache(key: str) -> dict | None:
+    directory = cache_directory()
+    if directory is None:
+        return None
+    try:
+        sources = json.loads((directory / f'{key}.json').read_text(encoding='utf-8'))
+    except (OSError, ValueError):
+        return None  # none yet, or unreadable: derived again (and written anew)
+    if not isinstance(sources, dict) or sorted(sources) != sorted(_NAMES) or not all(
+            isinstance(v, str) for v in sources.values()):
+        return None
+    return sources
+
+
+def _write_cache(key: str, sources: dict) -> None:
+    """Written whole or not at all (a temporary file renamed); a directory that cannot be
+    written only costs the next start a derivation."""
+    directory = cache_directory()
+    if directory is None:
+        return
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+        with tempfile.NamedTemporaryFile('w', dir=directory, suffix='.tmp', delete=False,
+                                         encoding='utf-8') as stream:
+            json.dump(sources, stream)
+        os.replace(stream.name, directory / f'{key}.json')
+    except OSError:
+        pass
+
+
+def _derived_sources(description: RobotDescription) -> dict:
+    sp = _sympy()
+    symbols, mass_matrix, coriolis, gravity = derive(description)
+    qdd = sp.Matrix(sp.symbols('qdd1:5', real=True))
+    v = sp.Matrix(sp.symbols('v1:5', real=True))
+    # the computed-torque law's two products with M, as closed_form.law_terms
+    feedforward = mass_matrix * qdd + coriolis + gravity
+    feedback = mass_matrix * v
+    return {
+        'mass_matrix': _function(symbols, ('q',), [list(mass_matrix)], 'flat'),
+        'coriolis': _function(symbols, ('q', 'qd'), [list(coriolis)], 'flat'),
+        'gravity': _function(symbols, ('q',), [list(gravity)], 'flat'),
+        'law_terms': _function(symbols, ('q', 'qd', 'qdd', 'v'),
+                               [list(feedforward), list(feedback)], 'lists'),
+        'inverse_dynamics': _function(symbols, ('q', 'qd', 'qdd'), [list(feedforward)],
+                                      'flat')}
 
 
 def _compiled(description: RobotDescription) -> tuple:
     key = _key(description)
     if key not in _COMPILED:
-        sp = _sympy()
-        symbols, mass_matrix, coriolis, gravity = derive(description)
-        qdd = sp.Matrix(sp.symbols('qdd1:5', real=True))
-        v = sp.Matrix(sp.symbols('v1:5', real=True))
-        # the computed-torque law's two products with M, as closed_form.law_terms
-        feedforward = mass_matrix * qdd + coriolis + gravity
-        feedback = mass_matrix * v
-        _COMPILED[key] = (
-            _function(symbols, ('q',), [list(mass_matrix)], 'flat'),
-            _function(symbols, ('q', 'qd'), [list(coriolis)], 'flat'),
-            _function(symbols, ('q',), [list(gravity)], 'flat'),
-            _function(symbols, ('q', 'qd', 'qdd', 'v'), [list(feedforward), list(feedback)],
-                      'lists'))
+        sources = _read_cache(key)
+        functions = None
+        if sources is not None:
+            try:
+                functions = tuple(_load(sources[name]) for name in _NAMES)
+            except Exception:  # a damaged file: derived again below
+                functions = None
+        if functions is None:
+            sources = _derived_sources(description)
+            functions = tuple(_load(sources[name]) for name in _NAMES)
+            _write_cache(key, sources)
+        _COMPILED[key] = functions
     return _COMPILED[key]
+
+
+def _floats(values):
+    """Plain floats for the printed functions: numpy's scalars cost several times Python's
+    in their arithmetic."""
+    return values.tolist() if isinstance(values, np.ndarray) else values
 
 
 class GeneratedDynamics:
@@ -218,25 +303,26 @@ class GeneratedDynamics:
 
     def __init__(self, description: RobotDescription) -> None:
         self.description = description
-        self._mass, self._coriolis, self._gravity, self._law = _compiled(description)
+        (self._mass, self._coriolis, self._gravity, self._law,
+         self._tau) = _compiled(description)
 
     def mass_matrix(self, q) -> np.ndarray:
-        return np.array(self._mass(tuple(q)), dtype=float).reshape(4, 4)
+        return np.array(self._mass(_floats(q)), dtype=float).reshape(4, 4)
 
     def coriolis(self, q, qd) -> np.ndarray:
         """C(q, qd) qd (N, N m)."""
-        return np.array(self._coriolis(tuple(q), tuple(qd)), dtype=float)
+        return np.array(self._coriolis(_floats(q), _floats(qd)), dtype=float)
 
     def gravity(self, q) -> np.ndarray:
-        return np.array(self._gravity(tuple(q)), dtype=float)
+        return np.array(self._gravity(_floats(q)), dtype=float)
 
     def law_terms(self, q, qd, qdd, v) -> tuple[list[float], list[float]]:
         """(M qdd + C qd + g, M v) on plain floats (sequences of 4), for the control law."""
-        return self._law(tuple(q), tuple(qd), tuple(qdd), tuple(v))
+        return self._law(_floats(q), _floats(qd), _floats(qdd), _floats(v))
 
     def inverse_dynamics(self, q, qd, qdd) -> np.ndarray:
-        return (self.mass_matrix(q) @ np.asarray(qdd, dtype=float) + self.coriolis(q, qd)
-                + self.gravity(q))
+        """tau = M qdd + C qd + g (N, N m), in one printed function."""
+        return np.array(self._tau(_floats(q), _floats(qd), _floats(qdd)), dtype=float)
 
     def forward_dynamics(self, q, qd, tau) -> np.ndarray:
         return np.linalg.solve(self.mass_matrix(q), np.asarray(tau, dtype=float)

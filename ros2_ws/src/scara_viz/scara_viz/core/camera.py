@@ -25,14 +25,37 @@ MIN_ASPECT = 1.25
 VIEW_FROM = np.array([1.0, -0.4, 0.75])
 
 
+def base_to_world(gravity) -> np.ndarray:
+    """4x4: the base frame turned so that up (against ``gravity``, frame 0) is the world's
+    z, the shortest turn (the seed's +y0 up: Rx(pi/2); a base with z up: the identity; no
+    gravity: z0 taken as up)."""
+    g = np.asarray(gravity, dtype=float)
+    up = -g / np.linalg.norm(g) if np.linalg.norm(g) > 0 else np.array([0.0, 0.0, 1.0])
+    axis = np.cross(up, [0.0, 0.0, 1.0])
+    sine, cosine = float(np.linalg.norm(axis)), float(up[2])
+    turn = np.eye(4)
+    if sine < 1e-12:
+        if cosine < 0:  # upside down: half a turn about x
+            turn[1, 1] = turn[2, 2] = -1.0
+        return turn
+    k = axis / sine
+    cross = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    turn[:3, :3] = np.eye(3) + sine * cross + (1.0 - cosine) * cross @ cross
+    return turn
+
+
 def workspace_points(model: KinematicModel, steps: int = 33) -> np.ndarray:
     """The base's origin and the tool positions (base frame, m, (N, 3)) of a grid over
-    the joint limits: both limits of b1 and b4 (the tool moves linearly with them),
-    ``steps`` values of theta2 and theta3 (x0 and z0 are sums of cosines and sines of
-    them: 33 steps over at most 2 pi are 0.2 rad apart, so a missed extreme is short by
-    under 1 - cos(0.1) = 0.5 % of the arm's reach)."""
+    the joint limits: both limits of each prismatic joint (the tool moves linearly with
+    it) and ``steps`` values of each revolute joint. The seed's x0 and z0 are sums of
+    cosines and sines of theta2 and theta3: 33 steps over at most 2 pi are 0.2 rad apart,
+    so a missed extreme is short by under 1 - cos(0.1) = 0.5 % of the arm's reach. An arm
+    of three revolute joints takes 17 steps of each (0.4 rad: 2 %), for as many points."""
     lower, upper = np.asarray(model.limits.lower), np.asarray(model.limits.upper)
-    axes = [np.linspace(lower[k], upper[k], 2 if k in (0, 3) else steps) for k in range(4)]
+    if int(np.count_nonzero(model.revolute)) > 2:
+        steps = (steps + 1) // 2
+    axes = [np.linspace(lower[k], upper[k], steps if model.revolute[k] else 2)
+            for k in range(4)]
     q = np.array(list(itertools.product(*axes)))
     position, _ = forward_batch(model, q)
     return np.vstack([position, np.zeros((1, 3))])

@@ -44,7 +44,7 @@ from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 import zmq
 
-from ..core.camera import framing
+from ..core.camera import base_to_world, framing
 from ..core.parameters import VIEWER
 
 GHOST_RGBA = [0.35, 0.6, 1.0, 0.35]
@@ -53,9 +53,6 @@ GHOST_RGBA = [0.35, 0.6, 1.0, 0.35]
 SERVER_TIMEOUT_MS = 1000
 #: How often (s) the page's server looks whether its viewer is still there.
 ORPHAN_POLL_S = 0.5
-#: The base frame has +y0 up (gravity along -y0): the scene turns it into Meshcat's z-up.
-Y_UP = np.array([[1.0, 0.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.0], [0.0, 1.0, 0.0, 0.0],
-                 [0.0, 0.0, 0.0, 1.0]])
 
 
 def serve_meshcat(host: str, port: int) -> None:
@@ -158,11 +155,12 @@ class Viewer(Node):
         # origin, so the world is moved instead (the arm, its ghost and trail, the grid and
         # the axes) to put the workspace's centre there; the camera's offset is given in
         # Meshcat's y-up camera frame, where world (x, y, z) is (x, z, -y)
-        centre, (x, y, z) = framing(self.model, Y_UP)
+        up = base_to_world(self.description.gravity)  # the seed's +y0 up: Meshcat's z-up
+        centre, (x, y, z) = framing(self.model, up)
         shift = np.eye(4)
         shift[:3, 3] = -centre
         for root in ('scara', 'reference', 'trail'):
-            window[root].set_transform(shift @ Y_UP)
+            window[root].set_transform(shift @ up)
         for root in ('/Grid', '/Axes'):
             window[root].set_transform(shift)
         window['/Cameras/default/rotated/<object>'].set_property('position', [x, z, -y])
