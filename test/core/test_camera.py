@@ -29,6 +29,9 @@ def test_the_cobras_workspace_holds_its_reach_and_is_framed():
     assert np.min(np.linalg.norm(points - [0.6, 0.0, 0.387], axis=1)) < 1e-12
     reach = np.linalg.norm(points[:, :2], axis=1).max()
     assert abs(reach - 0.6) < 1e-12
+    # and the quill's rod above the arm: with the quill up (q3 = 0) its top stands the
+    # travel and a beam (0.21 + 0.05 m) above the tool, at 0.387 + 0.26 m
+    assert abs(points[:, 2].max() - (0.387 + 0.26)) < 1e-12
     target, offset = framing(model, base_to_world(robot.gravity))
     assert np.linalg.norm(offset) > reach  # the camera stands off the whole reach
     assert np.all(np.abs(target[:2]) < 0.6)

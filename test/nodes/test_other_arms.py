@@ -5,8 +5,9 @@ lift-first PRRR), one scara_container hosts the reference, the simulator, the co
 state publisher, in lockstep on the simulator's clock. The loop tracks the preset's sine
 within 1e-3 (judged on the simulator's joint states against the reference topic), the
 services answer as a product of DH matrices written here and the IK
-returns the joints it came from, robot_description is the arm's URDF, and a trajectory
-on the controller's topic is followed to its end."""
+returns the joints it came from, call.sh asks with the arm's joints and tool,
+robot_description is the arm's URDF, the viewer draws it, and a trajectory on the
+controller's topic is followed to its end."""
 import signal
 import time
 
@@ -163,6 +164,28 @@ def test_robot_description_is_the_arms_urdf(arm):
     arm.rx.wait_for('/scara/robot_description', 1)
     _, latched = arm.rx.messages('/scara/robot_description')[-1]
     assert latched.data == urdf_text(arm.robot)
+
+
+def test_the_viewer_draws_the_arm(arm, capture, tmp_path):
+    """The viewer loads the arm's URDF into its page and draws it from the joint states:
+    'viewer: scene' OK on /diagnostics (the page itself in a browser is test_viewer's)."""
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+
+    rx = capture({'/diagnostics': DiagnosticArray}, f'viewer_{arm.name}')
+    viewer = NodeProcess('scara_viz', 'viewer', '--params-file', arm.preset, '-p',
+                         'use_sim_time:=true', '-p', 'port:=7137', '-p',
+                         'diagnostics.period:=0.5', log_dir=tmp_path)
+    try:
+        deadline = time.monotonic() + 60
+        while True:
+            levels = [s.level for _, a in rx.messages('/diagnostics') for s in a.status
+                      if s.name == 'viewer: scene']
+            if levels.count(DiagnosticStatus.OK) >= 2:
+                break
+            assert time.monotonic() < deadline and viewer.alive(), viewer.output()[-3000:]
+            time.sleep(0.2)
+    finally:
+        assert viewer.stop() == 0, viewer.output()[-3000:]
 
 
 def test_a_trajectory_is_followed_to_its_end(arm, ros_client):

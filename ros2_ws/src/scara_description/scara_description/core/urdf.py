@@ -38,7 +38,7 @@ def _vec(values) -> str:
 MATERIALS = (('rail', '0.55 0.57 0.6 1'), ('carriage', '0.2 0.35 0.75 1'),
              ('upper_arm', '0.95 0.55 0.1 1'), ('forearm', '0.25 0.65 0.35 1'),
              ('quill', '0.85 0.85 0.88 1'))
-_BEAM = 0.05  # m: width and height of the beams, the rail and the carriage
+BEAM = 0.05  # m: width and height of the beams, the rail and the carriage
 
 
 def _shapes(d: RobotDescription) -> list[list[tuple[str, str, tuple, tuple]]]:
@@ -48,18 +48,18 @@ def _shapes(d: RobotDescription) -> list[list[tuple[str, str, tuple, tuple]]]:
     d2, a2 = float(d.dh_d[1]), float(d.dh_a[1])
     forearm = float(d.dh_a[2] + d.dh_a[3])
     zero = (0.0, 0.0, 0.0)
-    rail_length = travel_rail + 2 * _BEAM
+    rail_length = travel_rail + 2 * BEAM
     return [
-        [('box', f'size="{_vec((_BEAM, _BEAM, rail_length))}"',
+        [('box', f'size="{_vec((BEAM, BEAM, rail_length))}"',
           (0.0, 0.0, d.lower[0] + travel_rail / 2), zero)],
-        [('box', f'size="{_vec((2 * _BEAM, 2 * _BEAM, 2 * _BEAM))}"', zero, zero)],
-        [('cylinder', f'radius="{_num(_BEAM / 2)}" length="{_num(d2)}"', (0.0, 0.0, d2 / 2),
+        [('box', f'size="{_vec((2 * BEAM, 2 * BEAM, 2 * BEAM))}"', zero, zero)],
+        [('cylinder', f'radius="{_num(BEAM / 2)}" length="{_num(d2)}"', (0.0, 0.0, d2 / 2),
           zero),
-         ('box', f'size="{_vec((a2, _BEAM, _BEAM))}"', (a2 / 2, 0.0, d2), zero)],
-        [('box', f'size="{_vec((forearm, 0.8 * _BEAM, 0.8 * _BEAM))}"', (forearm / 2, 0, 0),
+         ('box', f'size="{_vec((a2, BEAM, BEAM))}"', (a2 / 2, 0.0, d2), zero)],
+        [('box', f'size="{_vec((forearm, 0.8 * BEAM, 0.8 * BEAM))}"', (forearm / 2, 0, 0),
           zero)],
-        [('cylinder', f'radius="{_num(_BEAM / 4)}" length="{_num(travel_quill + _BEAM)}"',
-          (0.0, 0.0, -(travel_quill + _BEAM) / 2), zero)],
+        [('cylinder', f'radius="{_num(BEAM / 4)}" length="{_num(travel_quill + BEAM)}"',
+          (0.0, 0.0, -(travel_quill + BEAM) / 2), zero)],
     ]
 
 
@@ -82,8 +82,8 @@ def _beam(start, end, width: float):
 def _chain_shapes(d: RobotDescription) -> list[list[tuple[str, str, tuple, tuple]]]:
     """Per link (base_link, link1..link4) of any arm: beams along the chain (see above)."""
     modified = d.dh_convention == MODIFIED
-    shapes = [[('cylinder', f'radius="{_num(2 * _BEAM)}" length="{_num(_BEAM / 2)}"',
-                (0.0, 0.0, -_BEAM / 4), (0.0, 0.0, 0.0))]]
+    shapes = [[('cylinder', f'radius="{_num(2 * BEAM)}" length="{_num(BEAM / 2)}"',
+                (0.0, 0.0, -BEAM / 4), (0.0, 0.0, 0.0))]]
     for k in range(4):
         link = []
         if modified:  # the next joint's origin B_{k+1}: along a_k, then along the rotated d
@@ -98,13 +98,13 @@ def _chain_shapes(d: RobotDescription) -> list[list[tuple[str, str, tuple, tuple
             theta, dk, a = float(d.dh_theta[k]), float(d.dh_d[k]), float(d.dh_a[k])
             corner = (0.0, 0.0, dk)
             end = (a * math.cos(theta), a * math.sin(theta), dk)
-        width = _BEAM * (1.0 - 0.15 * k)
+        width = BEAM * (1.0 - 0.15 * k)
         for start, stop in (((0.0, 0.0, 0.0), corner), (corner, end)):
             beam = _beam(start, stop, width)
             if beam is not None:
                 link.append(beam)
         if d.joint_types[k] != 'revolute':  # the rod it slides on: its travel behind it
-            travel = float(d.upper[k] - d.lower[k]) + _BEAM
+            travel = float(d.upper[k] - d.lower[k]) + BEAM
             link.append(('cylinder', f'radius="{_num(width / 3)}" length="{_num(travel)}"',
                          (0.0, 0.0, -travel / 2), (0.0, 0.0, 0.0)))
         if not link:

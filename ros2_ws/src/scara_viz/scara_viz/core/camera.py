@@ -58,7 +58,32 @@ def workspace_points(model: KinematicModel, steps: int = 33) -> np.ndarray:
             for k in range(4)]
     q = np.array(list(itertools.product(*axes)))
     position, _ = forward_batch(model, q)
-    return np.vstack([position, np.zeros((1, 3))])
+    if model.chain is None:
+        return np.vstack([position, np.zeros((1, 3))])
+    return np.vstack([position, np.zeros((1, 3)), *_chain_points(model, q)])
+
+
+def _chain_points(model: KinematicModel, q: np.ndarray) -> list[np.ndarray]:
+    """Another arm's links too: every DH frame's origin, and both ends of each prismatic
+    joint's rod (core.urdf draws it behind the link's origin, its travel and a beam
+    long), so that a quill standing above the arm stays in view."""
+    from scara_description.core.urdf import BEAM
+    from scara_kinematics.core.dh import dh_chain_batch
+
+    description = model.description
+    chain = dh_chain_batch(description, q)
+    points = [frame[:, :3, 3] for frame in chain]
+    modified = description.dh_convention == 'modified'
+    for k in np.flatnonzero(~model.revolute):
+        rod = float(description.upper[k] - description.lower[k]) + BEAM
+        if modified:  # link k is DH frame k
+            origin, axis = chain[k][:, :3, 3], chain[k][:, :3, 2]
+        else:  # link k is DH frame k-1 moved by q_k
+            before = chain[k - 1] if k else np.broadcast_to(np.eye(4), chain[0].shape)
+            axis = before[:, :3, 2]
+            origin = before[:, :3, 3] + q[:, k, None] * axis
+        points += [origin, origin - rod * axis]
+    return points
 
 
 def framing(model: KinematicModel, to_world: np.ndarray,
