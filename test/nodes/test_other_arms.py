@@ -6,26 +6,24 @@ state publisher, in lockstep on the simulator's clock. The loop tracks the prese
 within 1e-3 (judged on the simulator's joint states against the reference topic), the
 services answer as a product of DH matrices written here and the IK
 returns the joints it came from, call.sh asks with the arm's joints and tool,
-robot_description is the arm's URDF, the viewer draws it, and a trajectory on the
-controller's topic is followed to its end."""
+robot_description is the arm's URDF, the viewer draws it, and a FollowJointTrajectory
+goal (MoveIt's action) is followed to its end (identify.sh on another arm:
+test_identify_other_arm.py)."""
 import signal
 import time
 
 import numpy as np
 import pytest
-from builtin_interfaces.msg import Duration
 from conftest import CONFIG, ROOT
 from scara_description.arms import arm_file
 from scara_description.core.description import load_description
 from scara_description.core.urdf import urdf_text
 from scara_interfaces.msg import JointSetpoint
 from scara_interfaces.srv import ComputeFK, ComputeIK
-from scara_runtime.qos import STREAM_QOS
 from scara_runtime.services import call
 from scara_testing.ros import NodeProcess, service_client, stamp_of
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
-from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 
 pytestmark = pytest.mark.ros
 PRESETS = ('cobra600', 'cobra600_modified', 'lift_first_prrr')
@@ -188,27 +186,23 @@ def test_the_viewer_draws_the_arm(arm, capture, tmp_path):
         assert viewer.stop() == 0, viewer.output()[-3000:]
 
 
-def test_a_trajectory_is_followed_to_its_end(arm, ros_client):
-    node = ros_client[0]
-    publisher = node.create_publisher(JointTrajectory, '/scara/trajectory', STREAM_QOS)
-    deadline = time.monotonic() + 10.0
-    while publisher.get_subscription_count() == 0:
-        assert time.monotonic() < deadline
-        time.sleep(0.05)
+def test_a_follow_joint_trajectory_goal_is_followed_to_its_end(arm):
+    """MoveIt's action, through call.sh --arm (the goal names the arm's joints): it ends
+    SUCCEEDED (exit 0) and the arm stands at the last point."""
+    import subprocess
+
     robot = arm.robot
     final = np.clip(robot.initial_positions + np.array([0.1, 0.1, 0.02, 0.1]), robot.lower,
                     robot.upper)
-    msg = JointTrajectory(joint_names=list(robot.joint_names))
-    for t, q in ((1.0, (robot.initial_positions + final) / 2), (2.0, final)):
-        point = JointTrajectoryPoint(positions=[float(v) for v in q], velocities=[0.0] * 4,
-                                     accelerations=[0.0] * 4)
-        point.time_from_start = Duration(sec=int(t))
-        msg.points.append(point)
-    publisher.publish(msg)
-    arm.settle(3.0)
+    middle = (robot.initial_positions + final) / 2
+    points = [word for t, q in ((1.0, middle), (2.0, final))
+              for word in ('--point', f'{t:g}', *[f'{v:.17g}' for v in q])]
+    run = subprocess.run([str(ROOT / 'scripts' / 'call.sh'), '--arm', arm.name, '--timeout',
+                          '60', 'trajectory', *points], capture_output=True, text=True,
+                         timeout=180)
+    assert run.returncode == 0, run.stdout + run.stderr
     start = arm.rx.count('/scara/joint_states')
     arm.settle(0.2)
     q = np.array([m.position for _, m in arm.rx.messages('/scara/joint_states', start)])
     error = np.abs(q - final).max(axis=0)
     assert np.all(error <= 1e-3), f'{arm.name}: |q - final| = {error}'
-    node.destroy_publisher(publisher)
