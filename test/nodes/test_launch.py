@@ -209,7 +209,8 @@ def test_the_launch_file_names_what_exists():
                               ('clock.publish', SIMULATOR), ('lockstep', SIMULATOR)):
         assert f"'{parameter}': " in source
         assert schema[parameter].name == parameter
-    for argument in ('params_file', 'default_params', 'namespace', 'mode', 'profile', 'record',
+    for argument in ('params_file', 'arm', 'default_params', 'namespace', 'mode', 'profile',
+                     'record',
                      'deployment', 'use_sim_time', 'lockstep', 'autostart', 'realtime_priority'):
         assert f"DeclareLaunchArgument('{argument}'" in source
     # its choices of profile and mode are the schemas' (every profile, excitation too)
@@ -219,6 +220,11 @@ def test_the_launch_file_names_what_exists():
     assert 'layered_parameter_files(' in source
     assert (INSTALL / 'scara_bringup/share/scara_bringup/launch/scara.launch.py').exists()
     assert (INSTALL / 'scara_description/share/scara_description/config/scara.yaml').exists()
+    # arm:=NAME: the presets installed beside it, found by the function launch.sh uses
+    from scara_description.arms import arm_file
+    installed = INSTALL / 'scara_description/share/scara_description/config/arms'
+    assert pathlib.Path(arm_file('cobra600', installed)).exists()
+    assert 'arm_file(arm, ' in source
 
 
 def throttled_run(start_launch, process: str, said: tuple, *args: str) -> str:

@@ -1,15 +1,16 @@
 """The SCARA suite for full ROS 2 installs (the pip runtime uses scripts/launch.sh).
 
     ros2 launch scara_bringup scara.launch.py [params_file:=MINE.yaml[,MORE.yaml...]]
-        [default_params:=true|false] [namespace:=/scara]
+        [arm:=NAME] [default_params:=true|false] [namespace:=/scara]
         [mode:=dynamic|kinematic] [profile:=sine|quintic|cartesian|hold]
         [record:=DIR] [deployment:=container|processes]
         [use_sim_time:=true|false] [lockstep:=true|false] [autostart:=true|false]
         [realtime_priority:=0..99]
 
 ``params_file`` layers files on top of the installed config/scara.yaml (later
-files win, as several --params-file do); ``default_params:=false`` starts from
-nothing, as scripts/launch.sh --no-default-params.
+files win, as several --params-file do); ``arm:=NAME`` puts the installed preset
+config/arms/NAME.yaml between them, as scripts/launch.sh --arm; ``default_params:=false``
+starts from nothing, as scripts/launch.sh --no-default-params.
 
 The same nodes and arguments as scripts/launch.sh; --duration and --log-dir
 have their launch counterparts (Ctrl-C, ~/.ros/log). ``record`` runs
@@ -31,16 +32,20 @@ from launch.substitutions import LaunchConfiguration
 from launch_ros.actions import Node, PushRosNamespace
 from scara_bringup.suite import SUITE, layered_parameter_files  # as scripts/launch.py
 from scara_control.core.parameters import REFERENCE
+from scara_description.arms import arm_file
 from scara_dynamics.core.parameters import SIMULATOR
 from scara_runtime.parameter_schema import LIFECYCLE
 
 
 def _suite(context):
     """The nodes, with the layered parameter files (known only once the arguments are)."""
-    default = os.path.join(get_package_share_directory('scara_description'), 'config',
-                           'scara.yaml')
+    config = os.path.join(get_package_share_directory('scara_description'), 'config')
+    arm = LaunchConfiguration('arm').perform(context)
+    preset = [arm_file(arm, os.path.join(config, 'arms'))] if arm else []  # UnknownArm: why
     files = layered_parameter_files(
-        default, LaunchConfiguration('params_file').perform(context),
+        os.path.join(config, 'scara.yaml'),
+        preset + layered_parameter_files('', LaunchConfiguration('params_file').perform(
+            context), use_default=False),
         LaunchConfiguration('default_params').perform(context).lower() == 'true')
     lockstep = LaunchConfiguration('lockstep').perform(context).lower() == 'true'
     sim_time = lockstep or LaunchConfiguration('use_sim_time').perform(context).lower() == 'true'
@@ -84,6 +89,9 @@ def generate_launch_description():
         DeclareLaunchArgument('params_file', default_value='',
                               description='parameter files on top of config/scara.yaml, '
                               'comma-separated, later ones winning'),
+        DeclareLaunchArgument('arm', default_value='',
+                              description='an arm preset, config/arms/NAME.yaml (empty: the '
+                              'seed)'),
         DeclareLaunchArgument('default_params', default_value='true',
                               choices=['true', 'false']),
         DeclareLaunchArgument('namespace', default_value='/scara'),
