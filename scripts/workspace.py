@@ -37,7 +37,9 @@ def _image(ax, figure, grid, title, label, log=False, cmap='viridis'):
     ax.set_title(title)
 
 
-def draw(result: dict, outdir: pathlib.Path, theta2_offset: float) -> list[pathlib.Path]:
+def draw(result: dict, outdir: pathlib.Path, theta2_offset: float | None) -> list[pathlib.Path]:
+    """The three figures; ``theta2_offset`` None for an arm other than the seed (its
+    singular set is then said as |det Jr| below 1 % of its largest)."""
     import matplotlib
 
     matplotlib.use('Agg')
@@ -58,19 +60,24 @@ def draw(result: dict, outdir: pathlib.Path, theta2_offset: float) -> list[pathl
 
     figure, axes = plt.subplots(1, 2, figsize=(13, 5.5))
     plane, joints = maps['arm_plane'], maps['joint_plane']
+    seed = theta2_offset is not None
+    measure = '|det Jr| (m^3/rad)' if seed else '|det Jr| (m^2 of a 3R arm, m with a rail)'
     _image(axes[0], figure, plane, 'largest |det Jr| per cell (arm plane)',
-           ('|det Jr| (m^3/rad)', plane.manipulability), cmap='magma')
+           (measure, plane.manipulability), cmap='magma')
     points = result['singular_points_arm_plane']
     axes[0].plot(points[:, 0], points[:, 1], ',', color='cyan', alpha=0.5)
-    axes[0].plot([], [], 's', color='cyan', label='|sin theta2| < 0.01 (singular set)')
+    axes[0].plot([], [], 's', color='cyan', label='|sin theta2| < 0.01 (singular set)' if seed
+                 else '|det Jr| < 1 % of its largest (singular set)')
     axes[0].legend(loc='lower left', fontsize=8)
-    _image(axes[1], figure, joints, '|det Jr| = a2 |sin theta2| (joint plane)',
-           ('|det Jr| (m^3/rad)', joints.manipulability), cmap='magma')
-    for k in range(-1, 2):  # theta2 + offset = k pi
+    _image(axes[1], figure, joints, '|det Jr| = a2 |sin theta2| (joint plane)' if seed else
+           'largest |det Jr| per cell (joint plane)',
+           (measure, joints.manipulability), cmap='magma')
+    for k in range(-1, 2) if seed else ():  # theta2 + offset = k pi
         line = k * math.pi - theta2_offset
         if joints.edges[0][0] <= line <= joints.edges[0][-1]:
             axes[1].axvline(line, color='cyan', lw=2, label='sin theta2 = 0')
-    axes[1].legend(loc='lower left', fontsize=8)
+    if seed:
+        axes[1].legend(loc='lower left', fontsize=8)
     written.append(outdir / 'manipulability.png')
     figure.tight_layout()
     figure.savefig(written[-1], dpi=90)
@@ -129,7 +136,7 @@ def main(argv: list[str]) -> int:
     started = time.perf_counter()
     result = workspace_maps(model, args.configurations, args.bins, args.seed)
     computed = time.perf_counter() - started
-    figures = draw(result, args.outdir, model.theta2_offset)
+    figures = draw(result, args.outdir, model.theta2_offset if model.chain is None else None)
     document = {'configurations': result['configurations'], 'seed': result['seed'],
                 'summary': result['summary'], 'seconds_to_compute': computed,
                 'maps': {name: grid.to_json() for name, grid in result['maps'].items()}}
