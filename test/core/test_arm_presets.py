@@ -98,3 +98,42 @@ def test_every_profile_of_the_reference_can_be_followed_on_each_preset(name, pro
         options['waypoints'] = params[f'{profile}.waypoints']
         options['durations'] = [2.0, 2.0]  # the reference's default
     checked_profile(profile, robot, 1e-3, **options)  # ProfileError if it could not
+
+
+@pytest.mark.parametrize('name', sorted(set(ARRANGEMENT) - {'seed'}))
+def test_each_presets_generated_model_on_a_hidden_inertial_set(name):
+    """The preset's chain with a hidden random inertial set (boxes of random size, mass
+    and turn, gravity anywhere): its generated model is Pinocchio's RNEA, its gravity the
+    gradient of the potential energy and its kinetic energy the links' own (finite
+    differences of the DH chain, test_generated_dynamics), and the controller's law gives
+    one torque with each backend."""
+    import pinocchio as pin
+    from scara_control.core.control_law import ComputedTorqueLaw, critically_damped
+    from scara_dynamics.core.generated import GeneratedDynamics
+    from scara_kinematics.core.pinocchio_model import build_pinocchio_model
+    from test_dynamics import random_robot
+    from test_generated_dynamics import close, kinetic, potential
+
+    rng = np.random.default_rng(sum(map(ord, name)))
+    robot = random_robot(rng, preset(name))
+    generated = GeneratedDynamics(robot)
+    model = build_pinocchio_model(robot)
+    data = model.createData()
+    kp, kd = critically_damped(20.0)
+    laws = {backend: ComputedTorqueLaw(make_dynamics(robot, backend), kp, kd,
+                                       robot.effort_limit * 100)
+            for backend in ('closed_form', 'generated', 'pinocchio')}
+    h = 1e-6
+    for _ in range(15):
+        q = rng.uniform(robot.lower, robot.upper)
+        qd, qdd = rng.uniform(-2, 2, 4), rng.uniform(-5, 5, 4)
+        close(generated.inverse_dynamics(q, qd, qdd), pin.rnea(model, data, q, qd, qdd))
+        gradient = [(potential(robot, q + h * e) - potential(robot, q - h * e)) / (2 * h)
+                    for e in np.eye(4)]
+        close(generated.gravity(q), gradient, rel=1e-7)
+        assert math.isclose(generated.kinetic_energy(q, qd), kinetic(robot, q, qd),
+                            rel_tol=1e-7)
+        reference = q + rng.uniform(-0.01, 0.01, 4)
+        efforts = [law.compute(q, qd, reference, qd, qdd).commanded for law in laws.values()]
+        for effort in efforts[1:]:
+            close(effort, efforts[0])

@@ -19,11 +19,12 @@ from scara_description.arms import arm_file
 from scara_description.core.description import load_description
 from scara_description.core.urdf import urdf_text
 from scara_interfaces.msg import JointSetpoint
-from scara_interfaces.srv import ComputeFK, ComputeIK
+from scara_interfaces.srv import ComputeDynamics, ComputeFK, ComputeIK
 from scara_runtime.services import call
 from scara_testing.ros import NodeProcess, service_client, stamp_of
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
 
 pytestmark = pytest.mark.ros
 PRESETS = ('cobra600', 'cobra600_modified', 'lift_first_prrr')
@@ -69,9 +70,10 @@ class Arm:
         self.process = NodeProcess(
             'scara_bringup', 'scara_container', '--params-file', self.preset, *LOCKSTEP,
             log_dir=log_dir,
-            arguments=('--nodes', 'reference,simulator,controller,kinematics,state'))
-        self.rx = capture({**TOPICS, '/scara/robot_description': String}, f'arm_{name}',
-                          latched=('/scara/robot_description',))
+            arguments=('--nodes', 'reference,simulator,controller,kinematics,dynamics,state'))
+        self.rx = capture({**TOPICS, '/scara/robot_description': String, '/tf': TFMessage,
+                           '/tf_static': TFMessage}, f'arm_{name}',
+                          latched=('/scara/robot_description', '/tf_static'))
         self.rx.wait_for_publishers()
 
     def settle(self, seconds):
@@ -156,6 +158,62 @@ def test_call_sh_asks_the_arms_ik_with_its_own_joints_and_tool(arm):
     chosen = [line for line in result.stdout.splitlines() if line.startswith('chosen: ')]
     values = np.array(chosen[0].split('[')[1].rstrip(']').split(','), dtype=float)
     np.testing.assert_allclose(values, q, atol=1e-6)
+
+
+def test_the_dynamics_server_answers_the_arms_model_with_each_backend(arm, ros_client):
+    """compute_dynamics with the server's backend (closed_form: the arm's generated model),
+    generated and pinocchio: the same tau, Pinocchio's RNEA of the arm computed here."""
+    import pinocchio as pin
+    from scara_kinematics.core.pinocchio_model import build_pinocchio_model
+
+    executor = ros_client[1]
+    client = service_client(ros_client, ComputeDynamics, '/scara/compute_dynamics')
+    model = build_pinocchio_model(arm.robot)
+    data = model.createData()
+    rng = np.random.default_rng(37)
+    for _ in range(5):
+        q = rng.uniform(arm.robot.lower, arm.robot.upper)
+        qd, qdd = rng.uniform(-1, 1, 4), rng.uniform(-3, 3, 4)
+        expected = pin.rnea(model, data, q, qd, qdd)
+        for backend in ('', 'generated', 'pinocchio'):
+            answer = call(executor, client, ComputeDynamics.Request(
+                positions=list(q), velocities=list(qd), accelerations=list(qdd),
+                backend=backend))
+            assert answer.success, answer.message
+            np.testing.assert_allclose(answer.effort, expected, atol=1e-9, err_msg=backend)
+
+
+def test_tf_chains_from_the_base_to_the_tool_as_the_dh_product(arm):
+    """/tf (the joints, each tick) and /tf_static (the tool's fixed joint), chained from
+    base_link to tool0 at a tick's stamp: the DH product at that tick's joint state."""
+    from scara_description.core.rotations import quaternion_to_rotation
+
+    def matrix(transform):
+        t = np.eye(4)
+        r, p = transform.rotation, transform.translation
+        t[:3, :3] = quaternion_to_rotation(r.x, r.y, r.z, r.w)
+        t[:3, 3] = p.x, p.y, p.z
+        return t
+    arm.rx.wait_for('/tf_static', 1)
+    static = {t.child_frame_id: t for _, m in arm.rx.messages('/tf_static') for t in m.transforms}
+    start = {topic: arm.rx.count(topic) for topic in ('/tf', '/scara/joint_states')}
+    arm.settle(0.6)  # /tf at its publish_frequency, 20 Hz: a dozen messages
+    states = {stamp_of(m): np.array(m.position)
+              for _, m in arm.rx.messages('/scara/joint_states', start['/scara/joint_states'])}
+    checked = 0
+    for _, message in arm.rx.messages('/tf', start['/tf']):
+        moving = {t.child_frame_id: t for t in message.transforms}
+        stamp = stamp_of(message.transforms[0])
+        if stamp not in states:
+            continue
+        chain, frame = np.eye(4), arm.robot.base_frame
+        for child in ('link1', 'link2', 'link3', 'link4', arm.robot.tool_frame):
+            link = moving.get(child) or static[child]
+            assert link.header.frame_id == frame
+            chain, frame = chain @ matrix(link.transform), child
+        np.testing.assert_allclose(chain, dh_product(arm.robot, states[stamp]), atol=1e-9)
+        checked += 1
+    assert checked >= 8, f'{checked} /tf messages at a captured joint state'
 
 
 def test_robot_description_is_the_arms_urdf(arm):

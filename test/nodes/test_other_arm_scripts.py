@@ -1,6 +1,7 @@
-"""identify.sh on an arm that is not the seed, over DDS (issue 35). A module of its own:
-/clock is one topic for every suite on the domain (a cell of arms is issue 37), so no
-other suite may run beside this one's."""
+"""verify.sh and identify.sh on an arm that is not the seed, over DDS (issue 35). A module
+of its own: /clock is one topic for every suite on the domain (a cell of arms is issue
+37), so no other suite may run beside these scripts' launches."""
+import os
 import subprocess
 
 import numpy as np
@@ -63,3 +64,18 @@ def test_identify_sh_recovers_a_hidden_cobra_from_a_bag_recorded_over_dds(tmp_pa
     before = y @ standard_parameters(prior)
     assert np.max(np.sqrt(((before - expected) ** 2).mean(0))
                   / np.sqrt((expected ** 2).mean(0))) > 0.05
+
+
+def test_verify_sh_on_the_cobra_passes_with_the_arms_own_joints(tmp_path):
+    """verify.sh --arm cobra600: the kinematic simulator's efforts (Pinocchio's RNEA) are
+    the generated closed form's along the recorded reference, the closed loop tracks, and
+    the report names the Cobra's efforts (tau1, tau2, F3, tau4) and joints."""
+    outdir = tmp_path / 'report'
+    result = subprocess.run([str(ROOT / 'scripts' / 'verify.sh'), str(outdir), '--arm',
+                             'cobra600', '--lockstep'], capture_output=True, text=True,
+                            timeout=300, env={**os.environ, 'SCARA_VERIFY_SECONDS': '4'})
+    assert result.returncode == 0, result.stdout + result.stderr
+    summary = (outdir / 'summary.md').read_text()
+    assert 'Result: PASS' in summary
+    assert '| tau1 (N·m) | tau2 (N·m) | F3 (N) | tau4 (N·m) |' in summary
+    assert 'joint3' in summary and ' m, joint4 ' in summary
