@@ -66,3 +66,14 @@ def test_print_params_text_is_the_values_commented_from_the_schema():
         'rate_hz': 500.0, 'clock': {'publish': True},
         'robot': {'joint_names': ['a', 'b', 'c', 'd']}}}}
     assert '# Hz; [1, 20000]' in text
+
+
+def test_numpy_values_are_written_as_plain_yaml_numbers():
+    """numpy's floats are floats, but their repr is np.float64(...): not YAML (the
+    controller's gains were written so on the parameter page once)."""
+    import numpy as np
+    from scara_bringup.parameter_reference import yaml_value
+
+    assert yaml_value([np.float64(400.0), np.float64(0.1)]) == '[400.0, 0.1]'
+    for path in (ROOT / 'docs' / 'parameters.md', CONFIG):
+        assert 'np.' not in path.read_text(), path

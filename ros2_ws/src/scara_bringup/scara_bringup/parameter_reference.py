@@ -36,7 +36,8 @@ def yaml_value(value: Any) -> str:
     if isinstance(value, bool):
         return 'true' if value else 'false'
     if isinstance(value, float):
-        return repr(value) if math.isfinite(value) else '.nan'
+        # float(): numpy's floats are floats too, but their repr says np.float64(...)
+        return repr(float(value)) if math.isfinite(value) else '.nan'
     if isinstance(value, int):
         return str(value)
     if isinstance(value, str):

@@ -109,8 +109,8 @@
 #   ros__parameters:
 #     backend: closed_form              # closed_form | generated | pinocchio
 #     gains:
-#       kp: [np.float64(400.0), np.float64(400.0), np.float64(400.0), np.float64(400.0)]  # 1/s^2; 4 values, each >= 0; live
-#       kd: [np.float64(40.0), np.float64(40.0), np.float64(40.0), np.float64(40.0)]  # 1/s; 4 values, each >= 0; live
+#       kp: [400.0, 400.0, 400.0, 400.0]  # 1/s^2; 4 values, each >= 0; live
+#       kd: [40.0, 40.0, 40.0, 40.0]    # 1/s; 4 values, each >= 0; live
 #     watchdog:
 #       timeout: 0.1                    # s; [0.001, 3600]; live
 #       safe_mode: gravity              # gravity | zero; live

@@ -15,9 +15,9 @@ _KP, _KD = critically_damped(20.0)
 CONTROLLER = NodeSchema('computed_torque_controller', 'the computed-torque law on joint_states', (
     Parameter('backend', 'string', 'closed_form', 'dynamics model of the law',
               choices=tuple(sorted(BACKENDS))),
-    Parameter('gains.kp', 'double[]', list(_KP), 'Kp per joint; default w^2, w = 20 rad/s',
+    Parameter('gains.kp', 'double[]', _KP.tolist(), 'Kp per joint; default w^2, w = 20 rad/s',
               unit='1/s^2', minimum=0.0, live=True),
-    Parameter('gains.kd', 'double[]', list(_KD), 'Kd per joint; default 2 w (critically '
+    Parameter('gains.kd', 'double[]', _KD.tolist(), 'Kd per joint; default 2 w (critically '
               'damped)', unit='1/s', minimum=0.0, live=True),
     Parameter('watchdog.timeout', 'double', 0.1, 'a joint state or setpoint older than this '
               'triggers the safe output', unit='s', low=ControllerSettings.TIMEOUT_RANGE[0],
