@@ -10,6 +10,7 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/launch', ['launch/scara.launch.py']),
+        ('share/' + package_name + '/config/cells', ['config/cells/two_arms.yaml']),
     ],
     install_requires=['setuptools'],
     zip_safe=True,
