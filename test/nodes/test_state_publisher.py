@@ -1,5 +1,6 @@
 """state_publisher over DDS: /tf chained from base_link to tool0 is the FK of the joint state
 it is stamped with; robot_description and /tf_static reach a subscriber that comes late."""
+import math
 import time
 
 import numpy as np
@@ -121,3 +122,29 @@ def test_frame_prefix_names_every_frame(start_node, capture):
             break
         time.sleep(0.1)
     assert {'arm1/base_link', 'arm1/link1', 'arm1/link2', 'arm1/link3'} <= frames
+
+
+def test_the_base_is_placed_in_a_parent_frame_on_tf_static(start_node, capture):
+    """base.parent_frame world, base.xyz, base.rpy (an arm of a cell): /tf_static holds
+    world -> arm2/base_link with that origin and the rpy's quaternion, by hand for a yaw
+    of pi/2: (0, 0, sin(pi/4), cos(pi/4)); the tool's fixed joint stays prefixed."""
+    rx = capture({'/tf_static': TFMessage}, 'placed', latched=('/tf_static',))
+    start_node('scara_description', 'state_publisher', '-p', 'frame_prefix:=arm2/', '-p',
+               'base.parent_frame:=world', '-p', 'base.xyz:=[1.5, -0.25, 0.8]', '-p',
+               'base.rpy:=[0.0, 0.0, 1.5707963267948966]', namespace='/placed')
+    deadline = time.monotonic() + 30.0
+    while True:  # the module's other state publishers latch their /tf_static too
+        transforms = {t.child_frame_id: t for _, m in rx.messages('/tf_static')
+                      for t in m.transforms}
+        if 'arm2/base_link' in transforms:
+            break
+        assert time.monotonic() < deadline, sorted(transforms)
+        time.sleep(0.1)
+    base = transforms['arm2/base_link']
+    assert base.header.frame_id == 'world'
+    p, r = base.transform.translation, base.transform.rotation
+    assert (p.x, p.y, p.z) == (1.5, -0.25, 0.8)
+    np.testing.assert_allclose([r.x, r.y, r.z, r.w],
+                               [0.0, 0.0, math.sin(math.pi / 4), math.cos(math.pi / 4)],
+                               atol=1e-15)
+    assert transforms['arm2/tool0'].header.frame_id == 'arm2/link4'

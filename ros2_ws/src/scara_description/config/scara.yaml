@@ -144,6 +144,10 @@
 #   ros__parameters:
 #     publish_frequency: 20.0           # Hz; [0.1, 1000]
 #     frame_prefix: ''
+#     base:
+#       parent_frame: ''
+#       xyz: [0.0, 0.0, 0.0]            # m; 3 values
+#       rpy: [0.0, 0.0, 0.0]            # rad; 3 values
 #
 # /**/kinematics_server:
 #   ros__parameters:

@@ -10,7 +10,9 @@ stamped with the newest joint state's stamp; nothing when no new state came).
 Once at start: ``/tf_static`` (the tool's fixed joint; transient-local) and
 ``robot_description`` (std_msgs/String, the URDF generated from the robot;
 reliable, transient-local, depth 1, so a late subscriber still gets it), which is
-also its read-only parameter. ``frame_prefix`` is put before every frame name.
+also its read-only parameter. ``frame_prefix`` is put before every frame name;
+``base.parent_frame`` (with ``base.xyz``, ``base.rpy``) adds the base's place in that frame
+to ``/tf_static``, as an arm of a cell stands in its world.
 Every parameter is read-only. The transforms are core.robot_tree's.
 Managed (scara_runtime.lifecycle; ``autostart`` true: configured and active at once):
 ``/tf_static`` and ``robot_description`` are published on activation, ``/tf`` only
@@ -36,6 +38,7 @@ from tf2_msgs.msg import TFMessage
 
 from ..core.parameters import STATE_PUBLISHER
 from ..core.robot_tree import joint_transform, tree_joints
+from ..core.rotations import rpy_quaternion
 from ..core.urdf import urdf_text
 from ..robot_parameters import declare_robot
 
@@ -83,7 +86,7 @@ class StatePublisher(ManagedNode):
         self.tf_pub = self.create_publisher(TFMessage, '/tf', TF_QOS)
         self.static_pub = self.create_publisher(TFMessage, '/tf_static', LATCHED_QOS)
         self.static = TFMessage(transforms=[_transform(j, 0.0, self.prefix) for j in joints
-                                            if j.index is None])
+                                            if j.index is None] + self._base())
         self.description_pub = self.create_publisher(String, 'robot_description', LATCHED_QOS)
         self.urdf = String(data=urdf)
         self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
@@ -94,6 +97,22 @@ class StatePublisher(ManagedNode):
         self.diagnostics = Diagnostics(self)
         self.diagnostics.add('lifecycle', self.lifecycle_check)
         self.start()
+
+    def _base(self) -> list[TransformStamped]:
+        """base.parent_frame -> the prefixed base frame, when a parent is given (an arm
+        of a cell placed in its world)."""
+        parent = declare(self, STATE_PUBLISHER['base.parent_frame'])
+        xyz = declare(self, STATE_PUBLISHER['base.xyz'])
+        rpy = declare(self, STATE_PUBLISHER['base.rpy'])
+        if not parent:
+            return []
+        msg = TransformStamped()
+        msg.header.frame_id = parent
+        msg.child_frame_id = self.prefix + self.description.base_frame
+        t, r = msg.transform.translation, msg.transform.rotation
+        t.x, t.y, t.z = (float(v) for v in xyz)
+        r.x, r.y, r.z, r.w = rpy_quaternion(*(float(v) for v in rpy))
+        return [msg]
 
     def activate_node(self) -> None:
         self.static_pub.publish(self.static)
