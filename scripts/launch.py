@@ -63,6 +63,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument('--params-file', action='append', default=[], metavar='FILE',
                         help='a ROS 2 parameter file applied on top of config/scara.yaml; '
                         'may be given several times, later files winning')
+    parser.add_argument('--cell', metavar='FILE', help='a cell of arms (config/cells/): each '
+                        'arm the suite in its namespace, its frames prefixed, its base in '
+                        'the world on /tf_static; on the wall clock for now (issue 37)')
     parser.add_argument('--arm', metavar='NAME', help='an arm preset, config/arms/NAME.yaml '
                         f'({", ".join(arm_names(ARMS))}), layered over config/scara.yaml '
                         'and under any --params-file (default: the seed)')
@@ -524,7 +527,30 @@ class Launcher:
         return 0 if clean else 1
 
 
+def cell_arguments(argv: list[str]) -> tuple[str, str | None, list[str]]:
+    """(the cell file, --log-dir, the options each arm's launch gets) of a --cell launch;
+    exit 2 naming the options a cell cannot take yet."""
+    from launch_cell import refused  # scripts/launch_cell.py, beside this script
+
+    parser = ArgumentParser(prog='scripts/launch.sh')
+    parser.add_argument('--cell', metavar='FILE', required=True)
+    parser.add_argument('--log-dir', metavar='DIR')
+    known, rest = parser.parse_known_args(argv)
+    not_yet = refused(rest)
+    if not_yet:
+        parser.error(f'--cell with {", ".join(not_yet)}: not yet (a cell runs each arm on '
+                     'the wall clock for now; one clock, one bag and one view of the cell '
+                     'come with issue 37)')
+    parse(['--log-dir', known.log_dir or '.', *rest])  # the rest checked as one arm's
+    return known.cell, known.log_dir, rest
+
+
 def main(argv: list[str]) -> int:
+    if any(a == '--cell' or a.startswith('--cell=') for a in argv):
+        from launch_cell import run_cell
+
+        cell, log_dir, rest = cell_arguments(argv)
+        return run_cell(cell, rest, log_dir)
     args = parse(argv)
     if args.print_params:
         return print_params(args)
