@@ -16,6 +16,7 @@ from scara_kinematics.core.dh import chain_jacobian, dh_chain
 from scara_kinematics.core.jacobian import jacobian
 from scara_kinematics.core.model import kinematic_model
 from scara_kinematics.core.pinocchio_model import build_pinocchio_model
+from scara_testing.dh_product import dh_product
 
 SEED = load_description(str(CONFIG))
 PI = math.pi
@@ -51,38 +52,6 @@ ARMS = [
 ]
 
 
-def standard_product(robot, q):
-    """0T4 as the standard convention defines it, written out here."""
-    def rz(t):
-        return np.array([[math.cos(t), -math.sin(t), 0, 0], [math.sin(t), math.cos(t), 0, 0],
-                         [0, 0, 1, 0], [0, 0, 0, 1]])
-
-    def rx(t):
-        return np.array([[1, 0, 0, 0], [0, math.cos(t), -math.sin(t), 0],
-                         [0, math.sin(t), math.cos(t), 0], [0, 0, 0, 1]])
-
-    def tz(v):
-        m = np.eye(4)
-        m[2, 3] = v
-        return m
-
-    def tx(v):
-        m = np.eye(4)
-        m[0, 3] = v
-        return m
-    total = np.eye(4)
-    for k in range(4):
-        revolute = robot.joint_types[k] == 'revolute'
-        theta = robot.dh_theta[k] + (q[k] if revolute else 0)
-        d = robot.dh_d[k] + (0 if revolute else q[k])
-        a, alpha = robot.dh_a[k], robot.dh_alpha[k]
-        if robot.dh_convention == 'modified':  # Craig: Rx(alpha_{k-1}) Tx(a_{k-1}) Rz Tz
-            total = total @ rx(alpha) @ tx(a) @ rz(theta) @ tz(d)
-        else:
-            total = total @ rz(theta) @ tz(d) @ tx(a) @ rx(alpha)
-    return total
-
-
 def pinocchio_twin(robot):
     """(model, data, the tool frame's id) of the robot's Pinocchio twin."""
     model = build_pinocchio_model(robot)
@@ -109,7 +78,7 @@ def test_fk_is_the_product_of_the_dh_matrices_and_pinocchios(name, robot, arrang
     for _ in range(100):
         q = random_q(robot, rng)
         chain = dh_chain(robot, q)
-        np.testing.assert_allclose(chain[-1], standard_product(robot, q), atol=1e-12)
+        np.testing.assert_allclose(chain[-1], dh_product(robot, q), atol=1e-12)
         pin.framesForwardKinematics(model, data, q)
         np.testing.assert_allclose(data.oMf[tool].homogeneous, chain[-1], atol=1e-12)
         for k in range(4):

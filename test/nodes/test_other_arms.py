@@ -4,7 +4,7 @@ lift-first PRRR), one scara_container hosts the reference, the simulator, the co
 (its closed_form model generated from the description), the kinematics server and the
 state publisher, in lockstep on the simulator's clock. The loop tracks the preset's sine
 within 1e-3 (judged on the simulator's joint states against the reference topic), the
-services answer as a product of DH matrices written here and the IK
+services answer as a product of DH matrices (scara_testing.dh_product) and the IK
 returns the joints it came from, call.sh asks with the arm's joints and tool,
 robot_description is the arm's URDF, the viewer draws it, and a FollowJointTrajectory
 goal (MoveIt's action) is followed to its end (identify.sh on another arm:
@@ -21,6 +21,7 @@ from scara_description.core.urdf import urdf_text
 from scara_interfaces.msg import JointSetpoint
 from scara_interfaces.srv import ComputeDynamics, ComputeFK, ComputeIK
 from scara_runtime.services import call
+from scara_testing.dh_product import dh_product
 from scara_testing.ros import NodeProcess, service_client, stamp_of
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -30,34 +31,6 @@ pytestmark = pytest.mark.ros
 PRESETS = ('cobra600', 'cobra600_modified', 'lift_first_prrr')
 LOCKSTEP = ('-p', 'use_sim_time:=true', '-p', 'clock.publish:=true', '-p', 'lockstep:=true')
 TOPICS = {'/scara/joint_states': JointState, '/scara/reference': JointSetpoint}
-
-
-def dh_product(robot, q):
-    """0T4 as the DH conventions define it, written out here: standard A_k = Rz(theta)
-    Tz(d) Tx(a) Rx(alpha), modified A_k = Rx(alpha) Tx(a) Rz(theta) Tz(d)."""
-    def rz(t):
-        return np.array([[np.cos(t), -np.sin(t), 0, 0], [np.sin(t), np.cos(t), 0, 0],
-                         [0, 0, 1, 0], [0, 0, 0, 1]])
-
-    def rx(t):
-        return np.array([[1, 0, 0, 0], [0, np.cos(t), -np.sin(t), 0],
-                         [0, np.sin(t), np.cos(t), 0], [0, 0, 0, 1]])
-
-    def move(x=0.0, z=0.0):
-        m = np.eye(4)
-        m[0, 3], m[2, 3] = x, z
-        return m
-    total = np.eye(4)
-    for k in range(4):
-        revolute = robot.joint_types[k] == 'revolute'
-        theta = robot.dh_theta[k] + (q[k] if revolute else 0.0)
-        d = robot.dh_d[k] + (0.0 if revolute else q[k])
-        a, alpha = robot.dh_a[k], robot.dh_alpha[k]
-        if robot.dh_convention == 'modified':
-            total = total @ rx(alpha) @ move(x=a) @ rz(theta) @ move(z=d)
-        else:
-            total = total @ rz(theta) @ move(z=d) @ move(x=a) @ rx(alpha)
-    return total
 
 
 class Arm:
