@@ -1,0 +1,44 @@
+"""The in-process rule (issue 37's fifth part; runtime.intra_process): in a container, a
+topic that only hosted nodes subscribe to is handed over in-process and not written to
+DDS; an outside subscriber that appears later gets the stream from then on. Here the
+loop's container runs alone for a while (nobody outside hears joint_states or
+effort_command), then a subscriber outside comes: from its first message on it hears
+every tick of both, in order, while the hosted controller kept answering in-process."""
+import time
+
+import numpy as np
+import pytest
+from scara_testing.ros import NodeProcess, stamp_of
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64MultiArray
+
+pytestmark = pytest.mark.ros
+# lockstep: the simulator's ticks wait for the hosted controller, so every tick is there to
+# be heard, whatever the machine's speed
+LOCKSTEP = ('-p', 'use_sim_time:=true', '-p', 'clock.publish:=true', '-p', 'lockstep:=true')
+
+
+def test_a_subscriber_outside_that_comes_later_hears_every_tick_from_then_on(
+        capture, tmp_path):
+    container = NodeProcess('scara_bringup', 'scara_container', *LOCKSTEP,
+                            namespace='/late', log_dir=tmp_path,
+                            arguments=('--nodes', 'reference,simulator,controller'))
+    try:
+        time.sleep(4.0)  # the loop runs with nobody outside: all of it in-process
+        assert container.alive(), container.output()[-3000:]
+        rx = capture({'/late/joint_states': JointState,
+                      '/late/effort_command': Float64MultiArray}, 'late_outside')
+        rx.wait_for('/late/joint_states', 1500, timeout=60.0)
+        rx.wait_for('/late/effort_command', 1500, timeout=60.0)
+        assert container.alive(), container.output()[-3000:]
+    finally:
+        assert container.stop() == 0, container.output()[-3000:]
+    stamps = np.array([stamp_of(m) for _, m in rx.messages('/late/joint_states')])
+    # from then on, every 1 ms tick of the simulated clock, in order: past the first few,
+    # which the reliable match may still be completing for (a tick of a one-core run's
+    # first ten was once missed)
+    steps = np.diff(stamps[10:])
+    assert np.all(steps == 1_000_000), f'gaps: {np.unique(steps)}'
+    assert stamps[0] > 2_000_000_000, 'the stream was heard from its start, not late'
+    # the efforts the controller answered in-process reach it too, one a tick
+    assert rx.count('/late/effort_command') >= len(stamps) - 5
