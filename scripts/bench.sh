@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Benchmarks of the SCARA suite: figures as ratios to baselines timed in the same run.
 #   scripts/bench.sh [kinematics] [dynamics] [services] [loop] [record] [action] [see]
-#                    [identify] [stack] [time] [hosts] [play] [load] [arms]  (default: all)
+#                    [identify] [stack] [time] [hosts] [play] [load] [arms] [cell]
+#                    (default: all)
 #                    [--sim-time] [--real-time-factor R|max] [--lockstep]  (launch.sh's, for
 #                    identify's records)
 # The long groups: identify records two 60 s bags, stack runs the whole suite 60 s; the
@@ -14,7 +15,8 @@
 # deployment beside 0, 1 and 2 busy processes, 60 s each (SCARA_BENCH_LOAD_SECONDS), the
 # container loop stopped 30-400 ms, and the cost of /diagnostics; arms compares the
 # generated model with the hand-derived one, the Cobra 600's loop with the seed's (20 s
-# each, SCARA_BENCH_ARMS_SECONDS) and the start of a new arm, cold and cached.
+# each, SCARA_BENCH_ARMS_SECONDS) and the start of a new arm, cold and cached; cell one
+# arm's loop with and without the in-process rule (20 s each, SCARA_BENCH_CELL_SECONDS).
 # scripts/soak.sh is the load and soak run.
 # Prints a table and writes bench/results.json.
 set -euo pipefail

@@ -94,11 +94,12 @@ def _stamp(msg) -> int:
     return stamp_ns(msg.header.stamp)
 
 
-def measure(deployment: str, seconds: float, observer: Observer, params=()) -> dict:
+def measure(deployment: str, seconds: float, observer: Observer, params=(),
+            container_args=()) -> dict:
     if deployment == 'container':
         processes = {'scara_container': _start('scara_container', '--nodes',
                                                'reference,simulator,controller,state',
-                                               params=params)}
+                                               *container_args, params=params)}
     else:
         processes = {name: _start(name, params=params) for name in
                      ('reference_generator', 'joint_state_simulator',

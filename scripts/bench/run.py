@@ -174,7 +174,8 @@ MODULES = {'services': None, 'loop': 'SCARA_BENCH_LOOP_SECONDS', 'record': None,
            'action': None, 'see': None, 'identify': None,
            'stack': 'SCARA_BENCH_STACK_SECONDS', 'time': 'SCARA_BENCH_TIME_SECONDS',
            'hosts': 'SCARA_BENCH_HOSTS_SECONDS', 'play': 'SCARA_BENCH_PLAY_SECONDS',
-           'load': 'SCARA_BENCH_LOAD_SECONDS', 'arms': 'SCARA_BENCH_ARMS_SECONDS'}
+           'load': 'SCARA_BENCH_LOAD_SECONDS', 'arms': 'SCARA_BENCH_ARMS_SECONDS',
+           'cell': 'SCARA_BENCH_CELL_SECONDS'}
 #: A group whose module has another name (``time`` would shadow the standard library's).
 MODULE_OF = {'time': 'simulated_time'}
 
