@@ -1,12 +1,13 @@
 """The suite's health from /diagnostics, one screen (see status.sh).
 
-Subscribes to /diagnostics (reliable, volatile), keeps the newest status of each name,
-and prints them every --period seconds: level, name and message, one line each,
-worst first, with the age of each report. A status not heard from for three periods
-is shown STALE. In a terminal the screen is redrawn; otherwise each refresh is a
-block. --once waits for the first report (10 s at most), then one period, prints that
-screen and exits: 0 when every status
-is OK, 1 when one is WARN, ERROR or STALE, 3 when nothing was heard. Ctrl-C: 130.
+Subscribes to /diagnostics (reliable, volatile), keeps the newest status of each name
+and hardware_id (the node's namespace: an arm of a cell), and prints them every --period
+seconds: level, name and message, one line each, worst first, with the age of each report;
+with several hardware ids (a cell), grouped by it, each line saying whose it is. A status
+not heard from for three periods is shown STALE. In a terminal the screen is redrawn;
+otherwise each refresh is a block. --once waits for the first report (10 s at most), then
+one period, prints that screen and exits: 0 when every status is OK, 1 when one is WARN,
+ERROR or STALE, 3 when nothing was heard. Ctrl-C: 130.
 """
 from __future__ import annotations
 
@@ -32,20 +33,29 @@ def parse(argv: list[str]):
 
 
 def screen(latest: dict, now: float, period: float) -> tuple[str, int]:
-    """(the text, the worst level) of the newest statuses: {name: (received, status)}."""
+    """(the text, the worst level) of the newest statuses: {(hardware_id, name): (received,
+    status)}."""
     rows = []
-    for name, (received, status) in latest.items():
+    for (hardware, name), (received, status) in latest.items():
         level = status.level[0] if isinstance(status.level, bytes) else int(status.level)
         if now - received > 3 * period:
             level = 3
-        rows.append((level, name, status.message, now - received))
-    rows.sort(key=lambda r: (-r[0], r[1]))
-    worst = max((r[0] for r in rows), default=0)
-    width = max((len(r[1]) for r in rows), default=4)
-    lines = [f'{time.strftime("%H:%M:%S")}  {len(rows)} statuses on /diagnostics, worst '
-             f'{LEVELS[worst]}']
-    lines += [f'{LEVELS[level]:<5}  {name:<{width}}  {message}  ({age:.1f} s ago)'
-              for level, name, message, age in rows]
+        rows.append((hardware, level, name, status.message, now - received))
+    groups = sorted({r[0] for r in rows})
+    worst_of = {g: max(r[1] for r in rows if r[0] == g) for g in groups}
+    # one arm: worst first; a cell: arm by arm (the worst arm first), worst first within
+    rows.sort(key=lambda r: (-worst_of[r[0]], r[0], -r[1], r[2]) if len(groups) > 1
+              else (-r[1], r[2]))
+    worst = max((r[1] for r in rows), default=0)
+    width = max((len(r[2]) for r in rows), default=4)
+    owner = max((len(g) for g in groups), default=0) + 2
+    lines = [f'{time.strftime("%H:%M:%S")}  {len(rows)} statuses on /diagnostics'
+             + (f' from {len(groups)} arms' if len(groups) > 1 else '')
+             + f', worst {LEVELS[worst]}']
+    for hardware, level, name, message, age in rows:
+        whose = f'{"[" + hardware + "]":<{owner}}  ' if len(groups) > 1 else ''
+        lines.append(f'{LEVELS[level]:<5}  {whose}{name:<{width}}  {message}  '
+                     f'({age:.1f} s ago)')
     return '\n'.join(lines), worst
 
 
@@ -63,7 +73,7 @@ def main(argv: list[str]) -> int:
     def on_report(array) -> None:
         now = time.monotonic()
         for status in array.status:
-            latest[status.name] = (now, status)
+            latest[(status.hardware_id, status.name)] = (now, status)
     node.create_subscription(DiagnosticArray, '/diagnostics', on_report, DIAGNOSTICS_QOS)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
