@@ -36,15 +36,29 @@ def write(path, storage, fast=True):
     return path / f'{path.name}_0.mcap'
 
 
+@pytest.fixture(scope='module')
+def written(tmp_path_factory):
+    """Each preset's bag of messages(), written once for the module (zstd_small's level 22
+    takes seconds): the file's path."""
+    root = tmp_path_factory.mktemp('presets')
+    paths = {}
+
+    def get(preset):
+        if preset not in paths:
+            paths[preset] = write(root / preset, PRESETS[preset])
+        return paths[preset]
+    return get
+
+
 @pytest.mark.parametrize('preset', list(PRESETS))
-def test_every_preset_reads_back_whole(tmp_path, preset):
-    path = write(tmp_path / preset, PRESETS[preset])
+def test_every_preset_reads_back_whole(written, preset):
+    path = written(preset)
     sent = messages()
     with open(path, 'rb') as f:
         got = [(c.topic, m.data, m.log_time) for _, c, m in
                make_reader(f).iter_messages(log_time_order=True)]
     assert got == sent
-    with Reader(tmp_path / preset) as reader:
+    with Reader(path.parent) as reader:
         assert reader.message_count == COUNT
         assert [raw for _, _, raw in reader.messages()] == [data for _, data, _ in sent]
 
@@ -54,17 +68,17 @@ def summary(path):
         return make_reader(f).get_summary()
 
 
-def test_each_preset_lays_its_file_out_as_it_says(tmp_path):
+def test_each_preset_lays_its_file_out_as_it_says(written):
     # fastwrite: no chunk at all (the messages are records of the data section)
-    assert summary(write(tmp_path / 'fastwrite', PRESETS['fastwrite'])).chunk_indexes == []
+    assert summary(written('fastwrite')).chunk_indexes == []
     # zstd_small: 4 MiB chunks (the first is full: ~4.6 MB were written), CRCs on
-    path = write(tmp_path / 'small', PRESETS['zstd_small'])
+    path = written('zstd_small')
     indexes = summary(path).chunk_indexes
     assert indexes[0].uncompressed_size >= 4 * 1024 * 1024 > indexes[1].uncompressed_size
     chunks = list(_chunks(path))
     assert all(crc != 0 for _, _, crc, _ in chunks)
     # zstd_fast: 256 KiB chunks without CRCs
-    fast = list(_chunks(write(tmp_path / 'fast', PRESETS['zstd_fast'])))
+    fast = list(_chunks(written('zstd_fast')))
     assert len(fast) > 10 and all(crc == 0 for _, _, crc, _ in fast)
     assert all(compression == 'zstd' for compression, _, _, _ in chunks + fast)
 
@@ -86,8 +100,8 @@ def _chunks(path):
 
 @pytest.mark.parametrize('preset, level', [('zstd_small', ZSTD_SLOWEST),
                                            ('zstd_fast', ZSTD_FASTEST)])
-def test_a_chunk_is_zstds_own_output_at_the_presets_level(tmp_path, preset, level):
-    chunks = list(_chunks(write(tmp_path / preset, PRESETS[preset])))
+def test_a_chunk_is_zstds_own_output_at_the_presets_level(written, preset, level):
+    chunks = list(_chunks(written(preset)))
     assert chunks
     for _, size, _, packed in chunks:
         plain = zstandard.ZstdDecompressor().decompress(packed, max_output_size=size)
@@ -95,8 +109,8 @@ def test_a_chunk_is_zstds_own_output_at_the_presets_level(tmp_path, preset, leve
         assert packed == zstandard.ZstdCompressor(level=level).compress(plain)
 
 
-def test_the_smallest_preset_is_smaller_and_the_fastest_larger_than_the_default(tmp_path):
-    size = {p: write(tmp_path / p / 'bag', PRESETS[p]).stat().st_size
+def test_the_smallest_preset_is_smaller_and_the_fastest_larger_than_the_default(written):
+    size = {p: written(p).stat().st_size
             for p in ('none', 'zstd_small', 'zstd_fast', 'fastwrite')}
     assert size['zstd_small'] < size['none'] < size['zstd_fast']
 
