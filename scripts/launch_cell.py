@@ -34,7 +34,7 @@ def refused(argv: list[str]) -> list[str]:
             if any(a == option or a.startswith(option + '=') for a in argv)]
 
 
-def arm_file(log_dir: pathlib.Path, arm, world: str) -> pathlib.Path:
+def placement_file(log_dir: pathlib.Path, arm, world: str) -> pathlib.Path:
     """The arm's own last parameter file: its state_publisher's prefix and base pose."""
     path = log_dir / f'{arm.name}.cell.yaml'
     path.write_text(yaml.safe_dump({'/**/state_publisher': {'ros__parameters': {
@@ -76,7 +76,7 @@ def run_cell(cell_path: str, rest: list[str], log_dir: str | None) -> int:
     signal.signal(signal.SIGTERM, on_signal)
     threads = []
     for arm in cell.arms:
-        files = [a for path in (*arm.files[1:], arm_file(logs, arm, cell.world_frame))
+        files = [a for path in (*arm.files[1:], placement_file(logs, arm, cell.world_frame))
                  for a in ('--params-file', str(path))]
         command = [sys.executable, str(ROOT / 'scripts' / 'launch.py'), '--namespace',
                    arm.namespace, *files, '--log-dir', str(logs / arm.name), *rest]

@@ -69,28 +69,26 @@ class TreeJoint:
 def tree_joints(description: RobotDescription) -> list[TreeJoint]:
     """The four moving joints in joint order, then the tool's fixed joint."""
     d = description
-    modified = d.dh_convention == MODIFIED
-    joints = []
-    parent, origin = d.base_frame, np.eye(4)
+    joints, parent = [], d.base_frame
     for k in range(4):
         kind = 'revolute' if d.joint_types[k] == REVOLUTE else 'prismatic'
-        if modified:
-            origin = fixed_part(d, k)
-        xyz, rpy = _joint_origin(d, k, origin)
-        joints.append(TreeJoint(d.joint_names[k], kind, parent, f'link{k + 1}', xyz, rpy, k))
+        joints.append(TreeJoint(d.joint_names[k], kind, parent, f'link{k + 1}',
+                                *_joint_origin(d, k), k))
         parent = f'link{k + 1}'
-        origin = np.eye(4) if modified else fixed_part(d, k)
-    xyz, rpy = _joint_origin(d, 4, origin)
-    joints.append(TreeJoint(f'{d.tool_frame}_joint', 'fixed', parent, d.tool_frame, xyz, rpy,
-                            None))
+    joints.append(TreeJoint(f'{d.tool_frame}_joint', 'fixed', parent, d.tool_frame,
+                            *_joint_origin(d, 4), None))
     return joints
 
 
-def _joint_origin(d: RobotDescription, k: int, origin: np.ndarray):
-    """xyz and rpy of joint k's origin (k = 4: the tool's); the standard table's in the
-    form the seed's URDF has always had, (a cos theta, a sin theta, d), (alpha, 0, theta)."""
-    if d.dh_convention == MODIFIED or k == 0:
-        return _origin(origin)
+def _joint_origin(d: RobotDescription, k: int):
+    """xyz and rpy of joint k's origin on its parent (k = 4: the tool's): modified DH, row
+    k's fixed part B_k (the tool: on link 4 itself); standard, the row before's F_{k-1} in
+    the form the seed's URDF has always had, (a cos theta, a sin theta, d), (alpha, 0,
+    theta) (joint 1: on the base itself)."""
+    if d.dh_convention == MODIFIED:
+        return _origin(fixed_part(d, k) if k < 4 else np.eye(4))
+    if k == 0:
+        return _origin(np.eye(4))
     theta, dk, a, alpha = (float(v) for v in (d.dh_theta[k - 1], d.dh_d[k - 1],
                                               d.dh_a[k - 1], d.dh_alpha[k - 1]))
     return (a * math.cos(theta), a * math.sin(theta), dk), (alpha, 0.0, theta)

@@ -73,15 +73,18 @@ class ChainKinematics:
 
     # -- Jacobians ----------------------------------------------------------------------
     def _axes(self, q):
-        """Each joint's axis, the origin of its frame, and the tool's origin (frame 0)."""
+        """Each joint's axis, the origin of its frame, and the tool's origin (frame 0), from
+        one product of the chain."""
         q = np.asarray(q, dtype=float)
-        frames = joint_frames(self.description, q)
-        tool = dh_chain(self.description, q)[-1][:3, 3]
-        return [f[:3, 2] for f in frames], [f[:3, 3] for f in frames], tool
+        chain = dh_chain(self.description, q)
+        frames = joint_frames(self.description, q, chain)
+        return [f[:3, 2] for f in frames], [f[:3, 3] for f in frames], chain[-1][:3, 3]
 
     def jacobian(self, q) -> np.ndarray:
         """6x4 geometric Jacobian of the tool in frame 0 (rows vx vy vz wx wy wz)."""
-        axes, origins, tool = self._axes(q)
+        return self._jacobian(*self._axes(q))
+
+    def _jacobian(self, axes, origins, tool) -> np.ndarray:
         j = np.zeros((6, 4))
         for k in range(4):
             if self.revolute[k]:
@@ -95,8 +98,7 @@ class ChainKinematics:
         """dJ/dt (6x4, frame 0) at positions q and velocities qd (see the module's text)."""
         qd = np.asarray(qd, dtype=float)
         axes, origins, tool = self._axes(q)
-        j = self.jacobian(q)
-        tool_velocity = j[:3] @ qd
+        tool_velocity = self._jacobian(axes, origins, tool)[:3] @ qd
         j_dot = np.zeros((6, 4))
         for k in range(4):
             # what the joints before k give the point origins[k] and the frame's spin

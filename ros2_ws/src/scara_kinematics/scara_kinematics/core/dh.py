@@ -51,10 +51,11 @@ def dh_chain(description: RobotDescription, q: np.ndarray) -> list[np.ndarray]:
     return transforms
 
 
-def joint_frames(description: RobotDescription, q: np.ndarray) -> list[np.ndarray]:
+def joint_frames(description: RobotDescription, q: np.ndarray,
+                 chain: list[np.ndarray] | None = None) -> list[np.ndarray]:
     """The frame each joint moves along the z axis of, in frame 0: frame k-1 (standard DH)
-    or frame k (modified)."""
-    chain = dh_chain(description, q)
+    or frame k (modified); ``chain``: dh_chain's transforms at q, if already computed."""
+    chain = dh_chain(description, q) if chain is None else chain
     if description.dh_convention == MODIFIED:
         return chain
     return [np.eye(4)] + chain[:3]
