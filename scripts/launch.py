@@ -65,7 +65,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
                         'may be given several times, later files winning')
     parser.add_argument('--cell', metavar='FILE', help='a cell of arms (config/cells/): each '
                         'arm the suite in its namespace, its frames prefixed, its base in '
-                        'the world on /tf_static; on the wall clock for now (issue 37)')
+                        'the world on /tf_static, every arm in one container on one clock')
     parser.add_argument('--arm', metavar='NAME', help='an arm preset, config/arms/NAME.yaml '
                         f'({", ".join(arm_names(ARMS))}), layered over config/scara.yaml '
                         'and under any --params-file (default: the seed)')
@@ -156,6 +156,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
             parser.error('--realtime-priority is for the wall clock: under --sim-time and '
                          '--lockstep the simulation waits for the loop\'s answers instead')
     replay(parser, args, argv)
+    cell(parser, args, argv)
     if args.record and pathlib.Path(args.record).exists():
         parser.error(f'--record {args.record}: exists (a bag is never written into an '
                      'existing directory: give a new name)')
@@ -174,6 +175,33 @@ def parse(argv: list[str]) -> argparse.Namespace:
                 args.black_box_dir):
             parser.error('--black-box-dir: not the --record bag')
     return args
+
+
+#: What a cell cannot take: one namespace or one arm (each arm has its own), a process
+#: per node (the cell's arms share one container and its clock), a replay, the parameters
+#: printed, and, for now, the viewer and the bridge (one of each for the whole cell).
+CELL_REFUSES = ('--namespace', '--arm', '--deployment', '--replay', '--print-params',
+                '--view', '--foxglove')
+
+
+def cell(parser, args, argv: list[str]) -> None:
+    """Check --cell FILE and what goes with it; ``args.cell_arms``: the cell's arms."""
+    args.cell_arms = None
+    if args.cell is None:
+        return
+    given = [option for option in CELL_REFUSES
+             if any(a == option or a.startswith(option + '=') for a in argv)]
+    if given:
+        parser.error(f'--cell runs every arm in its own namespace, in one container on one '
+                     f'clock: not with {", ".join(given)}')
+    from scara_bringup.cell_file import CellError, load_cell
+
+    try:
+        cell = load_cell(args.cell, DEFAULT_PARAMS, ARMS)
+    except CellError as error:
+        parser.error(f'--cell {error}')
+    args.cell = str(pathlib.Path(args.cell).resolve())
+    args.cell_arms, args.world_frame = cell.arms, cell.world_frame
 
 
 #: What --replay runs beside the player: the display nodes, state_publisher only where
@@ -250,7 +278,8 @@ def time_arguments(args) -> list[str]:
     if args.lockstep:
         ros += ['-p', 'lockstep:=true']
         if args.record:  # tick 0 waits for the recorder: the bag holds every tick from 0
-            ros += ['-p', 'lockstep_recorder:=bag_recorder']
+            recorder = '/bag_recorder' if args.cell_arms else 'bag_recorder'  # (a cell's: /)
+            ros += ['-p', f'lockstep_recorder:={recorder}']
     return ros
 
 
@@ -260,7 +289,8 @@ def ros_arguments(args) -> list[str]:
     ros = ['--ros-args']
     for path in args.params_files:
         ros += ['--params-file', path]
-    ros += ['-r', f'__ns:={args.namespace}']
+    if args.cell_arms is None:  # (a cell's arms each have their own)
+        ros += ['-r', f'__ns:={args.namespace}']
     if args.replay is not None:
         return ros + ['-p', 'use_sim_time:=true']
     if args.no_autostart:
@@ -319,9 +349,10 @@ def commands(args) -> list[tuple[str, list[str]]]:
         if args.black_box is not None:
             record += ['--black-box', args.black_box_dir, '--black-box-seconds',
                        repr(args.black_box), repr(BLACK_BOX_AFTER_S)]
+        cell = ['--cell', args.cell] if args.cell_arms else []
         started += [('scara_container', [executable('scara_bringup', 'scara_container'),
                                          '--nodes', ','.join(n.key for n in suite(args)),
-                                         *record, *ros])]
+                                         *cell, *record, *ros])]
     else:
         started += [(n.executable, [executable(n.package, n.executable), *ros])
                     for n in suite(args)]
@@ -427,6 +458,14 @@ class Launcher:
                   else '/tf from its joint states (state_publisher)')
             print(f'[launch] replay of {args.replay} in {args.namespace} on its time (/clock), '
                   f'{tf}; {shown}; logs in {self.log_dir}', flush=True)
+        elif args.cell_arms:
+            arms = ', '.join(f'{arm.name} in {arm.namespace}' for arm in args.cell_arms)
+            clock = (' on one /clock' + (', lockstep' if args.lockstep else '')
+                     if args.sim_time else ' on the wall clock')
+            print(f'[launch] cell {args.cell}: {len(args.cell_arms)} arms ({arms}) in one '
+                  f'container{clock}{only}, their bases in the frame {args.world_frame}; '
+                  f'simulator {args.mode}, reference {args.profile}; logs in {self.log_dir}',
+                  flush=True)
         else:
             print(f'[launch] {args.deployment} deployment in {args.namespace}{only}, simulator '
                   f'{args.mode}, reference {args.profile}; logs in {self.log_dir}', flush=True)
@@ -457,7 +496,7 @@ class Launcher:
             from scara_runtime.clock_reader import LatestClock
             clock = LatestClock('launch_clock')
         watch = None
-        if args.replay is None and not args.sim_time and any(
+        if args.replay is None and not args.sim_time and not args.cell_arms and any(
                 n.key in ('simulator', 'reference') for n in args.nodes):
             from scara_runtime.loop_watch import LoopWatch
             watch = LoopWatch(args.namespace)  # one line if the loop cannot keep its rate
@@ -527,30 +566,7 @@ class Launcher:
         return 0 if clean else 1
 
 
-def cell_arguments(argv: list[str]) -> tuple[str, str | None, list[str]]:
-    """(the cell file, --log-dir, the options each arm's launch gets) of a --cell launch;
-    exit 2 naming the options a cell cannot take yet."""
-    from launch_cell import refused  # scripts/launch_cell.py, beside this script
-
-    parser = ArgumentParser(prog='scripts/launch.sh')
-    parser.add_argument('--cell', metavar='FILE', required=True)
-    parser.add_argument('--log-dir', metavar='DIR')
-    known, rest = parser.parse_known_args(argv)
-    not_yet = refused(rest)
-    if not_yet:
-        parser.error(f'--cell with {", ".join(not_yet)}: not yet (a cell runs each arm on '
-                     'the wall clock for now; one clock, one bag and one view of the cell '
-                     'come with issue 37)')
-    parse(['--log-dir', known.log_dir or '.', *rest])  # the rest checked as one arm's
-    return known.cell, known.log_dir, rest
-
-
 def main(argv: list[str]) -> int:
-    if any(a == '--cell' or a.startswith('--cell=') for a in argv):
-        from launch_cell import run_cell
-
-        cell, log_dir, rest = cell_arguments(argv)
-        return run_cell(cell, rest, log_dir)
     args = parse(argv)
     if args.print_params:
         return print_params(args)

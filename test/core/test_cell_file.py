@@ -50,6 +50,12 @@ def test_an_arms_own_files_come_after_its_preset(tmp_path):
     assert load_description(*files).initial_positions.tolist() == [0.1, 0.6, 0.05, 0.0]
 
 
+def test_an_arm_may_host_only_some_of_its_nodes(tmp_path):
+    cell = cell_of(tmp_path, [{'name': 'a', 'nodes': ['reference', 'simulator']},
+                              {'name': 'b'}])
+    assert cell.arms[0].nodes == ('reference', 'simulator') and cell.arms[1].nodes is None
+
+
 @pytest.mark.parametrize('arms, more, words', [
     ([], {}, 'cell.arms: expected a list of one arm or more'),
     ([{'name': 'a'}, {'name': 'a'}], {}, "arm 'a' named twice"),
@@ -61,6 +67,9 @@ def test_an_arms_own_files_come_after_its_preset(tmp_path):
     ([{'name': 'a', 'colour': 'red'}], {}, 'cell.arms[0].colour: unknown key'),
     ([{'name': 'world'}], {}, "arm 'world' has the world frame's name"),
     ([{'name': 'a'}], {'world_frame': ''}, 'cell.world_frame'),
+    ([{'name': 'a', 'nodes': 'simulator'}], {}, "nodes = 'simulator': expected a list"),
+    ([{'name': 'a', 'nodes': ['simulator', 'simulator']}], {}, 'each at most once'),
+    ([{'name': 'a', 'nodes': []}], {}, 'nodes = []'),
 ])
 def test_a_bad_cell_is_refused_in_one_line(tmp_path, arms, more, words):
     with pytest.raises(CellError) as error:

@@ -117,3 +117,87 @@ def test_a_node_started_before_the_simulator_joins_it_at_the_present():
     now[0] = 50_000 * MS  # the first /clock: the simulation has run 50 s
     schedule.run_due(0)
     assert ticks == [0, 0] and schedule.stamp_ns(0) == 50_000 * MS and jumps == []
+
+
+def _cell(members: int, ready=None):
+    """A lockstep SharedClock of ``members`` arms, each tick logged as (arm, k)."""
+    from scara_runtime.sim_time import SharedClock
+
+    ticks, waits = [], []
+    clock = SimulationClock(MS, None, real_time_factor=0.0, lockstep=True,
+                            lockstep_timeout_ns=1_000 * MS)
+    ready = ready or [True] * members
+    shared = SharedClock(clock, [lambda k, i=i: ticks.append((i, k)) for i in range(members)],
+                         [lambda i=i: ready[i] for i in range(members)],
+                         [lambda s, i=i: waits.append(i) for i in range(members)])
+    arms = [shared.member(i) for i in range(members)]
+    clock.start(0)
+    return clock, arms, ticks, waits
+
+
+def test_a_cells_clock_steps_every_arm_and_waits_for_every_answer():
+    clock, arms, ticks, waits = _cell(3)
+    clock.run_due(0)
+    assert ticks == []  # every arm starts paused: the cell runs once all are active
+    for arm in arms[:2]:
+        arm.resume()
+    clock.run_due(1)
+    assert ticks == []
+    arms[2].resume()
+    clock.run_due(2)
+    assert ticks == [(0, 0), (1, 0), (2, 0)]  # one tick: every arm, in order
+    arms[0].answered()
+    arms[2].answered()
+    arms[0].answered()  # an arm answering twice is still one arm
+    clock.run_due(3)
+    assert len(ticks) == 3  # arm 1 has not answered
+    clock.run_due(1_000 * MS + 2)
+    assert waits == [1]  # the one the cell waits for says so
+    arms[1].answered()
+    clock.run_due(1_000 * MS + 3)
+    assert ticks[3:] == [(0, 1), (1, 1), (2, 1)]
+    assert arms[1].stamp_ns(1) == MS and arms[2].now_ns == MS  # one time for all
+
+
+def test_an_excused_arm_is_not_waited_for_and_one_arms_pause_pauses_the_cell():
+    clock, arms, ticks, _ = _cell(2)
+    for arm in arms:
+        arm.resume()
+    clock.run_due(0)
+    arms[0].answered()
+    arms[1].excuse()  # its controller is gone: the cell goes on without it
+    clock.run_due(1)
+    arms[0].answered()
+    clock.run_due(2)
+    assert [k for i, k in ticks if i == 0] == [0, 1, 2]
+    arms[1].welcome()  # one is back: its answer to this tick is waited for
+    arms[0].answered()
+    clock.run_due(3)
+    assert len(ticks) == 6
+    arms[1].answered()
+    clock.run_due(4)
+    arms[0].answered()
+    clock.run_due(5)
+    assert len(ticks) == 8  # tick 3 ran; tick 4 waits for arm 1
+    arms[1].pause()
+    arms[1].answered()
+    clock.run_due(5)
+    assert len(ticks) == 8  # arm 1 paused: the cell is
+    arms[0].resume()  # another arm's resume does not undo it
+    clock.run_due(6)
+    assert len(ticks) == 8
+    arms[1].resume()
+    clock.run_due(7)
+    assert len(ticks) == 10
+
+
+def test_a_cells_tick_zero_waits_for_every_arms_controller():
+    ready = [True, False]
+    clock, arms, ticks, waits = _cell(2, ready)
+    for arm in arms:
+        arm.resume()
+    clock.run_due(1_000 * MS)
+    assert ticks == [] and waits == [1]  # only the arm not ready says it waits
+    ready[1] = True
+    clock.run_due(1_000 * MS + 1)
+    assert len(ticks) == 2

@@ -10,6 +10,8 @@ A cell file is YAML:
           arm: seed                 # a preset of config/arms (optional)
           params_files: [mine.yaml] # layered after it (optional; relative to the file)
           base: {xyz: [0.0, 0.0, 0.0], rpy: [1.5707963267948966, 0.0, 0.0]}
+          nodes: [reference, simulator, state]  # optional: only these of the arm's
+                                    # nodes here (its controller runs elsewhere)
 
 Each arm's parameter files are config/scara.yaml, its preset, then its own files, as
 launch.sh layers them for one arm; ``base`` places its base frame in the world (m, rad,
@@ -31,7 +33,7 @@ from scara_description.core.rotations import rpy_quaternion
 
 #: A name ROS takes as one namespace token (and tf as a frame prefix).
 _NAME = re.compile(r'[A-Za-z][A-Za-z0-9_]*')
-_KEYS = {'name', 'arm', 'params_files', 'base'}
+_KEYS = {'name', 'arm', 'params_files', 'base', 'nodes'}
 
 
 class CellError(ValueError):
@@ -46,6 +48,7 @@ class CellArm:
     files: tuple[str, ...]
     xyz: tuple[float, float, float]
     rpy: tuple[float, float, float]
+    nodes: tuple[str, ...] | None = None  # those of the suite hosted here (None: all)
 
     @property
     def namespace(self) -> str:
@@ -116,7 +119,21 @@ def _arm(path: pathlib.Path, k: int, entry: Any, default: str, arms_dir) -> Cell
         raise CellError(f'{where}: base = {base!r}: expected {{xyz: [x, y, z], rpy: '
                         '[roll, pitch, yaw]}')
     return CellArm(name, tuple(files), _vector(f'{where}: base.xyz', base.get('xyz', [0] * 3)),
-                   _vector(f'{where}: base.rpy', base.get('rpy', [0] * 3)))
+                   _vector(f'{where}: base.rpy', base.get('rpy', [0] * 3)),
+                   _nodes(where, entry.get('nodes')))
+
+
+def _nodes(where: str, given: Any) -> tuple[str, ...] | None:
+    from .suite import HOSTABLE
+
+    if given is None:
+        return None
+    keys = [node.key for node in HOSTABLE]
+    if (isinstance(given, str) or not isinstance(given, list) or not given
+            or any(n not in keys for n in given) or len(set(given)) != len(given)):
+        raise CellError(f'{where}: nodes = {given!r}: expected a list of the suite\'s nodes '
+                        f'({", ".join(keys)}), each at most once')
+    return tuple(given)
 
 
 def load_cell(path: str | pathlib.Path, default: str | pathlib.Path,

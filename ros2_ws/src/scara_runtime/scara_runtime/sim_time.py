@@ -19,6 +19,12 @@ never spins while time stands still.
   ``pause()`` / ``resume()`` stop and restart it; ``step(n, done)`` runs n ticks
   while paused (as fast as the answers come) and calls ``done(stamp_ns)`` once the
   last one is answered.
+- ``SharedClock``: one SimulationClock for the simulators of a cell of arms hosted in one
+  process. Its tick k runs every arm's tick, in order; in lockstep tick k + 1 waits for
+  every arm's answer, but for the arms excused (whose controller is gone: a dead
+  controller of one arm does not stop the others); it runs only while no arm holds it
+  paused (an arm inactive, or paused by request, pauses the cell: it has one time). Each
+  arm's simulator holds a ``ClockShare``, which reads as the clock itself.
 - ``ClockedSchedule``: tick k of a node under ``use_sim_time`` runs once the ROS
   clock (``ros_now()``) reaches its stamp less ``lead_ns``; the first tick is the
   first stamp of the grid at or after the clock when the schedule first runs (ROS
@@ -189,6 +195,103 @@ class SimulationClock:
         if self._steps:
             self._steps -= 1
         run_tick(self.tick, k, self.on_error)
+
+
+class SharedClock:
+    """``clock`` (a SimulationClock) shared by ``len(ticks)`` members: ``ticks[i](k)`` is
+    member i's tick, ``ready[i]()`` whether it may start (lockstep's tick 0: its controller
+    is there), ``on_wait[i](seconds)`` what it says while the cell waits for its answer."""
+
+    def __init__(self, clock: SimulationClock, ticks: list[Callable[[int], None]],
+                 ready: list[Callable[[], bool]],
+                 on_wait: list[Callable[[float], None]]) -> None:
+        self.clock = clock
+        self.ticks = list(ticks)
+        self.waits = list(on_wait)
+        self.readies = list(ready)
+        self.answers: set[int] = set()
+        self.excused: set[int] = set()  # not waited for (lockstep): their controller is gone
+        self.holds: set[int] = set(range(len(ticks)))  # every member starts paused
+        clock.tick = self._tick
+        clock.ready = lambda: all(ready() for ready in self.readies)
+        clock.on_wait = self._on_wait
+        clock.pause()
+
+    def member(self, i: int) -> 'ClockShare':
+        return ClockShare(self, i)
+
+    def _tick(self, k: int) -> None:
+        self.answers.clear()  # (before the ticks: in one process an answer comes during one)
+        for tick in self.ticks:
+            tick(k)
+
+    def _on_wait(self, seconds: float) -> None:
+        """Each member the cell waits for says so: at tick 0 those not ready, then those
+        whose answer is not in."""
+        for i, wait in enumerate(self.waits):
+            if not (self.readies[i]() if self.clock.k == 0 else i in self.answers):
+                wait(seconds)
+
+    def missing(self) -> list[int]:
+        """The members whose answer to the last tick is not in (lockstep)."""
+        return [i for i in range(len(self.ticks)) if i not in self.answers]
+
+    def answered(self, i: int) -> None:
+        self.answers.add(i)
+        self._complete()
+
+    def _complete(self) -> None:
+        if len(self.answers | self.excused) == len(self.ticks):
+            self.clock.answered()
+
+    def excuse(self, i: int) -> None:
+        """Lockstep goes on without member i's answers (until ``welcome(i)``)."""
+        self.excused.add(i)
+        self._complete()
+
+    def welcome(self, i: int) -> None:
+        """Member i's answers are waited for again (the answer to the last tick too)."""
+        self.excused.discard(i)
+
+    def hold(self, i: int) -> None:
+        self.holds.add(i)
+        self.clock.pause()
+
+    def release(self, i: int) -> None:
+        self.holds.discard(i)
+        if not self.holds:
+            self.clock.resume()
+
+
+class ClockShare:
+    """Member ``i``'s view of a SharedClock: the SimulationClock's attributes and steps,
+    with its own answer and its own pause."""
+
+    def __init__(self, shared: SharedClock, i: int) -> None:
+        self._shared = shared
+        self._i = i
+
+    def __getattr__(self, name: str):
+        return getattr(self._shared.clock, name)
+
+    def answered(self) -> None:
+        self._shared.answered(self._i)
+
+    @property
+    def excused(self) -> bool:
+        return self._i in self._shared.excused
+
+    def excuse(self) -> None:
+        self._shared.excuse(self._i)
+
+    def welcome(self) -> None:
+        self._shared.welcome(self._i)
+
+    def pause(self) -> None:
+        self._shared.hold(self._i)
+
+    def resume(self) -> None:
+        self._shared.release(self._i)
 
 
 class ClockedSchedule:

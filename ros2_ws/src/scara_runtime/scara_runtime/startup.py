@@ -92,11 +92,15 @@ def make_executor(kind: str):
 
 
 def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=None,
-        executor: str = 'stream', intra_process: bool = False) -> int:
+        executor: str = 'stream', intra_process: bool = False,
+        joined: Callable[[list[Node]], None] | None = None) -> int:
     """Init rclpy, build the node (or the nodes, in order), spin them on one executor until
     SIGINT/SIGTERM, shut down cleanly. Returns the exit code: 0 on a clean stop, 2 on a
     start-up error, or the highest ``exit_code`` a node sets (the recorder's 1: a bag that
     does not hold everything).
+
+    ``joined(nodes)``, when given, ties the nodes together once they are all built, before
+    any is activated (the container's cell: one clock for its simulators).
 
     With ``intra_process`` the nodes' own topics are delivered among them directly
     (runtime.intra_process) and over DDS only to outside subscribers. Either way a
@@ -123,6 +127,8 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
         try:
             for factory in factories:
                 nodes.append(factory())
+            if joined is not None:
+                joined(nodes)
             if intra_process:
                 wired = connect(nodes)
                 nodes[0].get_logger().info(f'intra-process delivery of {", ".join(wired)}')

@@ -55,6 +55,11 @@ The simulator as the clock (scara_runtime.sim_time.SimulationClock):
   answers, with the simulated time, once they are done. Both need ``clock.publish``.
 Under ``use_sim_time`` without ``clock.publish`` the simulator ticks on the ROS clock
 that someone else publishes.
+In a cell of arms hosted in one container (``scara_container --cell``), the arms'
+simulators share one clock (``share_clock``): the first publishes /clock, each tick steps
+every arm; in lockstep it waits for every arm's controller, but for an arm whose controller
+has left the graph (waited for one ``lockstep_timeout``, then excused until a publisher
+of its effort_command is back); pausing, stepping or deactivating one pauses the cell.
 
 Managed (scara_runtime.lifecycle; ``autostart`` true: configured and active at once).
 Unless active it is paused: it publishes neither ``joint_states`` nor ``/clock``, and no
@@ -82,7 +87,7 @@ from scara_runtime.parameters import declare
 from scara_runtime.qos import PUBLISH_QOS, STREAM_QOS
 from scara_runtime.recording import RecorderWait
 from scara_runtime.services import Deferred
-from scara_runtime.sim_time import SimulationClock
+from scara_runtime.sim_time import ClockShare, SharedClock, SimulationClock
 from scara_runtime.startup import StartupError, run
 from scara_runtime.stream_executor import (add_schedule, attach_schedule, ros_clock_ns,
                                            steady_clock_ns, uses_sim_time)
@@ -176,7 +181,8 @@ class JointStateSimulator(ManagedNode):
         self.create_service(SetBool, '~/set_pause', self.on_set_pause)
         self.create_service(StepSimulation, '~/step_simulation', self.on_step)
         self.clock_msg = Clock()
-        self.clock_pub = None
+        self.clock_pub = None  # /clock's publisher: of the cell's first simulator only
+        self.owns_clock = own_clock  # it steps a SimulationClock (its own, or a cell's)
         self.paused_by_request = False  # ~/set_pause's, apart from the lifecycle's pause
         self.diagnostics = Diagnostics(self)
         self.diagnostics.add('lifecycle', self.lifecycle_check)
@@ -211,11 +217,11 @@ class JointStateSimulator(ManagedNode):
     # -- lifecycle (scara_runtime.lifecycle) ----------------------------------------------
 
     def activate_node(self) -> None:
-        if self.clock_pub is not None and not self.paused_by_request:
+        if self.owns_clock and not self.paused_by_request:
             self.schedule.resume()
 
     def deactivate_node(self) -> None:
-        if self.clock_pub is not None:
+        if self.owns_clock:
             self.schedule.pause()
         self.get_logger().info(f'inactive: paused at q = {np.round(self.simulator.q, 4).tolist()}')
 
@@ -233,6 +239,14 @@ class JointStateSimulator(ManagedNode):
         return taken and self.count_publishers(self.command_topic) > 0
 
     def on_wait(self, seconds: float) -> None:
+        if (self.schedule.k > 0 and isinstance(self.schedule, ClockShare)
+                and self.count_publishers(self.command_topic) == 0):
+            self.schedule.excuse()  # a cell: the other arms go on without this one
+            self.get_logger().warning(
+                f'lockstep: no controller publishes {self.command_topic} any more: the cell '
+                'goes on without this arm\'s answers (its command stream is lost, '
+                f'command_timeout_action {self.loop.timeout_action}) until one is back')
+            return
         recording = (self.recorder_wait.missing() if self.recorder_wait is not None
                      and self.schedule.k == 0 and self.controller_matched() else [])
         if recording:
@@ -247,7 +261,8 @@ class JointStateSimulator(ManagedNode):
         self.get_logger().warning(f'lockstep: waiting {seconds:.1f} s for {what} (is a '
                                   'controller running?)')
         if self.schedule.k > 0:  # a node started since has never seen them: again
-            self.clock_pub.publish(self.clock_msg)
+            if self.clock_pub is not None:
+                self.clock_pub.publish(self.clock_msg)
             self.publisher.publish(self.out)
 
     def on_tick_error(self, error: Exception) -> None:
@@ -257,7 +272,7 @@ class JointStateSimulator(ManagedNode):
     def refused_without_clock(self, response):
         """The answer of pause and step when the simulator does not own the clock, or
         None when it does."""
-        if isinstance(self.schedule, SimulationClock):
+        if self.owns_clock:
             return None
         response.success = False
         response.message = 'this simulator does not own the clock (clock.publish false)'
@@ -322,7 +337,7 @@ class JointStateSimulator(ManagedNode):
         except InputError as error:
             self.drop(f'effort_command dropped: {error}')
             return
-        if self.clock_pub is not None:
+        if self.owns_clock:
             self.schedule.answered()
 
     def on_setpoint(self, msg: JointSetpoint) -> None:
@@ -338,11 +353,17 @@ class JointStateSimulator(ManagedNode):
             self.loop.hold_still(k)
             return
         stamp = self.schedule.stamp_ns(k)
-        if self.clock_pub is not None:  # before the joint state of its tick
+        if isinstance(self.schedule, ClockShare) and self.schedule.excused and (
+                self.count_publishers(self.command_topic) > 0):
+            self.schedule.welcome()
+            self.get_logger().info(f'lockstep: a controller publishes {self.command_topic} '
+                                   'again: the cell waits for this arm\'s answers again')
+        if self.owns_clock:  # before the joint state of its tick
             set_stamp(self.clock_msg.clock, stamp)
             if self.own_time is not None:
                 self.own_time(self.clock_msg)
-            self.clock_pub.publish(self.clock_msg)
+            if self.clock_pub is not None:
+                self.clock_pub.publish(self.clock_msg)
         tick = self.loop.tick(k, stamp, self.received_ns())
         if tick.skipped:
             dt = self.loop.dt
@@ -374,6 +395,37 @@ class JointStateSimulator(ManagedNode):
             gone = (stamp - self.lost_at) * 1e-9 if self.lost_at is not None else 0.0
             self.get_logger().info(f'effort_command stream back after {gone:.3f} s: '
                                    'applying the commands again')
+
+
+def share_clock(simulators: list[JointStateSimulator]) -> None:
+    """One clock for the simulators of a cell of arms hosted in one process (the container's
+    ``--cell``): the first publishes /clock and every tick steps every arm, in order
+    (runtime.sim_time.SharedClock); in lockstep a tick waits for every arm's controller.
+    Those that do not own a clock are left alone; StartupError when the clocks differ."""
+    owning = [s for s in simulators if s.owns_clock]
+    if len(owning) < 2:
+        return
+    first = owning[0].schedule
+    for other in owning[1:]:
+        clock = other.schedule
+        if (clock.period_ns, clock.real_time_factor, clock.lockstep) != (
+                first.period_ns, first.real_time_factor, first.lockstep):
+            raise StartupError(
+                f'{other.get_fully_qualified_name()}: rate_hz, clock.real_time_factor and '
+                f'lockstep differ from {owning[0].get_fully_qualified_name()}\'s (one clock '
+                'steps the cell: its arms share them)')
+    shared = SharedClock(first, [s.on_tick for s in owning],
+                         [s.lockstep_ready for s in owning], [s.on_wait for s in owning])
+    for i, simulator in enumerate(owning):
+        if i:  # its own clock is not run, and /clock has one publisher
+            simulator.rate_schedules.remove(simulator.schedule)
+            simulator.destroy_publisher(simulator.clock_pub)
+            simulator.clock_pub = None
+        simulator.schedule = shared.member(i)
+    pace = ' in lockstep (each tick waits for every arm\'s controller)' if first.lockstep else ''
+    owning[0].get_logger().info(
+        f'one clock for the cell: this simulator publishes /clock, and each tick steps '
+        f'{len(owning)} arms ({", ".join(s.get_namespace() for s in owning)}){pace}')
 
 
 def main(args=None) -> int:
