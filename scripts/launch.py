@@ -179,9 +179,8 @@ def parse(argv: list[str]) -> argparse.Namespace:
 
 #: What a cell cannot take: one namespace or one arm (each arm has its own), a process
 #: per node (the cell's arms share one container and its clock), a replay, the parameters
-#: printed, and, for now, the viewer and the bridge (one of each for the whole cell).
-CELL_REFUSES = ('--namespace', '--arm', '--deployment', '--replay', '--print-params',
-                '--view', '--foxglove')
+#: printed.
+CELL_REFUSES = ('--namespace', '--arm', '--deployment', '--replay', '--print-params')
 
 
 def cell(parser, args, argv: list[str]) -> None:

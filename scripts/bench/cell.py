@@ -1,16 +1,139 @@
-"""A cell of arms (issue 37), so far the one figure that needs no cell: the cost of one
-arm's container loop (reference, simulator, controller, state publisher at 1 kHz) with the
-in-process rule (runtime.intra_process: a topic only hosted nodes hear is handed over
-in-process, not written to DDS) and without it (``--no-intra-process``), side by side,
-``seconds`` each with the benchmark's observer on three topics. N = 1, 2, 4 and 8 arms
-on one clock come with the cell's simulator.
+"""A cell of arms (issue 37): what each arm costs in one container.
+
+For N = 1, 2, 4 and 8 seed arms (a cell file of N seeds, arm1 ... armN), one
+scara_container ``--cell`` hosts each arm's reference, simulator, controller and state
+publisher:
+- on the wall clock at 1 kHz, ``seconds`` with an observer taking every arm's
+  controller_state (with its DDS source time): the container's CPU; the answers lost
+  (ticks of the 1 ms grid, between the window's first and last, without a
+  controller_state of that arm); the reaction, from a tick's stamp (its place on the
+  wall clock's grid) to its answer written (the controller_state's source time), p99
+  over every arm (the arms of a tick run one after the other: the last one's waits for
+  the others);
+- in lockstep as fast as it goes (the cell's one clock), ``seconds / 2`` with an
+  observer on /clock only: simulated seconds per wall second.
+The marginal cost of an arm is (CPU(N) - CPU(1)) / (N - 1), as a share of CPU(1).
+Then one arm's loop with the in-process rule (runtime.intra_process: a topic only hosted
+nodes hear is handed over in-process, not written to DDS) and without it
+(``--no-intra-process``), side by side (loop.measure, its observer on three topics).
 """
 from __future__ import annotations
 
-from loop import Observer, measure  # beside this script
+import pathlib
+import signal
+import subprocess
+import tempfile
+import time
+
+import numpy as np
+import yaml
+from loop import CONFIG, Observer, _cpu_seconds, _executable, measure  # beside this script
+
+COUNTS = (1, 2, 4, 8)
+MS = 1_000_000
+LOCKSTEP = ('-p', 'use_sim_time:=true', '-p', 'clock.publish:=true', '-p', 'lockstep:=true',
+            '-p', 'clock.real_time_factor:=0.0')
+
+
+def cell_file(directory: pathlib.Path, count: int) -> pathlib.Path:
+    """N seed arms, 1.5 m apart along x (the seed's base turned z up, as in two_arms)."""
+    path = directory / f'seeds_{count}.yaml'
+    path.write_text(yaml.safe_dump({'cell': {'arms': [
+        {'name': f'arm{k + 1}', 'arm': 'seed',
+         'base': {'xyz': [1.5 * k, 0.0, 0.0], 'rpy': [1.5707963267948966, 0.0, 0.0]}}
+        for k in range(count)]}}))
+    return path
+
+
+def start(cell: pathlib.Path, *ros: str) -> subprocess.Popen:
+    return subprocess.Popen([_executable('scara_container'), '--cell', str(cell), '--nodes',
+                             'reference,simulator,controller,state', '--ros-args',
+                             '--params-file', str(CONFIG), *ros],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+
+def stop(process: subprocess.Popen) -> int:
+    process.send_signal(signal.SIGTERM)
+    try:
+        return process.wait(30)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        return process.wait()
+
+
+def _stamp(msg) -> int:
+    return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+
+
+def wall_clock(cell: pathlib.Path, count: int, seconds: float) -> dict:
+    from scara_interfaces.msg import ControllerState
+    from scara_testing.ros import Capture
+
+    topics = {f'/arm{k + 1}/controller_state': ControllerState for k in range(count)}
+    observer = Capture(topics, f'bench_cell_{count}', source_time=True)
+    process = start(cell)
+    try:
+        observer.wait_for_publishers(60.0)
+        for topic in topics:
+            observer.wait_for(topic, 1, 60.0)
+        time.sleep(3.0)  # the start's transient and discovery settle
+        marks = {topic: observer.count(topic) for topic in topics}
+        cpu, begun = _cpu_seconds(process.pid), time.monotonic()
+        time.sleep(seconds)
+        elapsed = time.monotonic() - begun
+        cpu = (_cpu_seconds(process.pid) - cpu) / elapsed
+        ends = {topic: observer.count(topic) for topic in topics}
+        time.sleep(0.3)  # the window's last answers still coming
+        alive = process.poll() is None
+    finally:
+        code = stop(process)
+        observer.close()
+    lost, reactions = 0, []
+    for topic in topics:
+        window = observer.messages(topic, marks[topic])[:ends[topic] - marks[topic]]
+        written = {_stamp(m): t for t, m in window}
+        first, last = min(written), max(written)
+        lost += sum(1 for s in range(first, last + 1, MS) if s not in written)
+        reactions += [t - s for s, t in written.items()]
+    return {'cpu': cpu, 'lost': lost, 'reaction_p99_ms': float(np.percentile(reactions, 99))
+            * 1e-6, 'answers': len(reactions), 'alive': alive, 'exit_code': code}
+
+
+def lockstep(cell: pathlib.Path, seconds: float) -> float:
+    """Simulated seconds per wall second of the cell in lockstep, as fast as it goes."""
+    from rosgraph_msgs.msg import Clock
+    from scara_testing.ros import Capture
+
+    observer = Capture({'/clock': Clock}, 'bench_cell_clock')
+    process = start(cell, *LOCKSTEP)
+    try:
+        observer.wait_for('/clock', 2000, 120.0)  # started, and 2 s of simulated time
+        mark, begun = observer.messages('/clock', observer.count('/clock') - 1)[0], \
+            time.monotonic()
+        time.sleep(seconds)
+        elapsed = time.monotonic() - begun
+        last = observer.messages('/clock', observer.count('/clock') - 1)[0]
+    finally:
+        stop(process)
+        observer.close()
+
+    def simulated(msg) -> float:
+        return msg[1].clock.sec + msg[1].clock.nanosec * 1e-9
+    return (simulated(last) - simulated(mark)) / elapsed
 
 
 def bench_cell(seconds: float = 20.0) -> dict:
+    rows = []
+    with tempfile.TemporaryDirectory() as scratch:
+        for count in COUNTS:
+            cell = cell_file(pathlib.Path(scratch), count)
+            row = wall_clock(cell, count, seconds)
+            row['arms'] = count
+            row['lockstep_rtf'] = lockstep(cell, seconds / 2)
+            rows.append(row)
+    first = rows[0]['cpu']
+    for row in rows[1:]:
+        row['marginal'] = (row['cpu'] - first) / (row['arms'] - 1) / first
     observer = Observer()
     try:
         rule = measure('container', seconds, observer)
@@ -19,19 +142,33 @@ def bench_cell(seconds: float = 20.0) -> dict:
     finally:
         observer.close()
 
-    def row(run):
+    def one(run):
         return {'cpu': run['cpu_total'], 'lost': run['joint_states_lost']
                 + run['controller_state_lost'], 'reaction_p99_ms': run['reaction_p99_ms']}
-    return {'one_arm': {'in_process': row(rule), 'over_dds': row(without),
-                        'ratio': rule['cpu_total'] / without['cpu_total'],
-                        'seconds': seconds}}
+    return {'arms': rows, 'seconds': seconds,
+            'targets': {'lost': '0 up to 4 arms', 'marginal': '<= 0.7 of the first arm',
+                        'lockstep_rtf': '>= 2 with 4 arms'},
+            'one_arm': {'in_process': one(rule), 'over_dds': one(without),
+                        'ratio': rule['cpu_total'] / without['cpu_total']}}
 
 
 def show(result: dict) -> None:
+    if 'arms' in result:
+        print(f"seed arms in one container, {result['seconds']:g} s on the wall clock at 1 kHz "
+              f"each, then lockstep over {result['seconds'] / 2:g} s:")
+        print(f"{'arms':>5} {'CPU %':>7} {'marginal':>9} {'lost':>6} {'reaction p99 ms':>16} "
+              f"{'lockstep x real time':>21}")
+        for row in result['arms']:
+            marginal = f"{row['marginal']:.2f}" if 'marginal' in row else '-'
+            print(f"{row['arms']:>5} {row['cpu'] * 100:>7.1f} {marginal:>9} {row['lost']:>6} "
+                  f"{row['reaction_p99_ms']:>16.3f} {row['lockstep_rtf']:>21.2f}")
+        targets = result['targets']
+        print(f"targets: lost {targets['lost']}; marginal {targets['marginal']}; lockstep "
+              f"{targets['lockstep_rtf']}")
     one = result['one_arm']
     for name, label in (('in_process', 'with the in-process rule'),
                         ('over_dds', 'every topic over DDS (--no-intra-process)')):
         run = one[name]
         print(f"one arm, {label:<42} CPU {run['cpu'] * 100:5.1f} %   lost {run['lost']}   "
               f"reaction p99 {run['reaction_p99_ms']:.3f} ms")
-    print(f"the rule's cost against DDS: {one['ratio']:.2f}x over {one['seconds']:g} s each")
+    print(f"the rule's cost against DDS: {one['ratio']:.2f}x")

@@ -18,7 +18,9 @@ wake-up of its own; ``bag_recorder`` stays the standalone recorder.
 ``--cell FILE`` (scara_bringup.cell_file) hosts the nodes of every arm of a cell: each
 arm's in its namespace (/NAME, not the global ``__ns``) with its parameter files (its
 preset and its own, over the global ones), its state_publisher prefixing its frames
-(NAME/) and placing its base in the cell's world. The arms' simulators share one clock
+(NAME/) and placing its base in the cell's world, its viewer drawing it there (the
+viewers of a cell share one page); the Foxglove bridge is hosted once, in the root
+namespace, and serves every arm. The arms' simulators share one clock
 (joint_state_simulator.share_clock: the first publishes /clock, each tick steps every
 arm; in lockstep a tick waits for every arm's controller). A hosted recorder then sits in
 the root namespace: it records the whole cell.
@@ -99,6 +101,7 @@ def arm_factories(options: argparse.Namespace) -> list:
 
     factories = []
     for arm in options.cell_arms:
+        placed = {'state', 'viewer'}  # (the viewers of a cell share one page)
         local = ['--ros-args', '-r', f'__ns:={arm.namespace}',
                  *(a for path in arm.files[1:] for a in ('--params-file', path))]
         placement = [Parameter('frame_prefix', value=arm.frame_prefix),
@@ -106,12 +109,13 @@ def arm_factories(options: argparse.Namespace) -> list:
                      Parameter('base.xyz', value=list(arm.xyz)),
                      Parameter('base.rpy', value=list(arm.rpy))]
         for name, cls in classes:
-            if arm.nodes is not None and name not in arm.nodes:
+            if name == 'foxglove' or arm.nodes is not None and name not in arm.nodes:
                 continue  # (run elsewhere, as the cell file says)
             factories.append(functools.partial(
                 cls, cli_args=local,
-                **({'parameter_overrides': placement} if name == 'state' else {})))
-    return factories
+                **({'parameter_overrides': placement} if name in placed else {})))
+    # one bridge for the cell, in the root namespace: it serves every arm's topics
+    return factories + [cls for name, cls in classes if name == 'foxglove']
 
 
 def join_cell(nodes) -> None:

@@ -167,6 +167,10 @@
 #     port: 7000                        # [1, 65535]
 #     rate_hz: 30.0                     # Hz; [0.1, 30]
 #     trail_seconds: 3.0                # s; [0, 60]
+#     base:
+#       parent_frame: ''
+#       xyz: [0.0, 0.0, 0.0]            # m; 3 values
+#       rpy: [0.0, 0.0, 0.0]            # rad; 3 values
 #
 # /**/foxglove_bridge:
 #   ros__parameters:

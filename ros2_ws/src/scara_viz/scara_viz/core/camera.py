@@ -95,8 +95,18 @@ def framing(model: KinematicModel, to_world: np.ndarray,
     centre of the workspace's box and is moved, a few times, across the view by the
     offset of the workspace's projection, so that the picture is centred on it
     (perspective makes the near side look larger)."""
+    return frame_points(world_points(model, to_world), fov_deg)
+
+
+def world_points(model: KinematicModel, to_world: np.ndarray) -> np.ndarray:
+    """The arm's workspace points (workspace_points) in the world, (N, 3)."""
     points = workspace_points(model)
-    world = points @ np.asarray(to_world)[:3, :3].T + np.asarray(to_world)[:3, 3]
+    return points @ np.asarray(to_world)[:3, :3].T + np.asarray(to_world)[:3, 3]
+
+
+def frame_points(world: np.ndarray, fov_deg: float = FOV_DEG) -> tuple[np.ndarray, np.ndarray]:
+    """framing's (target, offset) for points already in the world (several arms' of a
+    cell, stacked)."""
     back = VIEW_FROM / np.linalg.norm(VIEW_FROM)
     forward = -back
     right = np.cross(forward, [0.0, 0.0, 1.0])

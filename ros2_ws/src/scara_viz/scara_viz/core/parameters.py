@@ -2,7 +2,16 @@
 No rclpy import here (scara_runtime.parameter_schema)."""
 from __future__ import annotations
 
+import dataclasses
+
+from scara_description.core.parameters import STATE_PUBLISHER
 from scara_runtime.parameter_schema import DIAGNOSTICS, NodeSchema, Parameter
+
+#: Where the arm stands in a cell's world (state_publisher's, the same three): with
+#: base.parent_frame set, the viewer draws it there instead of turning its base up.
+PLACEMENT = (dataclasses.replace(STATE_PUBLISHER['base.parent_frame'], description=(
+    'the cell\'s world frame the arm stands in (base.xyz, base.rpy); empty: one arm, its '
+    'base turned up')), STATE_PUBLISHER['base.xyz'], STATE_PUBLISHER['base.rpy'])
 
 VIEWER = NodeSchema('viewer', 'the Meshcat page of the arm', (
     Parameter('host', 'string', '127.0.0.1', 'address the page is served on (not loopback: a '
@@ -12,6 +21,7 @@ VIEWER = NodeSchema('viewer', 'the Meshcat page of the arm', (
               low=0.1, high=30.0),
     Parameter('trail_seconds', 'double', 3.0, 'length of the tool trail', unit='s', low=0.0,
               high=60.0),
+    *PLACEMENT,
 ), (DIAGNOSTICS,))
 
 #: The client capabilities the bridge advertises only when asked (foxglove.Capability names).

@@ -15,6 +15,12 @@ parameter is read-only. On /diagnostics (``viewer: scene``, each
 ``diagnostics.period``): the joint states received and dropped and the scene updates
 drawn in the period, with the time each took (WARN when a state was dropped, or none
 came), and ERROR when the page's server has exited.
+
+A cell of arms (the container's ``--cell``: a viewer per arm, each with its arm's
+description and ``base.*``): the viewers of one process on one host and port draw on one
+page, the first serving it; each arm is drawn under its name, standing where
+``base.parent_frame``, ``base.xyz`` and ``base.rpy`` put it in the cell's world, and the
+camera frames every arm drawn.
 """
 from __future__ import annotations
 
@@ -44,7 +50,7 @@ from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 import zmq
 
-from ..core.camera import base_to_world, framing
+from ..core.camera import base_to_world, frame_points, world_points
 from ..core.parameters import VIEWER
 
 GHOST_RGBA = [0.35, 0.6, 1.0, 0.35]
@@ -86,6 +92,41 @@ def serve_meshcat(host: str, port: int) -> None:
         pass
 
 
+class Page:
+    """One Meshcat page, and the arms drawn on it (their roots, placements and workspace
+    points): the camera and the world's shift frame all of them."""
+
+    def __init__(self, server, zmq_url: str, url: str) -> None:
+        self.server, self.url = server, url
+        self.window = meshcat.Visualizer(zmq_url=zmq_url)
+        self.window.window.zmq_socket.setsockopt(zmq.RCVTIMEO, SERVER_TIMEOUT_MS)
+        self.window.window.zmq_socket.setsockopt(zmq.LINGER, 0)
+        self.arms: list[tuple[tuple[str, ...], np.ndarray, np.ndarray]] = []
+
+    def add(self, roots: tuple[str, ...], placement: np.ndarray, points: np.ndarray) -> None:
+        """Draw these roots at ``placement`` (4x4, their base in the world) and frame the
+        page anew on every arm's ``points`` (world, (N, 3))."""
+        self.arms.append((roots, placement, points))
+        # framed (core.camera): Meshcat's orbit controls always look at the world's
+        # origin, so the world is moved instead (the arms, their ghosts and trails, the grid
+        # and the axes) to put the workspace's centre there; the camera's offset is given
+        # in Meshcat's y-up camera frame, where world (x, y, z) is (x, z, -y)
+        centre, (x, y, z) = frame_points(np.vstack([p for _, _, p in self.arms]))
+        shift = np.eye(4)
+        shift[:3, 3] = -centre
+        window = self.window
+        for names, at, _ in self.arms:
+            for root in names:
+                window[root].set_transform(shift @ at)
+        for root in ('/Grid', '/Axes'):
+            window[root].set_transform(shift)
+        window['/Cameras/default/rotated/<object>'].set_property('position', [x, z, -y])
+
+
+#: The pages this process serves, by (host, port): a cell's viewers share one.
+PAGES: dict[tuple[str, int], Page] = {}
+
+
 class Viewer(Node):
     """Thin adapter: joint states and setpoints in, Meshcat scene updates out."""
 
@@ -97,13 +138,30 @@ class Viewer(Node):
         rate = declare(self, VIEWER['rate_hz'])
         trail = declare(self, VIEWER['trail_seconds'])
         self.log = ThrottledLog(self.get_logger())
-        self.server, zmq_url, self.url = self._start_server(host, port)
+        parent = declare(self, VIEWER['base.parent_frame'])
+        xyz, rpy = declare(self, VIEWER['base.xyz']), declare(self, VIEWER['base.rpy'])
+        placement = base_to_world(self.description.gravity)  # one arm: its up is z
+        self.prefix = ''
+        if parent:  # an arm of a cell: where the cell file puts it, drawn under its name
+            from scara_description.core.description import rpy_matrix
+            placement = np.eye(4)
+            placement[:3, :3] = rpy_matrix(*rpy)
+            placement[:3, 3] = xyz
+            self.prefix = self.get_namespace().strip('/').replace('/', '_') + '/'
+        self.page = PAGES.get((host, port))
+        self.owns_page = self.page is None
+        if self.owns_page:
+            self.page = Page(*self._start_server(host, port))
+        self.server, self.url = self.page.server, self.page.url
         try:
             self.model = kinematic_model(self.description)
-            self._load_scene(zmq_url)
+            self._load_scene(placement)
         except BaseException:  # (a stop during the start, a scene that fails): not left
-            self._stop_server()
+            if self.owns_page:
+                self._stop_server()
             raise
+        if self.owns_page:
+            PAGES[(host, port)] = self.page
         self.reader = JointStateReader(self.description.joint_names)
         self.q = self.reference = None
         self.trail = np.zeros((3, 0))
@@ -135,35 +193,25 @@ class Viewer(Node):
                 found[key] = value
         return server, found['zmq_url'], found['web_url']
 
-    def _load_scene(self, zmq_url: str) -> None:
+    def _load_scene(self, placement: np.ndarray) -> None:
+        """The arm (root NAME/scara in a cell, scara alone), its ghost and its trail,
+        placed in the page's world (the seed alone: its +y0 up, Meshcat's z up)."""
         urdf = urdf_text(self.description)
         model = pin.buildModelFromXML(urdf)
         visual = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.VISUAL)
         collision = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.COLLISION)
-        window = meshcat.Visualizer(zmq_url=zmq_url)
-        window.window.zmq_socket.setsockopt(zmq.RCVTIMEO, SERVER_TIMEOUT_MS)
-        window.window.zmq_socket.setsockopt(zmq.LINGER, 0)
+        window = self.page.window
         self.page_lost = ''  # why the page no longer updates, once it does not
+        roots = tuple(self.prefix + name for name in ('scara', 'reference', 'trail'))
         self.arm = MeshcatVisualizer(model, collision, visual)
         self.arm.initViewer(viewer=window)
-        self.arm.loadViewerModel(rootNodeName='scara')
+        self.arm.loadViewerModel(rootNodeName=roots[0])
         self.ghost = MeshcatVisualizer(model, collision, visual)
         self.ghost.initViewer(viewer=window)
-        self.ghost.loadViewerModel(rootNodeName='reference', color=GHOST_RGBA)
+        self.ghost.loadViewerModel(rootNodeName=roots[1], color=GHOST_RGBA)
         self.window = window
-        # framed (core.camera): Meshcat's orbit controls always look at the world's
-        # origin, so the world is moved instead (the arm, its ghost and trail, the grid and
-        # the axes) to put the workspace's centre there; the camera's offset is given in
-        # Meshcat's y-up camera frame, where world (x, y, z) is (x, z, -y)
-        up = base_to_world(self.description.gravity)  # the seed's +y0 up: Meshcat's z-up
-        centre, (x, y, z) = framing(self.model, up)
-        shift = np.eye(4)
-        shift[:3, 3] = -centre
-        for root in ('scara', 'reference', 'trail'):
-            window[root].set_transform(shift @ up)
-        for root in ('/Grid', '/Axes'):
-            window[root].set_transform(shift)
-        window['/Cameras/default/rotated/<object>'].set_property('position', [x, z, -y])
+        self.trail_root = roots[2]
+        self.page.add(roots, placement, world_points(self.model, placement))
         window['/Background'].set_property('top_color', [0.95, 0.95, 0.97])
         window['/Background'].set_property('bottom_color', [0.75, 0.77, 0.8])
         q0 = self.description.initial_positions
@@ -224,7 +272,7 @@ class Viewer(Node):
             tool = forward(self.model, self.q).position.reshape(3, 1)
             self.trail = np.hstack((self.trail, tool))[:, -self.trail_points:]
             if self.trail.shape[1] >= 2:
-                self.window['trail'].set_object(g.Line(
+                self.window[self.trail_root].set_object(g.Line(
                     g.PointsGeometry(self.trail), g.LineBasicMaterial(color=0xd03030)))
         if self.reference is not None:
             self.ghost.display(self.reference)
@@ -237,7 +285,9 @@ class Viewer(Node):
             self.server.kill()
 
     def destroy_node(self) -> None:
-        self._stop_server()
+        if self.owns_page:
+            PAGES.pop(next((k for k, v in PAGES.items() if v is self.page), None), None)
+            self._stop_server()
         super().destroy_node()
 
 
