@@ -7,7 +7,7 @@ recorder.
   every joint state of both arms is stamped on it.
 - /tf_static places each arm's base in the world as the cell file says; every /tf frame
   carries its arm's prefix; each arm's robot_description is its arm's URDF.
-- A second run is bit for bit the first.
+- A second run is bit for bit the first; record.sh --cell beside it records every arm.
 - Isolation: in a run whose seed controller is its own process (the cell file's ``nodes``),
   the seed gets hostile messages on its topics, its reference is deactivated and then its
   controller is killed; the Cobra's joint states are bit for bit those of the run without
@@ -142,9 +142,22 @@ def test_one_tf_tree_with_each_arm_placed_and_prefixed(first):
     assert {'seed/link4', 'cobra/link4'} <= {t.child_frame_id for t in moving}
 
 
-def test_a_second_run_is_bit_for_bit_the_first(first, tmp_path):
+def test_a_second_run_is_bit_for_bit_the_first_and_record_sh_records_it(first, tmp_path):
+    """The second run is also recorded by record.sh --cell, beside it (on its clock)."""
     _, bag, _ = first
-    run_cell(tmp_path / 'again', 2)
+    recorder = subprocess.Popen([str(ROOT / 'scripts' / 'record.sh'), str(tmp_path / 'beside'),
+                                 '--cell', str(CELL), '--use-sim-time'],
+                                stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        run_cell(tmp_path / 'again', 2)
+    finally:
+        recorder.send_signal(signal.SIGINT)
+        said = recorder.communicate(timeout=60)[0]
+    assert recorder.returncode == 0, said
+    beside = read(tmp_path / 'beside')
+    for topic in ('/seed/joint_states', '/cobra/joint_states', '/cobra/reference', '/tf',
+                  '/tf_static', '/clock'):
+        assert beside[topic], f'record.sh --cell did not record {topic}'
     again = read(tmp_path / 'again')
     for arm in ARMS:
         ours = states(again[f'/{arm}/joint_states'])
