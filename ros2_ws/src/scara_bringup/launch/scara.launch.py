@@ -5,7 +5,7 @@
         [mode:=dynamic|kinematic] [profile:=sine|quintic|cartesian|hold]
         [record:=DIR] [deployment:=container|processes]
         [use_sim_time:=true|false] [lockstep:=true|false] [autostart:=true|false]
-        [realtime_priority:=0..99]
+        [realtime_priority:=0..99] [cell:=FILE]
 
 ``params_file`` layers files on top of the installed config/scara.yaml (later
 files win, as several --params-file do); ``arm:=NAME`` puts the installed preset
@@ -21,6 +21,9 @@ it, the bag records /clock with --use-sim-time); ``lockstep:=true`` is --lockste
 wait, unconfigured, for a lifecycle manager (Nav2's lifecycle_manager, ros2 lifecycle).
 ``realtime_priority:=N`` is --realtime-priority N: the managed nodes' processes under
 SCHED_FIFO at N on the wall clock (0, the default: the normal scheduler).
+``cell:=FILE`` is scripts/launch.sh --cell FILE: every arm of the cell in one container,
+each in its namespace (``namespace`` is not used), on one clock; ``record`` then takes
+every topic (``ros2 bag record -a``).
 """
 import os
 
@@ -57,6 +60,14 @@ def _suite(context):
                                context).lower() == 'true',
                            'realtime_priority': int(
                                LaunchConfiguration('realtime_priority').perform(context))}]
+    cell = LaunchConfiguration('cell').perform(context)
+    if cell:  # every arm in one container, each in its own namespace (scara_container --cell)
+        if LaunchConfiguration('deployment').perform(context) != 'container':
+            raise RuntimeError('cell:=FILE: every arm runs in one container (not with '
+                               'deployment:=processes)')
+        return [Node(package='scara_bringup', executable='scara_container', output='screen',
+                     arguments=['--nodes', ','.join(node.key for node in SUITE),
+                                '--cell', os.path.abspath(cell)], parameters=parameters)]
     separate = [Node(package=node.package, executable=node.executable, output='screen',
                      parameters=parameters)
                 for node in SUITE]
@@ -81,6 +92,9 @@ def _record(context):
     cmd = ['ros2', 'bag', 'record', '-s', 'mcap', '-o', output, '--regex', namespace + '/.*']
     if sim_time:
         cmd = [*cmd[:-2], '--regex', f'({namespace}/.*|/clock)', '--use-sim-time']
+    if LaunchConfiguration('cell').perform(context):  # a cell: every arm's namespace
+        cmd = ['ros2', 'bag', 'record', '-s', 'mcap', '-o', output, '-a',
+               *(['--use-sim-time'] if sim_time else [])]
     return [ExecuteProcess(cmd=cmd, output='screen')]
 
 
@@ -110,6 +124,9 @@ def generate_launch_description():
         DeclareLaunchArgument('realtime_priority', default_value='0',
                               choices=[str(n) for n in range(
                                   LIFECYCLE['realtime_priority'].high + 1)]),
+        DeclareLaunchArgument('cell', default_value='',
+                              description='a cell of arms (config/cells/): every arm in one '
+                              'container, each in its namespace, on one clock'),
         OpaqueFunction(function=_suite),
         OpaqueFunction(function=_record),
     ])
