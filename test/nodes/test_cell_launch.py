@@ -48,6 +48,21 @@ TYPES = {'/clock': Clock, '/tf': TFMessage, '/tf_static': TFMessage,
          **{f'/{a}/reference': JointSetpoint for a in ARMS},
          **{f'/{a}/robot_description': String for a in ARMS}}
 MS = 1_000_000
+#: The suite's Fast DDS profile (scara_runtime/fastdds_profile.xml) with a 2 s lease.
+SHORT_LEASE = """<?xml version="1.0" encoding="UTF-8" ?>
+<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <participant profile_name="short_lease" is_default_profile="true">
+    <rtps><builtin><discovery_config>
+      <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
+      <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
+    </discovery_config></builtin></rtps>
+  </participant>
+  <data_writer profile_name="scara_suite_writer" is_default_profile="true">
+    <times><nackSupressionDuration><sec>0</sec><nanosec>10000000</nanosec>
+    </nackSupressionDuration></times>
+  </data_writer>
+</profiles>
+"""
 
 
 def clock_ns(msg) -> int:
@@ -170,15 +185,21 @@ def test_a_fault_in_one_arm_leaves_the_other_tracking_bit_for_bit(first, tmp_pat
     """The seed's controller in its own process (the cell file's nodes); hostile
     messages on the seed's topics, its reference deactivated (its controller then waits
     5 s of wall time in lockstep before it answers without one), its controller killed
-    (the cell waits 1 s, then goes on without the seed)."""
+    (once its DDS lease is over, the cell waits 1 s more, then goes on without the
+    seed)."""
     _, bag, _ = first
     cell = yaml.safe_load(CELL.read_text())
     cell['cell']['arms'][0]['nodes'] = ['reference', 'simulator', 'state']
     path = tmp_path / 'cell.yaml'
     path.write_text(yaml.safe_dump(cell))
+    # its DDS participant announces a lease of 2 s (Fast DDS's default: 20 s), so that the
+    # others see it gone 2 s after its SIGKILL
+    lease = tmp_path / 'short_lease.xml'
+    lease.write_text(SHORT_LEASE)
     controller = NodeProcess('scara_control', 'computed_torque_controller',
                              '-p', 'use_sim_time:=true', '-p', 'lockstep:=true',
-                             namespace='/seed', log_dir=tmp_path)
+                             namespace='/seed', log_dir=tmp_path,
+                             env={'FASTRTPS_DEFAULT_PROFILES_FILE': str(lease)})
     launch = subprocess.Popen(
         [str(LAUNCH), '--cell', str(path), '--lockstep', '--real-time-factor', 'max',
          '--duration', '7', '--record', str(tmp_path / 'faults'),
