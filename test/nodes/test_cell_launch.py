@@ -12,6 +12,7 @@ recorder.
   the seed gets hostile messages on its topics, its reference is deactivated and then its
   controller is killed; the Cobra's joint states are bit for bit those of the run without
   a fault, and its RMS is unchanged.
+- The black box (--black-box) keeps every arm's topics around one arm's fault.
 - The recorded cell bag replays (play.sh): both arms' joint states come back.
 - A bad cell file, and the options a cell cannot take, are refused in one line, exit 2.
 """
@@ -251,6 +252,50 @@ def test_a_fault_in_one_arm_leaves_the_other_tracking_bit_for_bit(first, tmp_pat
     np.testing.assert_array_equal(rms(faults, 'cobra', 2_000 * MS) <= 1e-3, True)
     log = (tmp_path / 'logs' / 'scara_container.log').read_text()
     assert 'the cell goes on without this arm' in log and 'dropped' in log, log[-3000:]
+
+
+def test_the_black_box_of_a_cell_keeps_every_arm_around_one_arms_fault(tmp_path):
+    """--black-box with --cell (and --nodes, which every arm takes): the seed's reference
+    runs in its own process and is stopped at 2 s of simulated time; the seed's
+    controller falls back to its safe output, its status goes to ERROR, and the black box
+    writes the seconds around it, of both arms."""
+    cell = yaml.safe_load(CELL.read_text())
+    cell['cell']['arms'][0]['nodes'] = ['simulator', 'controller']
+    path = tmp_path / 'cell.yaml'
+    path.write_text(yaml.safe_dump(cell))
+    reference = NodeProcess('scara_control', 'reference_generator', '-p',
+                            'use_sim_time:=true', '-p', 'lockstep:=true', namespace='/seed',
+                            log_dir=tmp_path)
+    box = tmp_path / 'box'
+    launch = subprocess.Popen(
+        [str(LAUNCH), '--cell', str(path), '--lockstep', '--real-time-factor', 'max',
+         '--nodes', 'reference,simulator,controller', '--black-box', '2', '--black-box-dir',
+         str(box), '--duration', '8', '--log-dir', str(tmp_path / 'logs')],
+        stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        from scara_runtime.clock_reader import LatestClock
+        clock = LatestClock('cell_box_clock')
+        try:
+            deadline = time.monotonic() + 90.0
+            while clock.seconds() < 2.0:
+                assert time.monotonic() < deadline and launch.poll() is None
+                time.sleep(0.1)
+        finally:
+            clock.close()
+        reference.stop(signal.SIGTERM)
+        output = launch.communicate(timeout=120)[0]
+    finally:
+        if launch.poll() is None:
+            launch.kill()
+            launch.wait()
+        reference.stop()
+    assert launch.returncode == 0, output
+    assert '[launch] black box: ' in output, output
+    kept = read(next(p for p in [box, *box.iterdir()] if list(p.glob('*.mcap'))))
+    for arm in ARMS:
+        assert kept[f'/{arm}/joint_states'], f'the black box holds no {arm} joint state'
+    stamps = [stamp_of(m) for m in kept['/cobra/joint_states']]
+    assert max(stamps) - min(stamps) >= 1_500 * MS  # the seconds around the fault
 
 
 def test_the_recorded_cell_replays(first, capture):

@@ -113,7 +113,9 @@ def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(server, cl
         at_client = set(stamps)
         lost = [t for t in seen if min(stamps) <= t <= max(stamps) and t not in at_client]
         assert not lost, (topic, len(lost), len(stamps))
-    assert len(decoded['/scara/effort_command']) >= len(decoded['/scara/joint_states']) - 5
+    # (effort_command has no stamp to match: counted, less the skew of its subscription's
+    # start and end against joint_states' in the bridge, tens of ms at 1 kHz when loaded)
+    assert len(decoded['/scara/effort_command']) >= len(decoded['/scara/joint_states']) - 50
     # the bridge's own status, through itself: this client on every channel it took, and
     # at least as many messages forwarded each second as the client received
     reports = [{v.key: v.value for v in s.values} for a in decoded['/diagnostics']

@@ -231,8 +231,9 @@ def throttled_run(start_launch, process: str, said: tuple, *args: str) -> str:
     """The launcher's output of a run of the loop whose ``process`` is held to 3 % of one CPU
     once it tracks (a cgroup quota: the test makes its own overrun, whatever the machine's
     speed; the 1 kHz loop needs several times that), until the launcher has ``said`` each
-    of its lines (or 30 s: the held process gets its 3 % only when a core is free, and
-    beside another test file its reports came later than 10 s), then let go, so that it
+    of its lines (or 60 s: the held process gets its 3 % only when a core is free, and
+    beside another test file its reports came later than 10 s; in a CI run of a fresh clone
+    the reference's had not come in 30 s), then let go, so that it
     stops as any run does."""
     launch = start_launch('--nodes', 'simulator,reference,controller', '--duration', '120',
                           *args)
@@ -244,7 +245,7 @@ def throttled_run(start_launch, process: str, said: tuple, *args: str) -> str:
         time.sleep(0.05)
     with throttle.Throttle(0.03) as held:
         held.add(int(found[1]))
-        until = time.monotonic() + 30
+        until = time.monotonic() + 60
         while not all(s in launch.output() for s in said) and time.monotonic() < until:
             time.sleep(0.1)
         time.sleep(1.0)  # (a second line, were there one, would come now)

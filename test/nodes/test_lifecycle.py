@@ -273,7 +273,10 @@ def test_the_inactive_controller_holds_and_an_activated_one_starts_from_where_th
     states = [m for _, m in rx.messages(f'{NS}/controller_state', before - 20)]
     efforts = np.array([m.commanded_effort for m in states])
     released = next(k for k, m in enumerate(states) if not np.array_equal(m.reference, held))
-    assert released > 20  # held on after the activation, with no effort step
+    # held on through the activation, with no effort step (the 20 states before it are
+    # held; the sine may come within the tolerance at once, and the capture's count may
+    # lag the activation: the first state after it can be the release)
+    assert released >= 20
     assert np.abs(np.diff(efforts[:released], axis=0)).max() < 0.05
     tolerance = np.array([0.005, 0.01, 0.01, 0.005])  # activation.tolerance's default
     assert np.all(np.abs(np.array(states[released].reference) - held) <= tolerance)
