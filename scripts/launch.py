@@ -183,13 +183,18 @@ def parse(argv: list[str]) -> argparse.Namespace:
 CELL_REFUSES = ('--namespace', '--arm', '--deployment', '--replay', '--print-params')
 
 
+def given_options(argv: list[str], options) -> list[str]:
+    """Those of ``options`` that ``argv`` gives (``--x`` or ``--x=...``)."""
+    return [option for option in options
+            if any(a == option or a.startswith(option + '=') for a in argv)]
+
+
 def cell(parser, args, argv: list[str]) -> None:
     """Check --cell FILE and what goes with it; ``args.cell_arms``: the cell's arms."""
     args.cell_arms = None
     if args.cell is None:
         return
-    given = [option for option in CELL_REFUSES
-             if any(a == option or a.startswith(option + '=') for a in argv)]
+    given = given_options(argv, CELL_REFUSES)
     if given:
         parser.error(f'--cell runs every arm in its own namespace, in one container on one '
                      f'clock: not with {", ".join(given)}')
@@ -222,8 +227,7 @@ def replay(parser, args, argv: list[str]) -> None:
         source, sep, target = item.partition(':=')
         if not sep or not source.startswith('/') or not target.startswith('/'):
             parser.error(f'--remap {item}: expected /FROM:=/TO')
-    given = [option for option in REPLAY_REFUSES
-             if any(a == option or a.startswith(option + '=') for a in argv)]
+    given = given_options(argv, REPLAY_REFUSES)
     if given:
         parser.error(f'--replay plays a recorded run: not with {", ".join(given)}')
     if args.rate is not None and not (args.rate > 0.0 and args.rate < float('inf')):

@@ -27,7 +27,8 @@ import time
 
 import numpy as np
 import yaml
-from loop import CONFIG, Observer, _cpu_seconds, _executable, measure  # beside this script
+from loop import (CONFIG, Observer, _cpu_seconds, _executable, _stamp,  # beside this script
+                  measure)
 
 COUNTS = (1, 2, 4, 8)
 MS = 1_000_000
@@ -59,10 +60,6 @@ def stop(process: subprocess.Popen) -> int:
     except subprocess.TimeoutExpired:
         process.kill()
         return process.wait()
-
-
-def _stamp(msg) -> int:
-    return msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
 
 
 def wall_clock(cell: pathlib.Path, count: int, seconds: float) -> dict:

@@ -81,6 +81,23 @@ def run_cell(bag, seconds, *options, cell=CELL):
     return result.stdout
 
 
+def seed_hosting(directory, nodes):
+    """The two-arm cell with only ``nodes`` of the seed's in the container (the rest are
+    the test's own processes)."""
+    cell = yaml.safe_load(CELL.read_text())
+    cell['cell']['arms'][0]['nodes'] = nodes
+    path = directory / 'cell.yaml'
+    path.write_text(yaml.safe_dump(cell))
+    return path
+
+
+def killed(launch) -> None:
+    """A launch still running when its test failed: killed, not left behind."""
+    if launch.poll() is None:
+        launch.kill()
+        launch.wait()
+
+
 def read(bag) -> dict:
     """topic: [message] of the bag, in log order (deserialized)."""
     from mcap.reader import make_reader
@@ -189,10 +206,7 @@ def test_a_fault_in_one_arm_leaves_the_other_tracking_bit_for_bit(first, tmp_pat
     (once its DDS lease is over, the cell waits 1 s more, then goes on without the
     seed)."""
     _, bag, _ = first
-    cell = yaml.safe_load(CELL.read_text())
-    cell['cell']['arms'][0]['nodes'] = ['reference', 'simulator', 'state']
-    path = tmp_path / 'cell.yaml'
-    path.write_text(yaml.safe_dump(cell))
+    path = seed_hosting(tmp_path, ['reference', 'simulator', 'state'])
     # its DDS participant announces a lease of 2 s (Fast DDS's default: 20 s), so that the
     # others see it gone 2 s after its SIGKILL
     lease = tmp_path / 'short_lease.xml'
@@ -239,9 +253,7 @@ def test_a_fault_in_one_arm_leaves_the_other_tracking_bit_for_bit(first, tmp_pat
         controller.stop(signal.SIGKILL)
         output = launch.communicate(timeout=120)[0]
     finally:
-        if launch.poll() is None:
-            launch.kill()
-            launch.wait()
+        killed(launch)
         controller.stop(signal.SIGKILL)
     assert launch.returncode == 0, output
     faults = read(tmp_path / 'faults')
@@ -259,10 +271,7 @@ def test_the_black_box_of_a_cell_keeps_every_arm_around_one_arms_fault(tmp_path)
     runs in its own process and is stopped at 2 s of simulated time; the seed's
     controller falls back to its safe output, its status goes to ERROR, and the black box
     writes the seconds around it, of both arms."""
-    cell = yaml.safe_load(CELL.read_text())
-    cell['cell']['arms'][0]['nodes'] = ['simulator', 'controller']
-    path = tmp_path / 'cell.yaml'
-    path.write_text(yaml.safe_dump(cell))
+    path = seed_hosting(tmp_path, ['simulator', 'controller'])
     reference = NodeProcess('scara_control', 'reference_generator', '-p',
                             'use_sim_time:=true', '-p', 'lockstep:=true', namespace='/seed',
                             log_dir=tmp_path)
@@ -285,9 +294,7 @@ def test_the_black_box_of_a_cell_keeps_every_arm_around_one_arms_fault(tmp_path)
         reference.stop(signal.SIGTERM)
         output = launch.communicate(timeout=120)[0]
     finally:
-        if launch.poll() is None:
-            launch.kill()
-            launch.wait()
+        killed(launch)
         reference.stop()
     assert launch.returncode == 0, output
     assert '[launch] black box: ' in output, output

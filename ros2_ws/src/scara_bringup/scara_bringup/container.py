@@ -99,9 +99,9 @@ def arm_factories(options: argparse.Namespace) -> list:
         return [cls for _, cls in classes]
     from rclpy.parameter import Parameter
 
+    placed = {'state', 'viewer'}  # the nodes told where the arm stands in the cell
     factories = []
     for arm in options.cell_arms:
-        placed = {'state', 'viewer'}  # (the viewers of a cell share one page)
         local = ['--ros-args', '-r', f'__ns:={arm.namespace}',
                  *(a for path in arm.files[1:] for a in ('--params-file', path))]
         placement = [Parameter('frame_prefix', value=arm.frame_prefix),

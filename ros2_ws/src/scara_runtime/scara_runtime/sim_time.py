@@ -274,6 +274,13 @@ class ClockShare:
     def __getattr__(self, name: str):
         return getattr(self._shared.clock, name)
 
+    def stamp_ns(self, k: int) -> int:  # (each tick, each arm: not through __getattr__)
+        return self._shared.clock.stamp_ns(k)
+
+    @property
+    def now_ns(self) -> int:
+        return self._shared.clock.now_ns
+
     def answered(self) -> None:
         self._shared.answered(self._i)
 

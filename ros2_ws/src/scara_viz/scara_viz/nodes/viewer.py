@@ -148,7 +148,8 @@ class Viewer(Node):
             placement[:3, :3] = rpy_matrix(*rpy)
             placement[:3, 3] = xyz
             self.prefix = self.get_namespace().strip('/').replace('/', '_') + '/'
-        self.page = PAGES.get((host, port))
+        self.page_key = (host, port)
+        self.page = PAGES.get(self.page_key)
         self.owns_page = self.page is None
         if self.owns_page:
             self.page = Page(*self._start_server(host, port))
@@ -161,7 +162,7 @@ class Viewer(Node):
                 self._stop_server()
             raise
         if self.owns_page:
-            PAGES[(host, port)] = self.page
+            PAGES[self.page_key] = self.page
         self.reader = JointStateReader(self.description.joint_names)
         self.q = self.reference = None
         self.trail = np.zeros((3, 0))
@@ -286,7 +287,7 @@ class Viewer(Node):
 
     def destroy_node(self) -> None:
         if self.owns_page:
-            PAGES.pop(next((k for k, v in PAGES.items() if v is self.page), None), None)
+            PAGES.pop(self.page_key, None)
             self._stop_server()
         super().destroy_node()
 
