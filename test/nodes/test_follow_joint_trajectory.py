@@ -153,7 +153,11 @@ def test_the_actions_hidden_topics_are_recorded_when_asked_and_read_back(arm, tm
             time.sleep(0.1)
         goal = goal_of([point(t, q) for t, q in WAYPOINTS[:1]],
                        goal_time_tolerance=Duration(sec=2))
+        # The recorder's subscription is made, but the server may not have matched it
+        # yet: a first goal lets it, and the second goal's feedback is counted.
         assert arm.run(goal).status == SUCCEEDED
+        handle = arm.send(goal)
+        assert arm.result(handle).status == SUCCEEDED
     finally:
         assert recorder.stop() == 0, recorder.output()
     store = get_typestore(Stores.EMPTY)
@@ -162,7 +166,10 @@ def test_the_actions_hidden_topics_are_recorded_when_asked_and_read_back(arm, tm
         assert connection.msgtype == 'control_msgs/action/FollowJointTrajectory_FeedbackMessage'
         store.register(get_types_from_msg(connection.msgdef.data, connection.msgtype))
         raws = [raw for _, _, raw in reader.messages([connection])]
-    assert len(raws) >= 15, len(raws)  # 20 Hz over the 1 s goal
+    second = bytes(handle.goal_id.uuid)
+    counted = [raw for raw in raws if bytes(deserialize_message(
+        raw, FollowJointTrajectory.Impl.FeedbackMessage).goal_id.uuid) == second]
+    assert len(counted) >= 15, len(counted)  # 20 Hz over the second 1 s goal
     for raw in raws:
         theirs = store.deserialize_cdr(raw, connection.msgtype)
         ours = deserialize_message(raw, FollowJointTrajectory.Impl.FeedbackMessage)
