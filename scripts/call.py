@@ -10,12 +10,7 @@ import signal
 import sys
 import time
 
-import rclpy
-from rclpy.executors import SingleThreadedExecutor
-from scara_description.core.rotations import arm_quaternion
-from scara_interfaces.srv import ComputeFK, ComputeIK, ComputeJacobian
 from scara_runtime.cli import ArgumentParser
-from scara_runtime.services import ServiceTimeout, call, wait_for_service
 
 
 #: call.sh player ACTION: (the service's name under the player, its rosbag2_interfaces type)
@@ -59,7 +54,7 @@ def _description(parser: argparse.ArgumentParser, args: argparse.Namespace):
 def tool_quaternion(description, gamma: float) -> tuple[float, float, float, float]:
     """The tool's orientation at tool angle ``gamma``: the seed's Rx(pi/2) Rz(gamma), any
     other arm's turn about its axis u (scara_kinematics.core.chain_kinematics)."""
-    from scara_description.core.rotations import rotation_quaternion
+    from scara_description.core.rotations import arm_quaternion, rotation_quaternion
     from scara_kinematics.core.model import kinematic_model
 
     model = kinematic_model(description)
@@ -176,6 +171,8 @@ def _fmt(values) -> str:
 
 
 def request_for(args: argparse.Namespace):
+    from scara_interfaces.srv import ComputeFK, ComputeIK, ComputeJacobian
+
     if args.command in ('player', 'recorder'):
         import rosbag2_interfaces.srv
 
@@ -237,9 +234,12 @@ def show(command: str, response) -> None:
 
 def follow(args) -> int:
     """Send the goal, print its feedback and result; 0 only when it ends SUCCESSFUL."""
+    import rclpy
     from control_msgs.action import FollowJointTrajectory
     from rclpy.action import ActionClient
+    from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
+    from scara_runtime.services import ServiceTimeout
     from scara_runtime.messages.stamps import set_stamp
     from trajectory_msgs.msg import JointTrajectoryPoint
 
@@ -340,6 +340,7 @@ def lifecycle(args, executor, node) -> int:
     """The node's lifecycle state, after the transition asked for if any: 0 when it is
     done (or for get), 1 when the node refused it."""
     from lifecycle_msgs.srv import ChangeState, GetState
+    from scara_runtime.services import call, wait_for_service
 
     name = args.node if args.node.startswith('/') else \
         f'{args.namespace.rstrip("/")}/{args.node}'
@@ -363,6 +364,11 @@ def main(argv: list[str]) -> int:
     args = parse(argv)
     if args.command == 'trajectory':
         return follow(args)
+    # rclpy only now: --help and a usage error answer without it
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from scara_runtime.services import ServiceTimeout, call, wait_for_service
+
     rclpy.init()
     node = rclpy.create_node('scara_call')
     executor = SingleThreadedExecutor()

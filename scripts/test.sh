@@ -14,8 +14,12 @@ scara_private_domain 101 "${SCARA_TEST_DOMAIN_ID:-}"
 echo "[test] ROS_DOMAIN_ID=$ROS_DOMAIN_ID RMW_IMPLEMENTATION=$RMW_IMPLEMENTATION ROS=$SCARA_ROS"
 cd "$root"
 if [ "${1:-}" = --quick ]; then
+  # ROS-free tests share nothing (no domain, no port): one worker per free CPU, up to 4
   shift
-  exec python -m pytest test/core "$@"
+  cpus="$(nproc)"
+  quick=()
+  [ "$cpus" -gt 1 ] && quick=(-n "$(( cpus < 4 ? cpus : 4 ))")
+  exec python -m pytest test/core "${quick[@]}" "$@"
 fi
 # The test files run one after another. SCARA_TEST_WORKERS=N runs them on N pytest-xdist
 # workers (--dist loadfile: a file's tests stay together, each worker on a ROS domain of

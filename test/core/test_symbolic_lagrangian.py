@@ -1,8 +1,9 @@
 """A second route to the equations of motion: the Lagrangian, differentiated by sympy.
 
 Independent of closed_form.py's planar derivation: the centres of mass come from
-the full 3-D DH chain, the angular velocities from [w]x = Rdot R^T, the rotational
-energy from the full inertia tensor, and tau = d/dt dL/dqd - dL/dq symbolically.
+the full 3-D DH chain, the angular velocities from [w]x = Rdot R^T, the mass matrix
+from the links' Jacobians and full inertia tensors, and tau = d/dt dL/dqd - dL/dq
+symbolically (expanded through M(q), below).
 This is the suite's Simscape: the same model reached another way.
 """
 import numpy as np
@@ -17,7 +18,7 @@ def symbolic_tau(robot):
     qd = sp.symbols('qd1:5')
     qdd = sp.symbols('qdd1:5')
     transform = sp.eye(4)
-    kinetic, potential = 0, 0
+    mass_matrix, potential = sp.zeros(4, 4), 0
     gravity = sp.Matrix([float(v) for v in robot.gravity])
     for k in range(4):
         revolute = robot.joint_types[k] == 'revolute'
@@ -31,21 +32,30 @@ def symbolic_tau(robot):
                                            [0, sa, ca, d], [0, 0, 0, 1]])
         rotation = transform[:3, :3]
         centre = rotation * sp.Matrix(robot.com[k].tolist()) + transform[:3, 3]
-        velocity = centre.jacobian(q) * sp.Matrix(qd)
-        rotation_dot = sum((rotation.diff(q[i]) * qd[i] for i in range(4)), sp.zeros(3, 3))
-        omega_skew = rotation_dot * rotation.T
-        omega = sp.Matrix([omega_skew[2, 1], omega_skew[0, 2], omega_skew[1, 0]])
+        linear = centre.jacobian(q)  # v = linear qd
+        angular = sp.zeros(3, 4)  # w = angular qd: column i from [dR/dq_i R^T]x
+        for i in range(4):
+            skew = rotation.diff(q[i]) * rotation.T
+            angular[:, i] = sp.Matrix([skew[2, 1], skew[0, 2], skew[1, 0]])
         inertia = rotation * sp.Matrix(robot.inertia[k].tolist()) * rotation.T
         mass = float(robot.mass[k])
-        kinetic += mass / 2 * (velocity.T * velocity)[0] + (omega.T * inertia * omega)[0] / 2
+        mass_matrix += mass * linear.T * linear + angular.T * inertia * angular
         potential += -mass * (gravity.T * centre)[0]
-    lagrangian = kinetic - potential
+    # L = qd^T M(q) qd / 2 - V(q), so d/dt dL/dqd_i - dL/dq_i is
+    #   sum_j M_ij qdd_j + sum_jk (dM_ij/dq_k - dM_jk/dq_i / 2) qd_j qd_k + dV/dq_i
+    # (M's derivatives, each symmetric pair once: a fifth of the time of L's momenta)
+    slopes = [sp.zeros(4, 4) for _ in range(4)]
+    for k in range(4):
+        for i in range(4):
+            for j in range(i, 4):
+                slopes[k][i, j] = slopes[k][j, i] = sp.diff(mass_matrix[i, j], q[k])
     tau = []
     for i in range(4):
-        momentum = sp.diff(lagrangian, qd[i])
-        rate = sum(sp.diff(momentum, q[j]) * qd[j] + sp.diff(momentum, qd[j]) * qdd[j]
-                   for j in range(4))
-        tau.append(rate - sp.diff(lagrangian, q[i]))
+        value = sum(mass_matrix[i, j] * qdd[j] for j in range(4)) + sp.diff(potential, q[i])
+        for j in range(4):
+            for k in range(4):
+                value += (slopes[k][i, j] - slopes[i][j, k] / 2) * qd[j] * qd[k]
+        tau.append(value)
     return sp.lambdify((q, qd, qdd), tau, 'numpy', cse=True)
 
 

@@ -36,6 +36,13 @@ def axis_rotation(axis: np.ndarray, angle: float) -> np.ndarray:
     return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
 
 
+def cross(a, b) -> np.ndarray:
+    """a x b of two 3-vectors (np.cross costs 20x as much on one pair)."""
+    a0, a1, a2 = float(a[0]), float(a[1]), float(a[2])
+    b0, b1, b2 = float(b[0]), float(b[1]), float(b[2])
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
 class ChainKinematics:
     """The kinematics of one arm of the class, built once from its description."""
 
@@ -88,7 +95,7 @@ class ChainKinematics:
         j = np.zeros((6, 4))
         for k in range(4):
             if self.revolute[k]:
-                j[:3, k] = np.cross(axes[k], tool - origins[k])
+                j[:3, k] = cross(axes[k], tool - origins[k])
                 j[3:, k] = axes[k]
             else:
                 j[:3, k] = axes[k]
@@ -106,14 +113,14 @@ class ChainKinematics:
             spin = np.zeros(3)
             for i in range(k):
                 if self.revolute[i]:
-                    point_velocity += np.cross(axes[i], origins[k] - origins[i]) * qd[i]
+                    point_velocity += cross(axes[i], origins[k] - origins[i]) * qd[i]
                     spin += axes[i] * qd[i]
                 else:
                     point_velocity += axes[i] * qd[i]
             if self.revolute[k]:
-                j_dot[:3, k] = np.cross(axes[k], tool_velocity - point_velocity)
+                j_dot[:3, k] = cross(axes[k], tool_velocity - point_velocity)
             else:
-                j_dot[:3, k] = np.cross(spin, axes[k])
+                j_dot[:3, k] = cross(spin, axes[k])
         return j_dot
 
     def task_jacobian(self, q) -> np.ndarray:
