@@ -34,6 +34,7 @@ from scara_description.core.rotations import quaternion_to_rotation
 from scara_description.core.urdf import urdf_text
 from scara_interfaces.msg import JointSetpoint
 from scara_runtime.services import call
+from scara_testing.lease import short_lease_profile
 from scara_testing.ros import NodeProcess, service_client, stamp_of
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray, String
@@ -49,21 +50,6 @@ TYPES = {'/clock': Clock, '/tf': TFMessage, '/tf_static': TFMessage,
          **{f'/{a}/reference': JointSetpoint for a in ARMS},
          **{f'/{a}/robot_description': String for a in ARMS}}
 MS = 1_000_000
-#: The suite's Fast DDS profile (scara_runtime/fastdds_profile.xml) with a 2 s lease.
-SHORT_LEASE = """<?xml version="1.0" encoding="UTF-8" ?>
-<profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
-  <participant profile_name="short_lease" is_default_profile="true">
-    <rtps><builtin><discovery_config>
-      <leaseDuration><sec>2</sec><nanosec>0</nanosec></leaseDuration>
-      <leaseAnnouncement><sec>0</sec><nanosec>500000000</nanosec></leaseAnnouncement>
-    </discovery_config></builtin></rtps>
-  </participant>
-  <data_writer profile_name="scara_suite_writer" is_default_profile="true">
-    <times><nackSupressionDuration><sec>0</sec><nanosec>10000000</nanosec>
-    </nackSupressionDuration></times>
-  </data_writer>
-</profiles>
-"""
 
 
 def clock_ns(msg) -> int:
@@ -209,8 +195,7 @@ def test_a_fault_in_one_arm_leaves_the_other_tracking_bit_for_bit(first, tmp_pat
     path = seed_hosting(tmp_path, ['reference', 'simulator', 'state'])
     # its DDS participant announces a lease of 2 s (Fast DDS's default: 20 s), so that the
     # others see it gone 2 s after its SIGKILL
-    lease = tmp_path / 'short_lease.xml'
-    lease.write_text(SHORT_LEASE)
+    lease = short_lease_profile(tmp_path / 'short_lease.xml', 2.0, 0.5)
     controller = NodeProcess('scara_control', 'computed_torque_controller',
                              '-p', 'use_sim_time:=true', '-p', 'lockstep:=true',
                              namespace='/seed', log_dir=tmp_path,

@@ -4,10 +4,13 @@ Two test hosts (test/two_hosts.py: network namespaces joined by a veth pair, UDP
 the robot host runs ``launch.sh --nodes simulator,state --record``, the control host
 ``launch.sh --nodes reference,controller,kinematics,dynamics --record``, each in one
 scara_container on the wall clock (partitions are about real time). One run, in
-order: 15 s of the loop over the link, then the link cut for 0.5 s, 3 s and 25 s
-(longer than Fast DDS's 20 s participant lease: the peers are forgotten and must
-find each other again), each followed by 10 s (15 s after the long one). Both bags
-are judged afterwards, by log time (each host's receive time; one kernel clock).
+order: 15 s of the loop over the link, then the link cut for 0.5 s, 3 s and 10 s,
+each followed by 10 s (12 s after the long one). Both hosts run the suite's Fast DDS
+profile with a participant lease of 6 s (scara_testing.lease; Fast DDS's default is
+20 s, which scripts/bench/hosts.py cuts past): the two short cuts end within the
+lease, the long one after it (the peers are forgotten and must find each other
+again). Both bags are judged afterwards, by log time (each host's receive time; one
+kernel clock).
 """
 from __future__ import annotations
 
@@ -19,6 +22,7 @@ import time
 import numpy as np
 import pytest
 from conftest import ROOT
+from scara_testing.lease import short_lease_profile
 from scara_testing.two_hosts import MS, TwoHosts, in_window, read_bag, stamp_ns, tracking_rms
 
 pytestmark = [pytest.mark.ros, pytest.mark.skipif(
@@ -28,9 +32,10 @@ ROBOT = ('--nodes', 'simulator,state')
 CONTROL = ('--nodes', 'reference,controller,kinematics,dynamics')
 WARM_UP = 10.0  # s: discovery and the first transient
 LOOP = 15.0  # s of the loop over the link
-CUTS = (0.5, 3.0, 25.0)  # s
-AFTER = {0.5: 10.0, 3.0: 10.0, 25.0: 15.0}  # s after each heal
-BACK_WITHIN = {0.5: 5.0, 3.0: 5.0, 25.0: 10.0}  # s: tracking back after the heal
+CUTS = (0.5, 3.0, 10.0)  # s
+AFTER = {0.5: 10.0, 3.0: 10.0, 10.0: 12.0}  # s after each heal
+BACK_WITHIN = {0.5: 5.0, 3.0: 5.0, 10.0: 8.0}  # s: tracking back after the heal
+LEASE, ANNOUNCED = 6.0, 1.0  # s: a participant's lease, announced every second
 
 
 @dataclasses.dataclass
@@ -49,10 +54,12 @@ def run(tmp_path_factory) -> Run:
     hosts = TwoHosts()  # refuses, saying why, where it cannot make the hosts
     try:
         launchers = {}
+        lease = {'FASTRTPS_DEFAULT_PROFILES_FILE': str(short_lease_profile(
+            tmp / 'lease.xml', LEASE, ANNOUNCED))}
         for name, nodes in (('robot', ROBOT), ('control', CONTROL)):
             launchers[name] = hosts.start(name, [LAUNCH, *nodes, '--record', tmp / f'{name}-bag',
                                                  '--log-dir', tmp / f'{name}-logs'],
-                                          open(tmp / f'{name}.out', 'w'))
+                                          open(tmp / f'{name}.out', 'w'), env=lease)
         time.sleep(WARM_UP)
         start = time.time_ns()
         time.sleep(LOOP)

@@ -78,10 +78,13 @@ class TwoHosts:
                    ROS_STATIC_PEERS=self.address[peer])
         return env
 
-    def start(self, name: str, command: list[str], log) -> subprocess.Popen:
-        """``command`` on host ``name`` (its own process group), output to ``log``."""
+    def start(self, name: str, command: list[str], log, env: dict | None = None
+              ) -> subprocess.Popen:
+        """``command`` on host ``name`` (its own process group), output to ``log``;
+        ``env``: variables added to the host's environment."""
         process = subprocess.Popen(['ip', 'netns', 'exec', self.namespaces[name],
-                                    *map(str, command)], env=self.environment(name),
+                                    *map(str, command)],
+                                   env={**self.environment(name), **(env or {})},
                                    stdout=log, stderr=subprocess.STDOUT,
                                    stdin=subprocess.DEVNULL, start_new_session=True)
         self.processes.append(process)
