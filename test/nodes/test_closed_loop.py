@@ -30,7 +30,7 @@ pytestmark = pytest.mark.ros
 ROBOT = load_description(str(CONFIG))
 TOPICS = {'/scara/joint_states': JointState, '/scara/reference': JointSetpoint,
           '/scara/controller_state': ControllerState}
-TRANSIENT = 3.0  # s
+TRANSIENT = 1.0  # s: kp 400, kd 40 (critically damped, 20 rad/s): (1 + 20 t) e^(-20 t) < 1e-7
 WINDOW = 2.0  # s of steady state judged
 #: every node on the simulator's clock, in lockstep
 LOCKSTEP = ('-p', 'use_sim_time:=true', '-p', 'clock.publish:=true', '-p', 'lockstep:=true')
