@@ -192,7 +192,13 @@ def test_messages_dropped_on_the_way_are_counted_on_diagnostics(ros_client, tmp_
             return [{v.key: v.value for v in s.values} | {'level': s.level}
                     for _, a in rx.messages('/diagnostics') for s in a.status
                     if s.name == 'bag_recorder: recording' and s.hardware_id == '/recdrop']
-        assert any(r['level'] == DiagnosticStatus.WARN for r in reports()), reports()[-1]
+        # the report of the period the gap was seen in, and one after every drop was
+        # counted (waited for: a loaded machine's recorder or capture may be late)
+        deadline = time.monotonic() + 15.0
+        while not (any(r['level'] == DiagnosticStatus.WARN for r in reports())
+                   and reports()[-1]['dropped in the period'] == '0'):
+            assert time.monotonic() < deadline, (len(reports()), reports()[-3:])
+            time.sleep(0.2)
         dropped = int(reports()[-1]['dropped'])
         assert recorder.stop() == 0, recorder.output()
     finally:
