@@ -80,13 +80,17 @@ class Loop:
             self.stop(process)
 
     def wait_for_tracking(self, timeout=20.0):
-        """Until the controller answers in tracking mode (after a start or a restart)."""
+        """Until the controller answers in tracking mode (after a start or a restart) and
+        the capture hears the reference stream: a restarted reference generator's writer
+        matches the controller's reader and the capture's each in its own time (CI once
+        judged a window the capture had heard only 0.8 s of references in)."""
         marks = self.marks()
         deadline = time.monotonic() + timeout
         while True:
             states = self.since(marks, '/scara/controller_state')
-            if len(states) > 100 and all(m.mode == ControllerState.MODE_TRACKING
-                                         for m in states[-100:]):
+            heard = self.rx.count('/scara/reference') - marks['/scara/reference']
+            if heard > 100 and len(states) > 100 and all(
+                    m.mode == ControllerState.MODE_TRACKING for m in states[-100:]):
                 return
             assert time.monotonic() < deadline, 'the controller never tracked'
             self.wait(0.1)

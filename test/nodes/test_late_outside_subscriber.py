@@ -28,8 +28,15 @@ def test_a_subscriber_outside_that_comes_later_hears_every_tick_from_then_on(
         assert container.alive(), container.output()[-3000:]
         rx = capture({'/late/joint_states': JointState,
                       '/late/effort_command': Float64MultiArray}, 'late_outside')
-        rx.wait_for('/late/joint_states', 1500, timeout=60.0)
-        rx.wait_for('/late/effort_command', 1500, timeout=60.0)
+        # each of the two readers matches the container's writer in its own time: count
+        # from when both have heard 100 ticks
+        rx.wait_for('/late/joint_states', 100, timeout=60.0)
+        rx.wait_for('/late/effort_command', 100, timeout=60.0)
+        marks = {topic: rx.count(topic) for topic in ('/late/joint_states',
+                                                      '/late/effort_command')}
+        rx.wait_for('/late/joint_states', marks['/late/joint_states'] + 1500, timeout=60.0)
+        rx.wait_for('/late/effort_command', marks['/late/effort_command'] + 1500,
+                    timeout=60.0)
         assert container.alive(), container.output()[-3000:]
     finally:
         assert container.stop() == 0, container.output()[-3000:]
@@ -40,5 +47,8 @@ def test_a_subscriber_outside_that_comes_later_hears_every_tick_from_then_on(
     steps = np.diff(stamps[10:])
     assert np.all(steps == 1_000_000), f'gaps: {np.unique(steps)}'
     assert stamps[0] > 2_000_000_000, 'the stream was heard from its start, not late'
-    # the efforts the controller answered in-process reach it too, one a tick
-    assert rx.count('/late/effort_command') >= len(stamps) - 5
+    # the efforts the controller answered in-process reach it too, one a tick: as many
+    # since the marks as joint states, but for the few in flight when the marks were read
+    states = len(stamps) - marks['/late/joint_states']
+    efforts = rx.count('/late/effort_command') - marks['/late/effort_command']
+    assert abs(efforts - states) <= 5, f'{efforts} efforts for {states} joint states'

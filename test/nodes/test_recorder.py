@@ -168,8 +168,15 @@ def test_messages_dropped_on_the_way_are_counted_on_diagnostics(ros_client, tmp_
                            namespace='/recdrop', params_file=None, log_dir=tmp_path,
                            arguments=[str(bag)])
     try:
+        def reports():
+            return [{v.key: v.value for v in s.values} | {'level': s.level}
+                    for _, a in rx.messages('/diagnostics') for s in a.status
+                    if s.name == 'bag_recorder: recording' and s.hardware_id == '/recdrop']
+        # the recorder has our topic, and the capture hears its reports: its /diagnostics
+        # (volatile) matched before the stop, which would hold the match up past the WARN
+        # report (CI once heard none of the reports before it, and so missed it)
         deadline = time.monotonic() + 20.0
-        while publisher.get_subscription_count() == 0:
+        while publisher.get_subscription_count() == 0 or not reports():
             assert time.monotonic() < deadline, recorder.output()
             time.sleep(0.05)
         time.sleep(0.5)
@@ -187,19 +194,17 @@ def test_messages_dropped_on_the_way_are_counted_on_diagnostics(ros_client, tmp_
             msg.header.stamp.sec = k
             publisher.publish(msg)
         time.sleep(1.0)
-
-        def reports():
-            return [{v.key: v.value for v in s.values} | {'level': s.level}
-                    for _, a in rx.messages('/diagnostics') for s in a.status
-                    if s.name == 'bag_recorder: recording' and s.hardware_id == '/recdrop']
         # the report of the period the gap was seen in, and one after every drop was
         # counted (waited for: a loaded machine's recorder or capture may be late)
         deadline = time.monotonic() + 15.0
-        while not (any(r['level'] == DiagnosticStatus.WARN for r in reports())
-                   and reports()[-1]['dropped in the period'] == '0'):
-            assert time.monotonic() < deadline, (len(reports()), reports()[-3:])
+        while True:
+            seen = reports()
+            if (any(r['level'] == DiagnosticStatus.WARN for r in seen)
+                    and seen[-1]['dropped in the period'] == '0'):
+                break
+            assert time.monotonic() < deadline, (len(seen), seen[-3:])
             time.sleep(0.2)
-        dropped = int(reports()[-1]['dropped'])
+        dropped = int(seen[-1]['dropped'])
         assert recorder.stop() == 0, recorder.output()
     finally:
         recorder.stop()
