@@ -222,6 +222,12 @@ def test_a_fault_in_one_arm_leaves_the_other_tracking_bit_for_bit(first, tmp_pat
                 executor.spin_once(timeout_sec=0.05)
                 assert time.monotonic() < deadline and launch.poll() is None, clock[-1:]
         until(0.5)
+        deadline = time.monotonic() + 30.0  # each reaches its subscribers (CI once published
+        while not all(p.get_subscription_count() for p, _ in publishers):  # before a match
+            assert time.monotonic() < deadline, [p.topic_name for p, _ in publishers
+                                                 if not p.get_subscription_count()]
+            executor.spin_once(timeout_sec=0.05)
+        time.sleep(0.2)  # (and the readers have matched the writers in turn)
         for _ in range(20):
             for publisher, msg in publishers:
                 publisher.publish(msg)
