@@ -4,7 +4,7 @@
 # --quick runs the ROS-free tests alone (test/core: no process, no DDS; under a minute).
 # Extra arguments go to pytest (e.g. scripts/test.sh -k kinematics -x); given test files or
 # directories, only those run (scripts/test.sh test/nodes/test_launch.py).
-# SCARA_TEST_WORKERS=N: the files on N workers.
+# SCARA_TEST_WORKERS=N: the files on N workers (default: one per CPU, up to 4).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$root/scripts/setup.sh"
@@ -21,19 +21,36 @@ if [ "${1:-}" = --quick ]; then
   [ "$cpus" -gt 1 ] && quick=(-n "$(( cpus < 4 ? cpus : 4 ))")
   exec python -m pytest test/core "${quick[@]}" "$@"
 fi
-# The test files run one after another. SCARA_TEST_WORKERS=N runs them on N pytest-xdist
-# workers (--dist loadfile: a file's tests stay together, each worker on a ROS domain of
-# its own, test/conftest.py, the longest files first). Not the default: on two cores two
-# workers saturate both (11 min instead of 12 here), and the tests of wall-clock behaviour
-# (a loop's rate, a throttled process, a stalled recorder) then fail beside another file.
-workers="${SCARA_TEST_WORKERS:-1}"
+# The test files run on one pytest-xdist worker per CPU, up to 4 (--dist loadfile: a file's
+# tests stay together, each worker on a ROS domain of its own, test/conftest.py, the longest
+# files first); then the tests marked wall_clock (a loop's rate on the machine's clock,
+# SCHED_FIFO, a stalled recorder's drops) run alone, one after another, on an otherwise idle
+# machine. SCARA_TEST_WORKERS=N chooses N (1: everything one file after another). One CPU
+# (taskset -c 0) is one worker.
+cpus="$(nproc)"
+workers="${SCARA_TEST_WORKERS:-$(( cpus < 4 ? cpus : 4 ))}"
 case "$workers" in
   ''|*[!0-9]*|0) echo "[test] SCARA_TEST_WORKERS=$workers: expected a whole number of workers, 1 or more" >&2; exit 2 ;;
 esac
-parallel=()
-[ "$workers" -gt 1 ] && parallel=(-n "$workers" --dist loadfile)
 for arg in "$@"; do
   case "$arg" in -*) ;; *) if [ -e "${arg%%::*}" ]; then exec python -m pytest "$@"; fi ;; esac
 done
-echo "[test] $workers worker(s)"
-exec python -m pytest test "${parallel[@]}" "$@"
+if [ "$workers" -eq 1 ]; then
+  echo "[test] 1 worker"
+  exec python -m pytest test "$@"
+fi
+for arg in "$@"; do  # a marker expression of the caller's: one run of it, on the workers
+  case "$arg" in -m|-m*) echo "[test] $workers workers"
+                         exec python -m pytest test -n "$workers" --dist loadfile "$@" ;; esac
+done
+echo "[test] $workers workers, then the wall-clock tests alone"
+status=0
+python -m pytest test -n "$workers" --dist loadfile -m 'not wall_clock' "$@" || status=$?
+alone=0
+python -m pytest test -m wall_clock "$@" || alone=$?
+# 5 is pytest's "no test collected" (a -k that only one of the two runs matches)
+if [ "$status" -eq 5 ] && [ "$alone" -eq 5 ]; then exit 5; fi
+[ "$status" -eq 5 ] && status=0
+[ "$alone" -eq 5 ] && alone=0
+if [ "$status" -ne 0 ]; then exit "$status"; fi
+exit "$alone"

@@ -81,6 +81,7 @@ def test_a_check_that_raises_gives_an_error_status_and_the_rest_report(ros_clien
     assert [(v.key, v.value) for v in fine.values] == [('rate (Hz)', '999.5'), ('skipped', '0')]
 
 
+@pytest.mark.wall_clock  # the rate the machine keeps
 def test_a_stream_reports_its_rate_and_a_stall_is_said(start_node, capture):
     """reference_generator at 1 kHz on the wall clock: 'rate' OK near 1000 Hz; stopped
     (SIGSTOP) for 0.5 s, the period that holds the stall says ERROR, with the ticks it

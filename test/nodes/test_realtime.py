@@ -13,7 +13,7 @@ from diagnostic_msgs.msg import DiagnosticArray
 from scara_testing.ros import NAMESPACE, executable
 from scara_interfaces.msg import JointSetpoint
 
-pytestmark = pytest.mark.ros
+pytestmark = [pytest.mark.ros, pytest.mark.wall_clock]  # SCHED_FIFO on the machine's clock
 LAUNCH = ROOT / 'scripts' / 'launch.sh'
 
 

@@ -71,6 +71,7 @@ def mcap_stamps(bag, topic):
                 reader.iter_decoded_messages(topics=[topic])]
 
 
+@pytest.mark.wall_clock  # 1 kHz of the machine's clock, every message kept
 def test_1_khz_for_30_s_nothing_lost(ros_client, tmp_path):
     bag, recorder = record(ros_client, tmp_path, '/rec30', 30_000)
     for topic in ('/rec30/joint_states', '/rec30/other'):
@@ -149,6 +150,7 @@ def test_hidden_topics_only_when_asked_and_what_cannot_be_recorded_is_named_once
                      'FollowJointTrajectory') == (1 if hidden else 0), out
 
 
+@pytest.mark.wall_clock  # a stall of 1 s against 1 kHz of the clock
 def test_messages_dropped_on_the_way_are_counted_on_diagnostics(ros_client, tmp_path):
     """A best-effort writer of 8 kB messages at 1 kHz, read by a recorder stopped
     (SIGSTOP) for 1 s: what the transport's buffers cannot hold is lost, and never
