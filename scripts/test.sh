@@ -46,6 +46,10 @@ done
 echo "[test] $workers workers, then the wall-clock tests alone"
 status=0
 python -m pytest test -n "$workers" --dist loadfile -m 'not wall_clock' "$@" || status=$?
+case "$status" in 0|1|5) ;; *) exit "$status" ;; esac  # interrupted (2), or a usage error
+if [ "$status" -eq 1 ]; then  # -x: stopped at the first failure, the wall-clock ones too
+  for arg in "$@"; do case "$arg" in -x|--exitfirst) exit 1 ;; esac; done
+fi
 alone=0
 python -m pytest test -m wall_clock "$@" || alone=$?
 # 5 is pytest's "no test collected" (a -k that only one of the two runs matches)
