@@ -80,6 +80,11 @@ def test_every_topic_arrives_as_cdr_and_the_1_khz_topics_lose_nothing(server, cl
         info.get('capabilities', []))
     wanted = [c for c in channels.values() if c['topic'] in TOPICS]
     assert all(c['encoding'] == 'cdr' and c['schemaEncoding'] == 'ros2msg' for c in wanted)
+    # a moment before subscribing: a one-core run that subscribed at once to the channel
+    # advertised last (/tf_static) was refused by foxglove-sdk's server ("attempted to
+    # subscribe to unknown channel", logged while the bridge was still making it) and never
+    # had it
+    time.sleep(0.5)
     client.send(json.dumps({'op': 'subscribe', 'subscriptions': [
         {'id': k, 'channelId': c['id']} for k, c in enumerate(wanted)]}))
     received = {c['topic']: [] for c in wanted}
