@@ -217,6 +217,7 @@ def test_old_joint_state_gives_gravity_hold(link):
     np.testing.assert_allclose(effort, gravity(q), atol=1e-12)
 
 
+@pytest.mark.wall_clock  # a SIGSTOP's backlog, taken in parts as the machine lets it
 def test_after_a_stall_the_newest_joint_states_are_answered_and_the_stale_ones_skipped(link):
     """The controller stopped (SIGSTOP) while 50 joint states (50 ms at 1 kHz) arrive, as
     a busy machine may stall it: once it runs again it does not work through the

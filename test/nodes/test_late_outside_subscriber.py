@@ -9,6 +9,7 @@ import time
 import numpy as np
 import pytest
 from scara_testing.ros import NodeProcess, stamp_of
+from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
@@ -24,8 +25,15 @@ def test_a_subscriber_outside_that_comes_later_hears_every_tick_from_then_on(
                             namespace='/late', log_dir=tmp_path,
                             arguments=('--nodes', 'reference,simulator,controller'))
     try:
-        time.sleep(4.0)  # the loop runs with nobody outside: all of it in-process
-        assert container.alive(), container.output()[-3000:]
+        # the loop runs with nobody outside (all of it in-process) for 3 s of its clock,
+        # however slowly a loaded machine runs it (/clock, heard here, is another topic)
+        clock = capture({'/clock': Clock}, 'late_clock')
+        deadline = time.monotonic() + 60.0
+        while not (latest := clock.messages('/clock', max(0, clock.count('/clock') - 1))) \
+                or latest[-1][1].clock.sec < 3:
+            assert time.monotonic() < deadline and container.alive(), \
+                container.output()[-3000:]
+            time.sleep(0.1)
         rx = capture({'/late/joint_states': JointState,
                       '/late/effort_command': Float64MultiArray}, 'late_outside')
         # each of the two readers matches the container's writer in its own time: count

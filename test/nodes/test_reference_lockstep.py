@@ -55,7 +55,11 @@ def test_a_late_subscriber_gets_the_setpoints_of_a_clock_that_stands_still(
              for _, m in late.messages(TOPIC)]
     # the same stamps and the same bits (the first subscriber got a copy too: same again)
     assert dict(again) == dict(sent) and len(again) == 3, (again, sent)
-    assert 'setpoints sent again' in reference.output()
+    # (said once they are published: the line may come a moment after them)
+    deadline = time.monotonic() + 10.0
+    while 'setpoints sent again' not in reference.output():
+        assert time.monotonic() < deadline, reference.output()
+        time.sleep(0.05)
     assert reference.alive()
     node.destroy_publisher(clock)
     assert reference.stop() == 0
