@@ -24,9 +24,9 @@ fi
 # The test files run on one pytest-xdist worker per CPU, up to 4 (--dist loadfile: a file's
 # tests stay together, each worker on a ROS domain of its own, test/conftest.py, the longest
 # files first); then the tests marked wall_clock (a loop's rate on the machine's clock,
-# SCHED_FIFO, a stalled recorder's drops) run alone, one after another, on an otherwise idle
-# machine. SCARA_TEST_WORKERS=N chooses N (1: everything one file after another). One CPU
-# (taskset -c 0) is one worker.
+# SCHED_FIFO, a stalled recorder's drops or controller's backlog) run alone, one after
+# another, on an otherwise idle machine. SCARA_TEST_WORKERS=N chooses N (1: everything one
+# file after another). One CPU (taskset -c 0) is one worker.
 cpus="$(nproc)"
 workers="${SCARA_TEST_WORKERS:-$(( cpus < 4 ? cpus : 4 ))}"
 case "$workers" in
