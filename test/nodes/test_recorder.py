@@ -274,3 +274,24 @@ def test_each_recorded_topic_is_said_with_the_nodes_that_offer_it(start_node, tm
         line, = [x for x in lines if f'recording {topic} ' in x]
         assert f'offered by {publisher} ' in line, line
     assert container.stop() == 0
+
+
+def test_a_stop_in_the_middle_of_the_start_up_leaves_a_finished_bag(tmp_path):
+    """SIGTERM the moment the bag is on the disk (metadata.yaml written), while the
+    recorder is still starting (here it has not yet said what it records): exit 0 and a
+    finished, readable, empty bag. (A loaded run of launch.sh --duration 2 once stopped its
+    recorder there: the bag was its 53-byte header, refused as "File end magic is
+    invalid".) Polled every millisecond; on a machine fast enough to be past the start-up
+    by then the stop is an ordinary one, and the bag must be finished all the same."""
+    for attempt in range(3):
+        bag = tmp_path / f'early{attempt}'
+        recorder = NodeProcess('scara_runtime', 'bag_recorder', namespace='/early',
+                               params_file=None, log_dir=tmp_path, arguments=[str(bag)])
+        deadline = time.monotonic() + 30.0
+        while not (bag / 'metadata.yaml').exists():
+            assert time.monotonic() < deadline and recorder.alive(), recorder.output()
+            time.sleep(0.001)
+        assert recorder.stop(signal.SIGTERM) == 0, recorder.output()
+        with Reader(bag) as reader:  # the MCAP's summary and end magic are there
+            assert reader.message_count == 0
+        assert not (bag / '.reserve').exists()

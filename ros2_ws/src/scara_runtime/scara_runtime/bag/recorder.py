@@ -200,6 +200,14 @@ class BagRecorder(Node):
                                     self.get_logger().warning)
                     if options.max_cache_size or options.snapshot_mode
                     else DirectWriter(self.disk))
+        try:
+            self._start(options, forced)
+        except BaseException:  # a stop (SIGTERM) or a refusal in the middle of the start-up:
+            self.bag.close()  # the bag is finished (readable, empty), never left half-made
+            raise
+
+    def _start(self, options: argparse.Namespace, forced: dict) -> None:
+        """The rest of the start-up, once the bag is open."""
         # snapshot mode: held in memory, written on ~/snapshot or by the black box
         self.snapshots = (SnapshotBuffer(options.max_cache_size,
                                          int(options.snapshot_duration * 1e9))
