@@ -27,7 +27,12 @@ if [ -f "${SCARA_VENV:-$SCARA_ROOT/.venv}/bin/activate" ]; then
   if [ "$SCARA_ROS" = venv ]; then
     # The wheels put ROS's share/ and lib/ under the venv prefix: make ament,
     # CMake and the dynamic loader look there.
-    _scara_site="$("$VIRTUAL_ENV/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')"
+    # (the venv's purelib, lib/python3.X/site-packages, found by a glob: starting Python
+    # for it cost 60 ms of every script's start)
+    _scara_site=
+    for _d in "$VIRTUAL_ENV"/lib/python3.*/site-packages; do
+      [ -d "$_d" ] && _scara_site="$_d"
+    done
     _scara_libs="$VIRTUAL_ENV/lib"
     for _d in "$_scara_site"/ros_*.libs; do
       [ -d "$_d" ] && _scara_libs="$_scara_libs:$_d"

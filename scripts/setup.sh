@@ -76,7 +76,7 @@ sources="$( (cd ros2_ws/src && find . -type f ! -name '*.pyc' ! -path '*/__pycac
   -print0 | sort -z | xargs -0 sha256sum) | sha256sum | cut -d' ' -f1)"
 # config/scara.yaml is installed too (share/scara_description/config, for the launch file)
 sources="$sources $(sha256sum config/scara.yaml | cut -d' ' -f1)"
-want="$sources $(python -c 'import sys; print(sys.executable)') $SCARA_ROS skip:${skip[*]:-}"
+want="$sources $(command -v python) $SCARA_ROS skip:${skip[*]:-}"
 mkdir -p ros2_ws/log
 if [ "$(cat ros2_ws/install/.scara-build 2>/dev/null)" != "$want" ]; then
   say "colcon build of ros2_ws"; did=1

@@ -334,9 +334,14 @@ def test_a_trajectory_message_preempts_the_active_goal(arm):
 
 
 def test_the_processes_deployment_serves_the_action_too(ros_client, start_node):
-    # the controller in a process of its own, on the suite's executor as in the container
+    # the controller in a process of its own, on the suite's executor as in the container;
+    # in lockstep on the simulator's /clock, as the container above (a loaded machine's
+    # stall of one process only slows the simulation)
     for name in ('reference_generator', 'joint_state_simulator', 'computed_torque_controller'):
-        start_node(PACKAGE_OF[name], name, namespace='/fjt_processes')
+        clocked = ('-p', 'clock.publish:=true', '-p', 'lockstep:=true') \
+            if name == 'joint_state_simulator' else ()
+        start_node(PACKAGE_OF[name], name, '-p', 'use_sim_time:=true', *clocked,
+                   namespace='/fjt_processes')
     node, executor = ros_client
     client = action_client(ros_client, FollowJointTrajectory,
                            '/fjt_processes/computed_torque_controller/follow_joint_trajectory',

@@ -342,10 +342,19 @@ def test_the_black_box_keeps_the_seconds_around_a_lost_reference(
     stamps = [m.header.stamp.sec * 10**9 + m.header.stamp.nanosec
               for _, m in found['/scara/joint_states']]
     # every tick of the window, the loop on (a tick whose answer the simulator waited for,
-    # the reference deactivated, is published again while it waits)
+    # the reference deactivated, is published again while it waits), but for those the
+    # recorder counted as dropped on the way: standalone, it takes them over DDS, where a
+    # recorder starved on a loaded machine can lose some (never in-process, the container)
     ticks = np.unique(stamps)
+    assert np.all(np.diff(stamps) >= 0), deployment
     missing = [(int(a), int(b)) for a, b in zip(ticks, ticks[1:]) if b - a != 1_000_000]
-    assert np.all(np.diff(stamps) >= 0) and not missing, (deployment, missing)
+    lost = sum((b - a) // 1_000_000 - 1 for a, b in missing)
+    logs = ''.join(p.read_text() for p in (tmp_path / 'logs').glob('*.log'))
+    said = re.search(rf'\[bag_recorder\] {re.escape(str(box))}: \d+ messages dropped on the '
+                     r'way while it recorded \(.*?/scara/joint_states (\d+)', logs)
+    dropped = int(said.group(1)) if said else 0
+    assert lost <= dropped and (deployment == 'processes' or not dropped), \
+        (deployment, missing, dropped)
     setpoints = [t for t, _ in found['/scara/reference']]
     assert states[0] <= setpoints[-1] < fired  # the reference stopped before it fired
     assert len(found['/scara/effort_command']) >= 3900  # answered throughout (safe after)

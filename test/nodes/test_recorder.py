@@ -208,6 +208,7 @@ def test_messages_dropped_on_the_way_are_counted_on_diagnostics(ros_client, tmp_
             time.sleep(0.2)
         dropped = int(seen[-1]['dropped'])
         assert recorder.stop() == 0, recorder.output()
+        out = recorder.output()
     finally:
         recorder.stop()
         rx.close()
@@ -215,6 +216,9 @@ def test_messages_dropped_on_the_way_are_counted_on_diagnostics(ros_client, tmp_
     stamps = read_stamps(bag, '/recdrop/joint_states')
     assert stamps == sorted(set(stamps)) and stamps[0] == 0 and stamps[-1] == count - 1
     assert dropped > 100 and dropped == count - len(stamps), (dropped, len(stamps))
+    # and its last lines say so, by topic
+    assert f'[bag_recorder] {bag}: {dropped} messages dropped on the way while it recorded ' \
+        f'(/recdrop/joint_states {dropped}: a loaded machine or link)' in out, out
 
 
 def test_topics_are_found_while_simulated_time_stands_still(ros_client, tmp_path):

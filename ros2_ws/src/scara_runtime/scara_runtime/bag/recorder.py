@@ -467,6 +467,10 @@ class BagRecorder(Node):
                            for t in metadata['topics_with_message_count'])
         print(f'[bag_recorder] {self.bag.directory}: {metadata["message_count"]} messages '
               f'({counts or "none"})', flush=True)
+        if self.dropped:  # (the jumps of the publication sequence numbers: never taken)
+            on = ', '.join(f'{t} {n}' for t, n in sorted(self.dropped_on.items()))
+            print(f'[bag_recorder] {self.bag.directory}: {self.dropped} messages dropped on '
+                  f'the way while it recorded ({on}: a loaded machine or link)', flush=True)
         if self.bag.dropped:
             print(f'[bag_recorder] {self.bag.directory}: {self.bag.dropped} messages dropped '
                   'by the writer\'s queue (a disk slower than the recording)', flush=True)
