@@ -39,9 +39,22 @@ LEASE, ANNOUNCED = 6.0, 1.0  # s: a participant's lease, announced every second
 
 
 @dataclasses.dataclass
+class Cut:
+    """One cut, on the wall clock (ns): the link is surely down from ``cut`` (`ip link set
+    down` returned) to ``heal`` (before `up` is asked); it may be from ``asked`` to
+    ``healed``. A loaded machine once took part of a 0.5 s cut's window to run the ip
+    command, and the arm was still braking in what the test took for the held window."""
+    length: float  # s
+    asked: int
+    cut: int
+    heal: int
+    healed: int
+
+
+@dataclasses.dataclass
 class Run:
     loop: tuple[int, int]  # wall ns: the 15 s of loop judged
-    cuts: list[tuple[float, int, int]]  # (length s, cut ns, heal ns)
+    cuts: list['Cut']
     robot: dict
     control: dict
     logs: dict  # 'robot' | 'control': the container's log
@@ -68,11 +81,16 @@ def run(tmp_path_factory) -> Run:
         for length in CUTS:
             for name, launcher in launchers.items():
                 assert launcher.poll() is None, (tmp / f'{name}.out').read_text()
-            cut = time.time_ns()
+            # the window is when the link is surely down: from the moment `ip link set down`
+            # has returned to the one before `up` is asked (a loaded machine once took part
+            # of a 0.5 s cut's window to run the ip command, and the arm was still braking)
+            asked = time.time_ns()
             hosts.cut()
+            cut = time.time_ns()
             time.sleep(length)
+            heal = time.time_ns()
             hosts.heal()
-            cuts.append((length, cut, time.time_ns()))
+            cuts.append(Cut(length, asked, cut, heal, time.time_ns()))
             time.sleep(AFTER[length])
         for name, launcher in launchers.items():
             assert launcher.poll() is None, (tmp / f'{name}.out').read_text()
@@ -126,7 +144,7 @@ def test_the_loop_over_the_link_loses_nothing_and_tracks_within_1e_3(run):
 
 @pytest.mark.parametrize('index', range(len(CUTS)), ids=[f'{c:g}s' for c in CUTS])
 def test_a_cut_holds_the_arm_and_tracking_comes_back(run, index):
-    length, cut, heal = run.cuts[index]
+    length, asked, cut, heal, healed = dataclasses.astuple(run.cuts[index])
     # while cut: the simulator's command_timeout (0.1 s), then its brake stops the arm
     # (at the sine's peak speed joint 2 needs ~0.03 rad within its effort limit) and
     # holds it: from 0.4 s on, it moves by less than 5e-3
@@ -136,19 +154,21 @@ def test_a_cut_holds_the_arm_and_tracking_comes_back(run, index):
     # aside: on one core a 15 ms stall is a tenth of the 0.5 s cut's window)
     spread = q.max(axis=0) - q.min(axis=0)
     assert np.all(spread <= 5e-3), f'the arm moved by {spread} while the link was cut'
-    back = heal + int(BACK_WITHIN[length] * 1e9)
+    back = healed + int(BACK_WITHIN[length] * 1e9)
     rms = tracking_rms(run.robot, back, back + 2 * 10**9)
     assert np.all(rms <= 1e-3), f'RMS {rms} {BACK_WITHIN[length]} s after the heal'
     # the control host's bag holds every joint state outside the cut: from the end of
     # the previous cut's recovery (judged by its own case) to the end of this one's
-    previous = (run.cuts[index - 1][2] + int(BACK_WITHIN[run.cuts[index - 1][0]] * 1e9)
-                if index else run.loop[0])
+    before = run.cuts[index - 1] if index else None
+    previous = (before.healed + int(BACK_WITHIN[before.length] * 1e9) if before
+                else run.loop[0])
     states = [m for t, m in run.control['/scara/joint_states']
-              if previous <= t <= heal + int(AFTER[length] * 1e9) - 10**9]
+              if previous <= t <= healed + int(AFTER[length] * 1e9) - 10**9]
     missing = missing_stamps(states)
     assert missing.size, 'nothing was lost while the link was cut?'
-    assert missing.min() >= cut - 200 * MS and missing.max() <= back, \
-        f'lost from {(missing.min() - cut) * 1e-9:+.3f} s to {(missing.max() - cut) * 1e-9:+.3f} s'
+    assert missing.min() >= asked - 200 * MS and missing.max() <= back, \
+        f'lost from {(missing.min() - asked) * 1e-9:+.3f} s to ' \
+        f'{(missing.max() - asked) * 1e-9:+.3f} s'
 
 
 def since(log: str, start_ns: int) -> str:
@@ -178,6 +198,6 @@ def test_the_control_hosts_recorder_says_each_gap_once_with_its_length(run):
     lines = [x for x in run.logs['control'].splitlines()
              if '/scara/joint_states: a gap of' in x]
     assert len(lines) == len(CUTS), lines
-    for (length, _, _), line in zip(run.cuts, lines):
-        gap = float(line.split('a gap of ')[1].split(' s')[0])
+    for cut, line in zip(run.cuts, lines):
+        gap, length = float(line.split('a gap of ')[1].split(' s')[0]), cut.length
         assert length <= gap + 0.1 and gap <= length + BACK_WITHIN[length], (length, line)
