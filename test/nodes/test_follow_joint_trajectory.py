@@ -351,7 +351,9 @@ def test_the_processes_deployment_serves_the_action_too(ros_client, start_node):
     sent = client.send_goal_async(goal)
     spin_until(executor, sent.done, 10.0, 'no goal response')
     result = sent.result().get_result_async()
-    spin_until(executor, result.done, 20.0, 'no result')
+    # (lockstep over DDS, three processes a tick, on a loaded machine: a few times slower
+    # than real time, once more than 20 s of wall time for the trajectory's seconds)
+    spin_until(executor, result.done, 90.0, 'no result')
     assert result.result().status == SUCCEEDED, result.result().result.error_string
 
 

@@ -174,7 +174,9 @@ def test_diagnostics_say_the_scene_is_drawn_and_a_dead_page_server_is_an_error(
                 [s.message for s, _ in reports()], viewer.output()[-2000:])
             time.sleep(0.2)
         drawing = [v for s, v in reports() if s.level == DiagnosticStatus.OK]
-        assert max(int(v['scene updates in the period']) for v in drawing) in range(10, 17)
+        # (a loaded viewer takes a tick's /clock late: its 0.5 s period may end a few ms of
+        # simulated time late, one or two updates more; unthrottled it would be 500)
+        assert max(int(v['scene updates in the period']) for v in drawing) in range(10, 21)
         # 1 kHz: ~500 a period; on one core a period of the viewer's start beside the loop
         # had 100 or fewer (the CI run of 0cbf5d2): some period has the stream's rate, every
         # one has some

@@ -69,7 +69,19 @@ class Browser:
     def screenshot(self, path: pathlib.Path | None = None):
         import matplotlib.image
 
-        data = base64.b64decode(self.call('Page.captureScreenshot', format='png')['data'])
+        # right after a navigation the page may be between two renderers ("Not attached to
+        # an active page", once on a loaded machine): asked again until it is there
+        deadline = time.monotonic() + 30.0
+        while True:
+            try:
+                shot = self.call('Page.captureScreenshot', format='png')
+                break
+            except RuntimeError as error:
+                if 'Not attached to an active page' not in str(error) or (
+                        time.monotonic() > deadline):
+                    raise
+                time.sleep(0.2)
+        data = base64.b64decode(shot['data'])
         if path is not None:
             path.write_bytes(data)
         return matplotlib.image.imread(io.BytesIO(data), format='png')[:, :, :3]
