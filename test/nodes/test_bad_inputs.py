@@ -194,7 +194,9 @@ def test_every_script_answers_a_bad_argument_in_one_line(script, args, words):
 
 def test_scripts_are_quiet_on_good_input(tmp_path):
     bag = tmp_path / 'bag'
-    result = run([LAUNCH, '--duration', '2', '--record', bag], timeout=90)
+    # 2 s of simulated time (2 s of the wall clock were once over before a loaded
+    # machine's container had published anything: a bag of no suite topic)
+    result = run([LAUNCH, '--sim-time', '--duration', '2', '--record', bag], timeout=90)
     assert result.returncode == 0 and not result.stderr, result.stderr
     # 2 s of tracking and the default 3 s transient: the RMS is undefined, said in words
     result = run([sys.executable, ROOT / 'scripts' / 'plot_bag.py', bag, tmp_path / 'plots'])

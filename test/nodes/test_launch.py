@@ -298,13 +298,25 @@ def test_a_controller_that_cannot_keep_up_is_said_in_one_line(start_launch, tmp_
 @pytest.mark.parametrize('deployment', ['container', 'processes'])
 def test_the_black_box_keeps_the_seconds_around_a_lost_reference(
         capture, start_launch, tmp_path, deployment):
-    """launch.sh --black-box 2, in lockstep (no late answer can raise an ERROR first): the
+    """launch.sh --black-box 2, in lockstep (no late answer raises an ERROR first): the
     reference deactivated, the controller's output goes safe and its loop status says
     ERROR; the black box's bag holds the 2 s before that status and the 2 s after, the
     loop going on through both, the reference's last setpoints before it."""
     from rosgraph_msgs.msg import Clock
     from test_recorder_options import call_sh
-    from test_recorder_snapshot import read
+    from test_recorder_snapshot import TYPESTORE
+
+    def read_mcap(path):
+        """{topic: [(log time ns, message)]} of one file (the suite's own types: None)"""
+        from mcap.reader import make_reader
+        found = {}
+        with open(path, 'rb') as stream:
+            for schema, channel, message in make_reader(stream).iter_messages(
+                    log_time_order=True):
+                known = schema.name in TYPESTORE.types
+                found.setdefault(channel.topic, []).append((message.log_time, (
+                    TYPESTORE.deserialize_cdr(message.data, schema.name) if known else None)))
+        return found
 
     box = tmp_path / 'box'
     launch = start_launch('--lockstep', '--black-box', '2', '--black-box-dir', str(box),
@@ -327,10 +339,16 @@ def test_the_black_box_keeps_the_seconds_around_a_lost_reference(
         f'and the 2 s after to {box}' in out, out
     assert '[launch] black box: computed_torque_controller: loop [/scara] is ERROR: safe ' \
         'output' in out, out
-    assert f'{box}/box_0.mcap' in out
+    # the window of the controller's fault, in the file the launcher names: on a loaded
+    # machine another status may go ERROR first and have a window (and a file) of its own
+    # (once, standalone: the reference's rate, its ticks behind its /clock at a check)
+    windows = re.findall(rf'\[launch\] black box: .*?: {re.escape(str(box))}/(box_\d+\.mcap): '
+                         r'\d+ messages', out)
     info = yaml.safe_load((box / 'metadata.yaml').read_text())['rosbag2_bagfile_information']
-    assert info['relative_file_paths'] == ['box_0.mcap']
-    found = read(box)
+    assert info['relative_file_paths'] == windows, (windows, out)
+    ours = re.search(rf'\[launch\] black box: computed_torque_controller: loop \[/scara\] '
+                     rf'\(.*?\): {re.escape(str(box))}/(box_\d+\.mcap): \d+ messages', out)
+    found = read_mcap(box / ours.group(1))
     # the instant it fired: the first ERROR of the controller's loop status (simulated)
     fired = min(t for t, a in found['/diagnostics'] for s in a.status
                 if s.name == 'computed_torque_controller: loop' and s.level == 2)
