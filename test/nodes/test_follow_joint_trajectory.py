@@ -61,6 +61,15 @@ class Arm:
         count = self.states.count('/scara/joint_states')
         return self.states.messages('/scara/joint_states', count - 1)[-1][1]
 
+    def latest_from(self, stamp: int, timeout: float = 30.0) -> JointState:
+        """The newest joint state once the capture holds one stamped ``stamp`` (simulated
+        ns) or later: on a loaded machine the capture may lag the action's answers."""
+        deadline = time.monotonic() + timeout
+        while stamp_of(latest := self.latest()) < stamp:
+            assert time.monotonic() < deadline, (stamp, stamp_of(latest))
+            time.sleep(0.02)
+        return latest
+
     def send(self, goal, feedback=None):
         future = self.client.send_goal_async(goal, feedback_callback=feedback)
         spin_until(self.executor, future.done, 10.0, 'no goal response')
@@ -120,8 +129,12 @@ def test_a_three_point_goal_succeeds_with_feedback(arm):
     assert result.status == SUCCEEDED, result.result.error_string
     assert result.result.error_code == Result.SUCCESSFUL
     assert 'reached: final position error' in result.result.error_string
-    # the goal tolerance held when it succeeded: the arm is at the last point
-    np.testing.assert_allclose(arm.latest().position, WAYPOINTS[-1][1], atol=1e-3)
+    # the goal tolerance held when it succeeded: the arm is at the last point, and stays
+    # (judged 0.2 s after the last feedback, sent at 20 Hz until the goal ended: the
+    # capture once lagged the result, its newest state still on the way there)
+    assert feedback
+    ended = max(stamp_of(f) for f in feedback) + 200_000_000
+    np.testing.assert_allclose(arm.latest_from(ended).position, WAYPOINTS[-1][1], atol=1e-3)
     # feedback at 20 Hz over the 3 s, each with error = desired - actual
     assert len(feedback) >= 30, len(feedback)
     for msg in feedback:
