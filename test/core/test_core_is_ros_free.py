@@ -30,7 +30,8 @@ def ros_free_modules() -> list[str]:
     # writer and its queue, reader (and its chunk reading) and playback schedule, the
     # process's scheduling
     paths += [SRC / 'scara_runtime/scara_runtime' / name for name in (
-        'fixed_rate.py', 'parameter_files.py', 'sim_time.py', 'realtime.py', 'bag/mcap_writer.py',
+        'fixed_rate.py', 'parameter_files.py', 'sim_time.py', 'realtime.py', 'rate_stats.py',
+        'bag/mcap_writer.py',
         'bag/queued_writer.py', 'bag/reader.py', 'bag/chunks.py', 'bag/playback.py',
         'messages/checks.py', 'messages/joint_state.py', 'messages/stamps.py')]
     return [_module(p) for p in paths if p.name != '__init__.py']

@@ -21,6 +21,7 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from .parameter_schema import DIAGNOSTICS
+from .rate_stats import RateStats  # noqa: F401  (the streams' rate, ROS-free)
 from .parameters import declare
 
 OK, WARN, ERROR, STALE = (DiagnosticStatus.OK, DiagnosticStatus.WARN, DiagnosticStatus.ERROR,
@@ -107,72 +108,6 @@ class ServiceStats:
             return OK, 'no request in the period', values
         return OK, (f'{requests} requests, {refused} refused, slowest answer '
                     f'{slowest * 1e3:.3g} ms'), values
-
-
-class RateStats:
-    """A fixed-rate stream's ticks against its target, on the node's clock (ROS time:
-    simulated seconds under ``use_sim_time``), reported and restarted each period by
-    ``check``: the rate achieved (WARN beyond WARN_BELOW of the target, ERROR beyond
-    ERROR_BELOW), the period jitter p99 (|interval - period|), the ticks skipped after a
-    stall (``skipped``, from the schedule)."""
-
-    WARN_BELOW = 0.05
-    ERROR_BELOW = 0.10
-
-    def __init__(self, period_ns: int, now_ns: Callable[[], int]) -> None:
-        self.period_ns = period_ns
-        self.now_ns = now_ns
-        self.skipped_total = 0
-        self._restart(None)
-
-    def _restart(self, last) -> None:
-        self.since = self.now_ns()
-        self.last = last
-        self.ticks = 0
-        self.skipped = 0
-        self.intervals: list[int] = []
-
-    def tick(self) -> None:
-        now = self.now_ns()
-        if self.last is None:  # the first tick opens the first window: none before it
-            self.since, self.last = now, now
-            return
-        self.intervals.append(now - self.last)
-        self.last = now
-        self.ticks += 1
-
-    def skip(self, ticks: int) -> None:
-        self.skipped += ticks
-        self.skipped_total += ticks
-
-    def check(self) -> tuple[bytes, str, dict]:
-        elapsed = self.now_ns() - self.since
-        ticks, skipped, intervals = self.ticks, self.skipped, sorted(self.intervals)
-        started = self.last is not None
-        self._restart(self.last)
-        target = 1e9 / self.period_ns
-        if not started:
-            return OK, 'not ticking yet (starting, or waiting for a subscriber)', {
-                'target rate (Hz)': target}
-        if elapsed <= 0:  # time stands still (a paused simulation): nothing to judge
-            return OK, 'time does not advance: no tick expected', {
-                'target rate (Hz)': target, 'skipped ticks': self.skipped_total}
-        rate = ticks * 1e9 / elapsed
-        jitter = (abs(intervals[int(0.99 * (len(intervals) - 1))] - self.period_ns) * 1e-6
-                  if intervals else 0.0)
-        values = {'rate (Hz)': rate, 'target rate (Hz)': target,
-                  'period jitter p99 (ms)': jitter, 'ticks skipped in the period': skipped,
-                  'skipped ticks': self.skipped_total}
-        short = 1.0 - rate / target
-        said = (f'{rate:.1f} Hz of {target:g} Hz ({abs(short) * 100:.1f} % '
-                f'{"short" if short > 0 else "over"})'
-                + (f', {skipped} ticks skipped after a stall' if skipped else ''))
-        if short > self.ERROR_BELOW:
-            return ERROR, said + ': the machine cannot keep this rate (fewer nodes, a lower '\
-                'rate_hz, or --lockstep to simulate at its pace)', values
-        if short > self.WARN_BELOW:
-            return WARN, said, values
-        return OK, said, values
 
 
 class InputStats:

@@ -45,7 +45,7 @@ from scara_runtime.messages.stamps import set_stamp
 from scara_runtime.parameters import LiveSettings, declare
 from scara_runtime.qos import PUBLISH_QOS
 from scara_runtime.startup import run
-from scara_runtime.stream_executor import add_schedule, ros_clock_ns
+from scara_runtime.stream_executor import add_schedule, ros_clock_ns, uses_sim_time
 from scara_runtime.throttled_log import ThrottledLog
 
 from ..core.excitation import series_condition
@@ -93,7 +93,8 @@ class ReferenceGenerator(ManagedNode):
         lockstep = declare(self, REFERENCE['lockstep'])
         self.diagnostics = Diagnostics(self)
         self.ros_now = ros_clock_ns(self)
-        rate_stats = RateStats(self.period_ns, self.ros_now)
+        # (on simulated time its clock is the simulator's: judged between its ticks)
+        rate_stats = RateStats(self.period_ns, self.ros_now, between_ticks=uses_sim_time(self))
         self.schedule = add_schedule(self, self.period_ns, self.on_tick, int(lead * 1e9),
                                      ready=self.subscribed if lockstep else None,
                                      stats=rate_stats)

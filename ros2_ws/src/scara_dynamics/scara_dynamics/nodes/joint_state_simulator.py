@@ -204,7 +204,8 @@ class JointStateSimulator(ManagedNode):
             pace = ('as fast as it goes' if factor == 0.0 else f'{factor:g}x real time')
             clocked = f', publishing /clock, {pace}' + (', lockstep' if lockstep else '')
         else:  # (with its own clock, the rate is the clock's: not judged on /diagnostics)
-            rate_stats = RateStats(period_ns, ros_clock_ns(self))
+            rate_stats = RateStats(period_ns, ros_clock_ns(self),
+                                   between_ticks=uses_sim_time(self))
             self.schedule = add_schedule(self, period_ns, self.on_tick, stats=rate_stats)
             self.diagnostics.add('rate', rate_stats.check)
             self.received_ns = steady_clock_ns(self)
