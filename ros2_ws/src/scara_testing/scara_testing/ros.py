@@ -49,8 +49,12 @@ class NodeProcess:
         stamp = time.monotonic_ns()
         self.log_path = (log_dir or pathlib.Path('/tmp')) / f'{name}-{stamp}.log'
         self._log = open(self.log_path, 'w+b')
+        # faulthandler on: a process that does not stop is sent SIGABRT before SIGKILL, and
+        # its log ends with every thread's Python stack (a rare stop hang under load, not
+        # yet understood, showed nothing after the signal)
         self.process = subprocess.Popen(args, stdout=self._log, stderr=subprocess.STDOUT,
-                                        env=None if env is None else {**os.environ, **env})
+                                        env={**os.environ, 'PYTHONFAULTHANDLER': '1',
+                                             **(env or {})})
 
     def alive(self) -> bool:
         return self.process.poll() is None
@@ -61,14 +65,19 @@ class NodeProcess:
         return self.log_path.read_text(errors='replace')
 
     def stop(self, sig: int = signal.SIGINT, timeout: float = 10.0) -> int:
-        """Send ``sig`` and wait; kill after ``timeout``. Returns the exit code."""
+        """Send ``sig`` and wait; after ``timeout`` SIGABRT (the threads' stacks into the
+        log), then SIGKILL. Returns the exit code."""
         if self.alive():
             self.process.send_signal(sig)
             try:
                 self.process.wait(timeout)
             except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
+                self.process.send_signal(signal.SIGABRT)
+                try:
+                    self.process.wait(5.0)
+                except subprocess.TimeoutExpired:
+                    self.process.kill()
+                    self.process.wait()
         self._log.close()
         return self.process.returncode
 
@@ -168,7 +177,7 @@ def start_node(tmp_path_factory):
         was_alive = node.alive()
         code = node.stop()
         if was_alive and code != 0:
-            failures.append(f'{node.name} exited {code} on SIGINT:\n{node.output()[-2000:]}')
+            failures.append(f'{node.name} exited {code} on SIGINT:\n{node.output()[-6000:]}')
     assert not failures, '\n'.join(failures)
 
 
