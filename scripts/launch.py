@@ -375,8 +375,11 @@ class Launcher:
 
     def start(self, name: str, command: list[str]) -> subprocess.Popen:
         log = open(self.log_dir / f'{name}.log', 'wb')
+        # faulthandler on: a node that does not stop is sent SIGABRT before SIGKILL, and its
+        # log then ends with every thread's Python stack (a rare stop hang under load)
         process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT,
-                                   stdin=subprocess.DEVNULL, preexec_fn=_die_with_parent)
+                                   stdin=subprocess.DEVNULL, preexec_fn=_die_with_parent,
+                                   env={**os.environ, 'PYTHONFAULTHANDLER': '1'})
         print(f'[launch] started {name} (pid {process.pid}), log {log.name}', flush=True)
         return process
 
@@ -442,9 +445,15 @@ class Launcher:
             try:
                 code = process.wait(timeout)
             except subprocess.TimeoutExpired:
-                process.kill()
-                code = process.wait()
-                print(f'[launch] {name} did not stop in {timeout:g} s: killed', flush=True)
+                process.send_signal(signal.SIGABRT)  # its stacks into its log (start)
+                try:
+                    process.wait(5.0)
+                except subprocess.TimeoutExpired:
+                    process.kill()
+                    process.wait()
+                code = process.returncode
+                print(f'[launch] {name} did not stop in {timeout:g} s: aborted, its threads\' '
+                      f'stacks are at the end of {self.log_dir / (name + ".log")}', flush=True)
             if code != 0:
                 clean = False
                 print(f'[launch] {name} exited {code}', flush=True)

@@ -28,9 +28,10 @@ def ros_free_modules() -> list[str]:
         paths += sorted((SRC / package / package / 'core').glob('*.py'))
     # scara_runtime's ROS-free modules: the schedule arithmetic, parameter files, the bag
     # writer and its queue, reader (and its chunk reading) and playback schedule, the
-    # process's scheduling
+    # process's scheduling, its stop signals
     paths += [SRC / 'scara_runtime/scara_runtime' / name for name in (
         'fixed_rate.py', 'parameter_files.py', 'sim_time.py', 'realtime.py', 'rate_stats.py',
+        'stop_signals.py',
         'bag/mcap_writer.py',
         'bag/queued_writer.py', 'bag/reader.py', 'bag/chunks.py', 'bag/playback.py',
         'messages/checks.py', 'messages/joint_state.py', 'messages/stamps.py')]

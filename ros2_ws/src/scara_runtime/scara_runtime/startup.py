@@ -1,7 +1,8 @@
 """Starting and stopping the suite's nodes: one process, one or several nodes, one executor.
 
 ``run`` is every executable's ``main``: init rclpy, build the node(s), spin until
-SIGINT or SIGTERM, destroy the nodes and shut down. Whatever stops a start (a
+SIGINT or SIGTERM (runtime.stop_signals: a stop noted, no KeyboardInterrupt, and a
+watchdog for a shutdown that hangs), destroy the nodes and shut down. Whatever stops a start (a
 parameter file missing, unreadable or malformed, a bad ROS argument, a bad
 parameter: StartupError) is said in one line on stderr, naming the file and line
 where the value came from, and the process exits 2: no traceback.
@@ -18,6 +19,7 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
+from . import stop_signals
 from .middleware import use_suite_profile
 from .parameter_files import (ParameterFileError, check_readable, params_file_arguments,
                               rcl_error_line, where_set)
@@ -111,6 +113,7 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
     argv = list(sys.argv if args is None else args)
     files = params_file_arguments(argv)
     use_suite_profile()  # before rclpy.init creates the DDS participant
+    stop_signals.install()  # before rclpy.init, whose handlers chain to it
     try:
         plain_arguments(argv)  # every ROS argument and parameter file, checked by rcl
         rclpy.init(args=argv)
@@ -118,6 +121,9 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
         return report(argv, str(error))
     except _rclpy.RCLError as error:
         return report(argv, rcl_error_line(error))
+    if stop_signals.asked():  # before rclpy's handlers were there to shut the context down
+        rclpy.try_shutdown()
+        return 0
     nodes: list[Node] = []
     try:
         from .clock_setter import lean_time_sources
@@ -160,6 +166,7 @@ def run(node_factories: Callable[[], Node] | Sequence[Callable[[], Node]], args=
         for node in nodes:
             node.destroy_node()
         rclpy.try_shutdown()
+        stop_signals.stopped()
     return max((getattr(node, 'exit_code', 0) for node in nodes), default=0)
 
 
