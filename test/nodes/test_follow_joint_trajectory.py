@@ -135,8 +135,12 @@ def test_a_three_point_goal_succeeds_with_feedback(arm):
     assert feedback
     ended = max(stamp_of(f) for f in feedback) + 200_000_000
     np.testing.assert_allclose(arm.latest_from(ended).position, WAYPOINTS[-1][1], atol=1e-3)
-    # feedback at 20 Hz over the 3 s, each with error = desired - actual
-    assert len(feedback) >= 30, len(feedback)
+    # feedback at 20 Hz of the joint states' time over the 3 s (action_monitor_rate: one a
+    # 50 ms, on the 1 ms grid of their stamps, however fast the machine ran the lockstep
+    # loop), each with error = desired - actual
+    assert len(feedback) >= 3.0 / 0.05 - 1, len(feedback)
+    steps = np.diff([stamp_of(f) for f in feedback])
+    assert np.all(steps == 50_000_000), np.unique(steps)
     for msg in feedback:
         assert list(msg.joint_names) == NAMES
         np.testing.assert_allclose(msg.error.positions, np.subtract(msg.desired.positions,

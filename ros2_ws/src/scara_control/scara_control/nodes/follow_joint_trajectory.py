@@ -3,7 +3,9 @@ as ros2_controllers' joint trajectory controller serves it: the node's side only
 to arrays and back); the goal checks, tolerances and outcome are core.trajectory_goal's.
 
 Goal checks with result codes, the same splines as the ``trajectory`` topic, feedback
-(desired, actual, error) at ``action_monitor_rate``, path and goal tolerances from the
+(desired, actual, error) at ``action_monitor_rate`` of the joint states' time (every 50th
+1 kHz state at 20 Hz, whatever the machine's speed: in lockstep a timer's wake would skip
+the periods a loaded machine ran past), path and goal tolerances from the
 goal or from ``constraints.<joint>.trajectory`` / ``.goal``, ``constraints.goal_time`` and
 ``constraints.stopped_velocity_tolerance`` (live: they apply to the next goal). A
 cancelled or aborted goal leaves the arm holding where it was; a new goal, or a
@@ -33,6 +35,7 @@ class ActiveGoal:
     handle: object
     monitor: GoalMonitor
     done: Future
+    next_feedback_ns: int | None = None  # the stamp the next feedback is due at
 
 
 class FollowJointTrajectoryAction:
@@ -51,9 +54,7 @@ class FollowJointTrajectoryAction:
             handle_accepted_callback=self.on_goal_accepted,
             cancel_callback=self.on_cancel_request)
         rate = declare(controller, CONTROLLER['action_monitor_rate'])
-        # runs only while a goal is active (a 20 Hz wake of the executor less otherwise)
-        self.monitor_timer = controller.create_timer(1.0 / rate, self.on_monitor)
-        self.monitor_timer.cancel()
+        self.feedback_period_ns = round(1e9 / rate)
 
     def _declare_constraints(self) -> LiveSettings:
         """The joint trajectory controller's constraints, live (they apply to the next goal)."""
@@ -125,7 +126,6 @@ class FollowJointTrajectoryAction:
         active = ActiveGoal(handle, GoalMonitor(self.joint_names, tolerances, stamp or now,
                                                 spline.duration), Future())
         self.active_goal = active
-        self.monitor_timer.reset()
         log.info(f'follow_joint_trajectory: {len(read)} points, {spline.duration:g} s '
                  f'(degree {spline.degree})')
         how, outcome = await active.done
@@ -151,26 +151,36 @@ class FollowJointTrajectoryAction:
             self.end('abort', Outcome(SUCCESSFUL, why), hold=False)
 
     def check(self, stamp: int, q, qd, setpoint) -> None:
-        """The active goal's monitor on a tracking answer; its end when it ends."""
-        if self.active_goal is None:
+        """The active goal's monitor on a tracking answer; its end when it ends, its
+        feedback when one is due (one period of the joint states' stamps after the last,
+        the first one period after the goal's first answer)."""
+        active = self.active_goal
+        if active is None:
             return
-        outcome = self.active_goal.monitor.check(stamp, q, qd, setpoint.position,
-                                                 setpoint.velocity)
+        outcome = active.monitor.check(stamp, q, qd, setpoint.position, setpoint.velocity)
         if outcome is not None:
             self.end('succeed' if outcome.succeeded else 'abort', outcome,
                      hold=not outcome.succeeded)
+            return
+        due = active.next_feedback_ns
+        if due is None:
+            active.next_feedback_ns = stamp + self.feedback_period_ns
+        elif stamp >= due:
+            # on the grid of the first; past a gap in the states, from this one
+            due += self.feedback_period_ns
+            active.next_feedback_ns = due if due > stamp else stamp + self.feedback_period_ns
+            self.send_feedback()
 
     def end(self, how: str, outcome: Outcome, hold: bool) -> None:
         """End the active goal (its execute task resumes with ``how``); with ``hold`` the arm
         holds the last measured position."""
         active, self.active_goal = self.active_goal, None
-        self.monitor_timer.cancel()
         supervisor = self.controller.supervisor
         if hold and supervisor.last_q is not None:
             supervisor.hold(supervisor.last_q, self._now_ns())
         active.done.set_result((how, outcome))
 
-    def on_monitor(self) -> None:
+    def send_feedback(self) -> None:
         """Feedback of the active goal: desired, actual and error at the last joint state."""
         sup = self.controller.supervisor
         if self.active_goal is None or sup.last_q is None:
