@@ -3,13 +3,16 @@ topic that only hosted nodes subscribe to is handed over in-process and not writ
 DDS; an outside subscriber that appears later gets the stream from then on. Here the
 loop's container runs alone for a while (nobody outside hears joint_states or
 effort_command), then a subscriber outside comes: from its first message on it hears
-every tick of both, in order, while the hosted controller kept answering in-process."""
+every tick of both, in order, while the hosted controller kept answering in-process. Its
+controller_state, which nobody heard before (so it was not even built), comes from then on
+too, a tick each, its commanded effort the effort_command of the same tick."""
 import time
 
 import numpy as np
 import pytest
 from scara_testing.ros import NodeProcess, stamp_of
 from rosgraph_msgs.msg import Clock
+from scara_interfaces.msg import ControllerState
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
 
@@ -35,7 +38,8 @@ def test_a_subscriber_outside_that_comes_later_hears_every_tick_from_then_on(
                 container.output()[-3000:]
             time.sleep(0.1)
         rx = capture({'/late/joint_states': JointState,
-                      '/late/effort_command': Float64MultiArray}, 'late_outside')
+                      '/late/effort_command': Float64MultiArray,
+                      '/late/controller_state': ControllerState}, 'late_outside')
         # each of the two readers matches the container's writer in its own time: count
         # from when both have heard 100 ticks
         rx.wait_for('/late/joint_states', 100, timeout=60.0)
@@ -60,3 +64,14 @@ def test_a_subscriber_outside_that_comes_later_hears_every_tick_from_then_on(
     states = len(stamps) - marks['/late/joint_states']
     efforts = rx.count('/late/effort_command') - marks['/late/effort_command']
     assert abs(efforts - states) <= 5, f'{efforts} efforts for {states} joint states'
+    # the controller_state of every tick from its first few on, as the efforts
+    answers = [m for _, m in rx.messages('/late/controller_state')]
+    answered = np.array([stamp_of(m) for m in answers])
+    assert answered[0] > 2_000_000_000
+    assert np.all(np.diff(answered[10:]) == 1_000_000), f'gaps: {np.unique(np.diff(answered))}'
+    # and each one's commanded effort is, to the bit, one that effort_command carried (it
+    # has no stamp to pair them by): the state was built from the tick's own step
+    commands = {tuple(m.data) for _, m in rx.messages('/late/effort_command')}
+    tracking = [m for m in answers if m.mode == ControllerState.MODE_TRACKING]
+    assert len(tracking) > 1000, 'the controller was tracking: its states say so'
+    assert all(tuple(m.commanded_effort) in commands for m in tracking[10:-10])

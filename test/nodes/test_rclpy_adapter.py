@@ -36,15 +36,22 @@ def wait_for(node, context, subscription=None, timer=None, service=None, seconds
         if timer is not None:
             assert rcl.add_timer(waiting, timer)
         if service is not None:
-            rcl.add_service(waiting, service)
+            rcl.adder(waiting, 'service', [service])()
         waiting.wait(int(seconds * 1e9))
-        return {kind: rcl.ready(waiting, kind) for kind in ('subscription', 'timer', 'service')}
+        ready = {kind: rcl.ready(waiting, kind) for kind in ('subscription', 'timer', 'service')}
+        for kind, entity in (('subscription', subscription), ('timer', timer),
+                             ('service', service)):  # the ordered list says the same
+            assert rcl.ready_in_order(waiting, kind) == (
+                [rcl.pointer(entity)] if entity is not None and rcl.is_ready(entity, ready[kind])
+                else [])
+        return ready
 
 
 def test_a_message_wakes_the_wait_and_is_taken_as_rclpy_takes_it(node):
     node, context = node
     received = []
     sub = node.create_subscription(String, 'adapter_chatter', received.append, 10)
+    other = node.create_subscription(String, 'adapter_quiet', received.append, 10)
     raw_sub = node.create_subscription(String, 'adapter_chatter', received.append, 10, raw=True)
     pub = node.create_publisher(String, 'adapter_chatter', 10)
     deadline = time.monotonic() + 10
@@ -56,6 +63,13 @@ def test_a_message_wakes_the_wait_and_is_taken_as_rclpy_takes_it(node):
     rcl.publish_raw(pub)(cdr)
     ready = wait_for(node, context, subscription=sub)
     assert rcl.is_ready(sub, ready['subscription'])
+    # two subscriptions added at once, the quiet one first: only the other is ready
+    with contextlib.ExitStack() as stack:
+        rcl.hold(stack, context, [sub, other], [])
+        waiting = rcl.wait_set([2, 0, 0, 0, 0, 0], context)
+        rcl.adder(waiting, 'subscription', [other, sub])()
+        waiting.wait(int(5e9))
+        assert rcl.ready_in_order(waiting, 'subscription') == [rcl.pointer(sub)]
     message, info = rcl.take(sub)(String, False)
     assert message.data == 'hello' and info['received_timestamp'] > 0
     data, _ = rcl.take(raw_sub)(String, True)  # the exact bytes

@@ -119,6 +119,13 @@ class Fanout:
         self.latched = publisher.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
         self.last = None  # latched: the newest (bytes, info), for raw consumers to come
         publisher.publish = self._publish_latched if self.latched else self.publish
+        publisher.scara_fanout = self  # (for listened)
+
+    def listened(self) -> bool:
+        """Whether a message published now reaches anyone: a hosted subscription or raw
+        consumer, or a subscriber outside the process (a latched topic: always, for its
+        history)."""
+        return bool(self.latched or self.local or self.raw or self._matched())
 
     def add_raw(self, node: Node, callback) -> bool:
         """Feed ``callback(data, info)`` (info as rclpy gives a raw subscription: rmw's
@@ -213,6 +220,15 @@ def connect(nodes: list[Node], wire: bool = True) -> list[str]:
                 _HOSTED.setdefault(publisher.topic_name, []).append(
                     Fanout(node, publisher, local))
     return wired
+
+
+def listened(publisher) -> bool:
+    """Whether ``publisher``'s next message reaches anyone (Fanout.listened; True for a
+    publisher without a fan-out): a node may leave a message nobody hears unbuilt (the
+    controller's controller_state, ten arrays a tick), and build it again from the tick
+    an outside subscriber appears."""
+    fanout = getattr(publisher, 'scara_fanout', None)
+    return True if fanout is None else fanout.listened()
 
 
 def over_dds(subscription: Subscription) -> Subscription:

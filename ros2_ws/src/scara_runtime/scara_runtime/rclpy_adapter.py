@@ -9,7 +9,7 @@ functions, so that a change in rclpy (Jazzy's 7.1 here) is met here and nowhere 
 from __future__ import annotations
 
 import contextlib
-from typing import Any
+from typing import Any, Callable
 
 from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.subscription import Subscription
@@ -63,8 +63,31 @@ def ready(waiting, kind: str) -> set:
     return set(waiting.get_ready_entities(kind))
 
 
+def ready_in_order(waiting, kind: str) -> list:
+    """``ready``'s handles as a list, in the order they were added to the wait set."""
+    return waiting.get_ready_entities(kind)
+
+
 def is_ready(entity, ready_handles: set) -> bool:
     return entity.handle.pointer in ready_handles
+
+
+def pointer(entity) -> int:
+    """What ``ready`` and ``ready_in_order`` give for ``entity`` when it is ready."""
+    return entity.handle.pointer
+
+
+def adder(waiting, kind: str, entities) -> Callable[[], None]:
+    """A function adding every one of ``entities`` (of ``kind``: 'subscription' or
+    'service') to ``waiting``, their handles looked up once: what a wait set needs again
+    before each wait, a hundred services a wake in a cell of four arms."""
+    add = getattr(waiting, f'add_{kind}')
+    handles = [entity.handle for entity in entities]
+
+    def add_all() -> None:
+        for handle in handles:
+            add(handle)
+    return add_all
 
 
 def fire_timer(timer) -> bool:

@@ -140,6 +140,8 @@ class StreamExecutor:
         self._serve_waiting = False  # the wait thread wants the lock
         self._sleep_until: int | None = None  # the spinning thread's next deadline
         self._asleep = False  # it waits for that deadline (it ticks next otherwise)
+        #: kind: {handle pointer: (entity, its node's log)} of the wait thread's wait sets
+        self._ready_map: dict[str, dict] = {}
 
     def add_node(self, node: Node) -> None:
         if node in self.nodes:
@@ -293,22 +295,30 @@ class StreamExecutor:
                         extra[3], services_waited + extra[4], extra[5]]
             fast = rcl.wait_set(sizes(len(calls)), context)
             full = rcl.wait_set(sizes(len(services)), context)
+            # what each wait set is filled with before a wait, the handles looked up once
+            fill = {id(w): (rcl.adder(w, 'subscription', [s for s, _ in subscriptions]),
+                            rcl.adder(w, 'service', [s for s, _ in waited]))
+                    for w, waited in ((fast, calls), (full, services))}
+            # a ready handle's entity and its log (the wait says which, in order)
+            self._ready_map = {kind: {rcl.pointer(e): (e, log) for e, log in entities}
+                               for kind, entities in (('subscription', subscriptions),
+                                                      ('timer', timers),
+                                                      ('service', services))}
             next_full = last_wake = 0
             while context.ok():
                 now = time.monotonic_ns()
                 if now >= next_full:
                     if self._entity_counts() != counts:
                         return  # rebuild the wait sets
-                    wait_set, waiting, next_full = full, services, now + PARAMETER_POLL_NS
+                    wait_set, next_full = full, now + PARAMETER_POLL_NS
                 else:
-                    wait_set, waiting = fast, calls
+                    wait_set = fast
                 wait_set.clear_entities()
-                for sub, _ in subscriptions:
-                    rcl.add_subscription(wait_set, sub)
+                add_subscriptions, add_services = fill[id(wait_set)]
+                add_subscriptions()
                 for timer, _ in timers:  # a canceled one is left out (module docstring)
                     rcl.add_timer(wait_set, timer)
-                for service, _ in waiting:
-                    rcl.add_service(wait_set, service)
+                add_services()
                 for waitable, _ in waitables:
                     waitable.add_to_wait_set(wait_set)
                 timeout = min(self.poll_ns, next_full - now)
@@ -325,7 +335,7 @@ class StreamExecutor:
                     self._serve_waiting = False
                     if not context.ok():
                         return
-                    self._handle(wait_set, subscriptions, timers, waiting, waitables)
+                    self._handle(wait_set, waitables)
                     wake = self._tick_if_due() if self._event_driven else True
                     if not self._event_driven:
                         for hook in self.after_ticks:
@@ -355,20 +365,23 @@ class StreamExecutor:
         asleep = self._sleep_until
         return earliest is not None and (asleep is None or earliest < asleep)
 
-    def _handle(self, wait_set, subscriptions, timers, waiting, waitables) -> None:
-        """Everything the wait found ready, then the pending tasks."""
-        ready = rcl.ready(wait_set, 'subscription')
-        for sub, log in subscriptions:
-            if rcl.is_ready(sub, ready):
-                self._drain(sub, log)
-        ready = rcl.ready(wait_set, 'timer')
-        for timer, log in timers:
-            if rcl.is_ready(timer, ready) and rcl.fire_timer(timer):
-                self._call(log, timer.callback)
-        ready = rcl.ready(wait_set, 'service')
-        for service, log in waiting:
-            if rcl.is_ready(service, ready):
-                self._answer(service, log)
+    def _handle(self, wait_set, waitables) -> None:
+        """Everything the wait found ready, in the order of the nodes' entities, then the
+        pending tasks. Only the ready ones are looked at: the wait says which (and names
+        the waitables' own entities too, an action server's services: theirs to take)."""
+        found = self._ready_map
+        entities = found['subscription']
+        for handle in rcl.ready_in_order(wait_set, 'subscription'):
+            if (entry := entities.get(handle)) is not None:
+                self._drain(*entry)
+        entities = found['timer']
+        for handle in rcl.ready_in_order(wait_set, 'timer'):
+            if (entry := entities.get(handle)) is not None and rcl.fire_timer(entry[0]):
+                self._call(entry[1], entry[0].callback)
+        entities = found['service']
+        for handle in rcl.ready_in_order(wait_set, 'service'):
+            if (entry := entities.get(handle)) is not None:
+                self._answer(*entry)
         for waitable, log in waitables:
             if waitable.is_ready(wait_set):
                 task = Task(waitable.execute, (waitable.take_data(),), executor=self)

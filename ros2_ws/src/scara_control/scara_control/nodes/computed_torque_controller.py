@@ -64,6 +64,7 @@ from scara_interfaces.msg import ControllerState, JointSetpoint
 from scara_runtime import rclpy_adapter as rcl
 from scara_runtime.diagnostics import Diagnostics
 from scara_runtime.input_wait import say_what_is_missing
+from scara_runtime.intra_process import listened
 from scara_runtime.lifecycle import ManagedNode
 from scara_runtime.messages.checks import InputError, NonFiniteInput
 from scara_runtime.messages.joint_state import (JointStateReader, read_setpoint,
@@ -333,6 +334,9 @@ class ComputedTorqueController(ManagedNode):
         ``stamp`` when it answers one), and the log line of a change of mode."""
         self.effort_msg.data = step.effort.tolist()
         self.effort_pub.publish(self.effort_msg)
+        if not listened(self.state_pub):  # nobody hears it (a cell in one container): its
+            self.said_transition(step)    # ten arrays are not built, the log still says
+            return
         s = self.state_msg
         if stamp is None:
             set_stamp(s.header.stamp, step.stamp_ns)
@@ -350,17 +354,23 @@ class ComputedTorqueController(ManagedNode):
             s.feedforward_effort = out.feedforward.tolist()
             s.feedback_effort = out.feedback.tolist()
             s.saturated = out.saturated.tolist()
-            if step.transition is not None:  # (throttled: a loaded machine flips often)
-                self.log.info('tracking', f'tracking ({step.reason} is over)')
         else:
             s.mode = ControllerState.MODE_SAFE
             s.error = s.error_rate = s.feedback_effort = _ZEROS
             s.feedforward_effort = self.effort_msg.data
             s.saturated = _FALSES
-            if step.transition is not None:  # said on entering (and on leaving), throttled:
-                self.log.warning(  # /diagnostics has the whole period's figures
-                    'safe', f'safe output ({self.supervisor.settings.safe_mode}): {step.reason}')
+        self.said_transition(step)
         self.state_pub.publish(s)
+
+    def said_transition(self, step: ControlStep) -> None:
+        """The log line of a change of mode, throttled (a loaded machine flips often)."""
+        if step.transition is None:
+            return
+        if step.output is not None:
+            self.log.info('tracking', f'tracking ({step.reason} is over)')
+        else:  # said on entering (and on leaving); /diagnostics has the period's figures
+            self.log.warning(
+                'safe', f'safe output ({self.supervisor.settings.safe_mode}): {step.reason}')
 
 
 def main(args=None) -> int:
