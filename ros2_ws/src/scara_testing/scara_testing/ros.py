@@ -185,11 +185,15 @@ class Capture:
     """Raw subscriptions in their own context, spun by a StreamExecutor on a thread.
 
     Keeps (receive time ns, serialized bytes) per topic without deserializing, so
-    the test process keeps up with 1 kHz streams; ``messages`` decodes on demand.
+    the test process keeps up with 1 kHz streams; ``messages`` decodes on demand. The
+    receive time is rmw's (the system clock's ns when the message came).
     The topics of ``latched`` are subscribed transient-local (a latched message published
     before this capture matched its publisher still comes). With ``source_time`` the time
     kept is the writer's: the DDS source timestamp, when it was published.
     """
+
+    #: The least time between two wakes of the capture's executor (s).
+    BATCH = 0.005
 
     def __init__(self, topics: dict, name: str = 'capture', latched=(), source_time=False):
         import threading
@@ -205,18 +209,19 @@ class Capture:
         self.raw = {topic: [] for topic in topics}
         for topic, msg_type in topics.items():
             store = self.raw[topic]
-            if source_time:
-                def keep(data, info, store=store):
-                    store.append((info['source_timestamp'], data))
-            else:
-                def keep(data, store=store):
-                    store.append((time.time_ns(), data))
+            stamp = 'source_timestamp' if source_time else 'received_timestamp'
+
+            def keep(data, info, store=store, stamp=stamp):
+                store.append((info[stamp], data))
             self.node.create_subscription(
                 msg_type, topic, keep,
                 QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
                            durability=(DurabilityPolicy.TRANSIENT_LOCAL if topic in latched
                                        else DurabilityPolicy.VOLATILE)), raw=True)
-        executor = StreamExecutor(poll=0.05)
+        # woken at most every BATCH s (each wake takes every message that came): a 1 kHz
+        # stream costs this process 1 / BATCH wakes a second, not a thousand; the times
+        # kept are rmw's, so they do not depend on when the wake came
+        executor = StreamExecutor(poll=0.05, batch=self.BATCH)
         executor.add_node(self.node)
         self.thread = threading.Thread(target=executor.spin, daemon=True)
         self.thread.start()
