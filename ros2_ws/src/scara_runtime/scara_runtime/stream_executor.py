@@ -45,8 +45,9 @@ not waited on: nodes with clients use the SingleThreadedExecutor; QoS event
 handlers (also waitables) are skipped.
 Canceled timers are not waited on. rcl wakes a wait on a timer of the ROS clock
 whenever the clock is set past the timer's next call, and a canceled timer is never
-called, so its next call stays in the past: under /clock at 1 kHz the controller's
-canceled action monitor ended 2 000 waits a second that found nothing ready, and a
+called, so its next call stays in the past: under /clock at 1 kHz a canceled timer (the
+controller's action monitor, before its feedback followed the joint states) ended 2 000
+waits a second that found nothing ready, and a
 lockstep container ran a quarter slower (runs alternated: 2.6-3.1x real time against
 3.4-3.9x). A timer reset from the spinning thread is waited on from the wait
 thread's next wake.
