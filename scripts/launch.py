@@ -27,6 +27,7 @@ from scara_dynamics.core.parameters import SIMULATOR
 from scara_runtime.bag.snapshot import black_box_arguments
 from scara_runtime.cli import ArgumentParser
 from scara_runtime.parameter_files import ParameterFileError, check_readable
+from scara_runtime.stop_signals import wait_or_abort
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 INSTALL = ROOT / 'ros2_ws' / 'install'
@@ -442,18 +443,10 @@ class Launcher:
                 process.send_signal(signal.SIGTERM)
         clean = True
         for name, process in processes.items():
-            try:
-                code = process.wait(timeout)
-            except subprocess.TimeoutExpired:
-                process.send_signal(signal.SIGABRT)  # its stacks into its log (start)
-                try:
-                    process.wait(5.0)
-                except subprocess.TimeoutExpired:
-                    process.kill()
-                    process.wait()
-                code = process.returncode
+            if not wait_or_abort(process, timeout):  # its stacks into its log (start)
                 print(f'[launch] {name} did not stop in {timeout:g} s: aborted, its threads\' '
                       f'stacks are at the end of {self.log_dir / (name + ".log")}', flush=True)
+            code = process.returncode
             if code != 0:
                 clean = False
                 print(f'[launch] {name} exited {code}', flush=True)

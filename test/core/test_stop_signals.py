@@ -49,3 +49,27 @@ def test_a_stop_that_hangs_is_ended_with_every_threads_stack():
     assert took < 30  # not the 60 s the child would have slept
     assert done.stderr.count('Thread 0x') == 2, done.stderr  # the main thread and 'stuck'
     assert 'File "<string>"' in done.stderr  # where the main thread hung
+
+
+def test_a_child_that_does_not_stop_is_aborted_with_its_stacks_then_waited_for():
+    # the launcher's and the tests' stop of a child: SIGTERM ignored here, so after the
+    # timeout SIGABRT, which faulthandler answers with the stack before the default abort
+    import os
+    import signal
+
+    from scara_runtime.stop_signals import wait_or_abort
+    code = ("import signal, sys, time\nsignal.signal(signal.SIGTERM, signal.SIG_IGN)\n"
+            "print('ready', flush=True)\ntime.sleep(60)")
+    child = subprocess.Popen([sys.executable, '-c', code], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True,
+                             env={**os.environ, 'PYTHONFAULTHANDLER': '1'})
+    assert child.stdout.readline() == 'ready\n'
+    child.send_signal(signal.SIGTERM)
+    begun = time.monotonic()
+    assert not wait_or_abort(child, 0.5)
+    assert time.monotonic() - begun < 30
+    assert child.returncode == -signal.SIGABRT
+    assert 'Fatal Python error: Aborted' in child.stderr.read()
+    # one that stops in time: True, nothing sent after
+    quick = subprocess.Popen([sys.executable, '-c', 'pass'])
+    assert wait_or_abort(quick, 30.0) and quick.returncode == 0

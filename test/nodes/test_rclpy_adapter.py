@@ -32,19 +32,14 @@ def wait_for(node, context, subscription=None, timer=None, service=None, seconds
         rcl.hold(stack, context, entities, [])
         waiting = rcl.wait_set(sizes, context)
         if subscription is not None:
-            rcl.add_subscription(waiting, subscription)
+            rcl.adder(waiting, 'subscription', [subscription])()
         if timer is not None:
             assert rcl.add_timer(waiting, timer)
         if service is not None:
             rcl.adder(waiting, 'service', [service])()
         waiting.wait(int(seconds * 1e9))
-        ready = {kind: rcl.ready(waiting, kind) for kind in ('subscription', 'timer', 'service')}
-        for kind, entity in (('subscription', subscription), ('timer', timer),
-                             ('service', service)):  # the ordered list says the same
-            assert rcl.ready_in_order(waiting, kind) == (
-                [rcl.pointer(entity)] if entity is not None and rcl.is_ready(entity, ready[kind])
-                else [])
-        return ready
+        return {kind: rcl.ready_in_order(waiting, kind)
+                for kind in ('subscription', 'timer', 'service')}
 
 
 def test_a_message_wakes_the_wait_and_is_taken_as_rclpy_takes_it(node):
@@ -62,7 +57,7 @@ def test_a_message_wakes_the_wait_and_is_taken_as_rclpy_takes_it(node):
     cdr = b'\x00\x01\x00\x00' + (6).to_bytes(4, 'little') + b'hello\x00'
     rcl.publish_raw(pub)(cdr)
     ready = wait_for(node, context, subscription=sub)
-    assert rcl.is_ready(sub, ready['subscription'])
+    assert ready['subscription'] == [rcl.pointer(sub)]
     # two subscriptions added at once, the quiet one first: only the other is ready
     with contextlib.ExitStack() as stack:
         rcl.hold(stack, context, [sub, other], [])
@@ -84,7 +79,7 @@ def test_a_due_timer_wakes_the_wait_fires_once_and_a_canceled_one_is_left_out(no
     node, context = node
     timer = node.create_timer(0.01, lambda: None)
     ready = wait_for(node, context, timer=timer)
-    assert rcl.is_ready(timer, ready['timer'])
+    assert ready['timer'] == [rcl.pointer(timer)]
     assert rcl.fire_timer(timer)  # its period starts again: not ready at once
     assert not rcl.fire_timer(timer)
     timer.cancel()
@@ -100,7 +95,7 @@ def test_a_request_wakes_the_wait_and_is_taken_with_its_header(node):
     assert rcl.take_request(service)[1] is None  # no request yet: no header
     client.call_async(Trigger.Request())
     ready = wait_for(node, context, service=service)
-    assert rcl.is_ready(service, ready['service'])
+    assert ready['service'] == [rcl.pointer(service)]
     request, header = rcl.take_request(service)
     assert isinstance(request, Trigger.Request) and header is not None
 

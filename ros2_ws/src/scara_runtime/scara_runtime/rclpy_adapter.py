@@ -41,10 +41,6 @@ def hold(stack: contextlib.ExitStack, context, entities, waitables) -> None:
         stack.enter_context(waitable)
 
 
-def add_subscription(waiting, subscription) -> None:
-    waiting.add_subscription(subscription.handle)
-
-
 def add_timer(waiting, timer) -> bool:
     """Add ``timer`` unless it is canceled (a canceled timer on a ROS clock would end every
     wait: stream_executor's docstring). Whether it was added."""
@@ -54,26 +50,14 @@ def add_timer(waiting, timer) -> bool:
     return True
 
 
-def add_service(waiting, service) -> None:
-    waiting.add_service(service.handle)
-
-
-def ready(waiting, kind: str) -> set:
-    """The handles of ``kind`` ('subscription', 'timer', 'service') ready after a wait."""
-    return set(waiting.get_ready_entities(kind))
-
-
 def ready_in_order(waiting, kind: str) -> list:
-    """``ready``'s handles as a list, in the order they were added to the wait set."""
+    """The handles of ``kind`` ('subscription', 'timer', 'service') ready after a wait, in
+    the order they were added to the wait set."""
     return waiting.get_ready_entities(kind)
 
 
-def is_ready(entity, ready_handles: set) -> bool:
-    return entity.handle.pointer in ready_handles
-
-
 def pointer(entity) -> int:
-    """What ``ready`` and ``ready_in_order`` give for ``entity`` when it is ready."""
+    """What ``ready_in_order`` gives for ``entity`` when it is ready."""
     return entity.handle.pointer
 
 

@@ -14,9 +14,12 @@ from __future__ import annotations
 
 import faulthandler
 import signal
+import subprocess
 
 #: Seconds a stop may take (the nodes destroyed, bags finished) before the watchdog ends it.
 GRACE_S = 10.0
+#: Seconds a child sent SIGABRT is given to write its stacks before SIGKILL.
+ABORT_S = 5.0
 
 _asked: list[int] = []
 
@@ -41,3 +44,20 @@ def stopped() -> None:
     """The process stopped in time: the watchdog is disarmed."""
     if _asked:
         faulthandler.cancel_dump_traceback_later()
+
+
+def wait_or_abort(process: subprocess.Popen, timeout: float) -> bool:
+    """Wait up to ``timeout`` s for ``process``, already asked to stop; if it has not ended,
+    SIGABRT (under PYTHONFAULTHANDLER its log then ends with every thread's stack), then
+    SIGKILL after ABORT_S. Whether it ended in time."""
+    try:
+        process.wait(timeout)
+        return True
+    except subprocess.TimeoutExpired:
+        process.send_signal(signal.SIGABRT)
+    try:
+        process.wait(ABORT_S)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
+    return False

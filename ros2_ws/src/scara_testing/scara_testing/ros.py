@@ -16,6 +16,7 @@ import time
 import pytest
 from ament_index_python.packages import (PackageNotFoundError, get_package_prefix,
                                          get_package_share_directory)
+from scara_runtime.stop_signals import wait_or_abort
 
 #: The suite's default parameter file, as installed (config/scara.yaml of the source tree).
 CONFIG = pathlib.Path(get_package_share_directory('scara_description')) / 'config' / 'scara.yaml'
@@ -50,8 +51,7 @@ class NodeProcess:
         self.log_path = (log_dir or pathlib.Path('/tmp')) / f'{name}-{stamp}.log'
         self._log = open(self.log_path, 'w+b')
         # faulthandler on: a process that does not stop is sent SIGABRT before SIGKILL, and
-        # its log ends with every thread's Python stack (a rare stop hang under load, not
-        # yet understood, showed nothing after the signal)
+        # its log ends with every thread's Python stack (runtime.stop_signals)
         self.process = subprocess.Popen(args, stdout=self._log, stderr=subprocess.STDOUT,
                                         env={**os.environ, 'PYTHONFAULTHANDLER': '1',
                                              **(env or {})})
@@ -69,15 +69,7 @@ class NodeProcess:
         log), then SIGKILL. Returns the exit code."""
         if self.alive():
             self.process.send_signal(sig)
-            try:
-                self.process.wait(timeout)
-            except subprocess.TimeoutExpired:
-                self.process.send_signal(signal.SIGABRT)
-                try:
-                    self.process.wait(5.0)
-                except subprocess.TimeoutExpired:
-                    self.process.kill()
-                    self.process.wait()
+            wait_or_abort(self.process, timeout)
         self._log.close()
         return self.process.returncode
 
