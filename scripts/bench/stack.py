@@ -60,7 +60,7 @@ class FoxgloveClient(threading.Thread):
         deadline = time.monotonic() + 60.0
         while True:
             try:
-                socket = connect(self.url, max_size=None,
+                socket = connect(self.url, max_size=None, legacy=True,  # (the with below)
                                  subprotocols=['foxglove.sdk.v1', 'foxglove.websocket.v1'])
                 break
             except OSError as error:

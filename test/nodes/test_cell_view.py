@@ -157,7 +157,7 @@ def advertised(deadline: float) -> set:
         try:
             socket = connect(f'ws://127.0.0.1:{BRIDGE_PORT}', open_timeout=5, close_timeout=2,
                              subprotocols=['foxglove.sdk.v1', 'foxglove.websocket.v1'],
-                             max_size=None)
+                             max_size=None, legacy=True)  # (closed below)
             break
         except OSError:
             assert time.monotonic() < deadline, 'no Foxglove server'

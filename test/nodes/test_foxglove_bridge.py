@@ -31,7 +31,7 @@ def connect_client(deadline: float):
         try:
             return connect(f'ws://127.0.0.1:{PORT}', open_timeout=5, close_timeout=2,
                            subprotocols=['foxglove.sdk.v1', 'foxglove.websocket.v1'],
-                           max_size=None)
+                           max_size=None, legacy=True)  # (closed by the caller)
         except OSError:
             assert time.monotonic() < deadline, 'no Foxglove server'
             time.sleep(0.5)

@@ -49,7 +49,8 @@ class Browser:
         port = int(active.read_text().split()[0])
         with urllib.request.urlopen(f'http://127.0.0.1:{port}/json/list', timeout=10) as answer:
             page = next(t for t in json.load(answer) if t['type'] == 'page')
-        self.socket = connect(page['webSocketDebuggerUrl'], max_size=None)
+        self.socket = connect(page['webSocketDebuggerUrl'], max_size=None,
+                              legacy=True)  # (closed by close(), not a with block)
         self.ids = itertools.count(1)
 
     def call(self, method: str, **params) -> dict:
