@@ -17,8 +17,8 @@
 # generated model with the hand-derived one, the Cobra 600's loop with the seed's (20 s
 # each, SCARA_BENCH_ARMS_SECONDS) and the start of a new arm, cold and cached; cell runs
 # 1, 2, 4 and 8 seed arms in one container, 20 s each on the wall clock and 10 s in
-# lockstep, then one arm's loop with and without the in-process rule (20 s each;
-# SCARA_BENCH_CELL_SECONDS).
+# lockstep, in two rounds (SCARA_BENCH_CELL_ROUNDS; medians), then one arm's loop with and
+# without the in-process rule (20 s each; SCARA_BENCH_CELL_SECONDS).
 # scripts/soak.sh is the load and soak run.
 # Prints a table and writes bench/results.json.
 set -euo pipefail

@@ -13,12 +13,18 @@ publisher:
 - in lockstep as fast as it goes (the cell's one clock), ``seconds / 2`` with an
   observer on /clock only: simulated seconds per wall second.
 The marginal cost of an arm is (CPU(N) - CPU(1)) / (N - 1), as a share of CPU(1).
+The counts run in ``rounds`` (2; SCARA_BENCH_CELL_ROUNDS), the second in the reverse
+order, so that this machine's drift (its speed changes by up to 2x within minutes) falls
+on both ends alike: each figure is the median of the rounds (a marginal: of each round's
+own, against that round's one arm), the answers lost and the reaction p99 the worst, and
+each round's marginal and lockstep factor are printed beside it.
 Then one arm's loop with the in-process rule (runtime.intra_process: a topic only hosted
 nodes hear is handed over in-process, not written to DDS) and without it
 (``--no-intra-process``), side by side (loop.measure, its observer on three topics).
 """
 from __future__ import annotations
 
+import os
 import pathlib
 import signal
 import subprocess
@@ -119,18 +125,35 @@ def lockstep(cell: pathlib.Path, seconds: float) -> float:
     return (simulated(last) - simulated(mark)) / elapsed
 
 
-def bench_cell(seconds: float = 20.0) -> dict:
-    rows = []
+def bench_cell(seconds: float = 20.0, rounds: int | None = None) -> dict:
+    if rounds is None:
+        given = os.environ.get('SCARA_BENCH_CELL_ROUNDS', '2')
+        if not given.isdigit() or int(given) < 1:
+            raise SystemExit(f'SCARA_BENCH_CELL_ROUNDS={given}: expected a whole number of '
+                             'rounds, 1 or more')
+        rounds = int(given)
+    runs: dict[int, list[dict]] = {count: [] for count in COUNTS}
     with tempfile.TemporaryDirectory() as scratch:
-        for count in COUNTS:
-            cell = cell_file(pathlib.Path(scratch), count)
-            row = wall_clock(cell, count, seconds)
-            row['arms'] = count
-            row['lockstep_rtf'] = lockstep(cell, seconds / 2)
-            rows.append(row)
-    first = rows[0]['cpu']
-    for row in rows[1:]:
-        row['marginal'] = (row['cpu'] - first) / (row['arms'] - 1) / first
+        for r in range(rounds):
+            for count in (COUNTS if r % 2 == 0 else COUNTS[::-1]):
+                cell = cell_file(pathlib.Path(scratch), count)
+                row = wall_clock(cell, count, seconds)
+                row['lockstep_rtf'] = lockstep(cell, seconds / 2)
+                runs[count].append(row)
+    rows = []
+    for count in COUNTS:
+        these = runs[count]
+        row = {'arms': count, 'cpu': float(np.median([x['cpu'] for x in these])),
+               'lost': max(x['lost'] for x in these),
+               'reaction_p99_ms': max(x['reaction_p99_ms'] for x in these),
+               'lockstep_rtf': float(np.median([x['lockstep_rtf'] for x in these])),
+               'lockstep_rtf_rounds': [x['lockstep_rtf'] for x in these],
+               'alive': all(x['alive'] for x in these), 'rounds': these}
+        if count > 1:
+            marginals = [(x['cpu'] - one['cpu']) / (count - 1) / one['cpu']
+                         for x, one in zip(these, runs[1])]
+            row['marginal'], row['marginal_rounds'] = float(np.median(marginals)), marginals
+        rows.append(row)
     observer = Observer()
     try:
         rule = measure('container', seconds, observer)
@@ -142,7 +165,7 @@ def bench_cell(seconds: float = 20.0) -> dict:
     def one(run):
         return {'cpu': run['cpu_total'], 'lost': run['joint_states_lost']
                 + run['controller_state_lost'], 'reaction_p99_ms': run['reaction_p99_ms']}
-    return {'arms': rows, 'seconds': seconds,
+    return {'arms': rows, 'seconds': seconds, 'rounds': rounds,
             'targets': {'lost': '0 up to 4 arms', 'marginal': '<= 0.7 of the first arm',
                         'lockstep_rtf': '>= 2 with 4 arms'},
             'one_arm': {'in_process': one(rule), 'over_dds': one(without),
@@ -151,14 +174,21 @@ def bench_cell(seconds: float = 20.0) -> dict:
 
 def show(result: dict) -> None:
     if 'arms' in result:
+        rounds = result.get('rounds', 1)
         print(f"seed arms in one container, {result['seconds']:g} s on the wall clock at 1 kHz "
-              f"each, then lockstep over {result['seconds'] / 2:g} s:")
-        print(f"{'arms':>5} {'CPU %':>7} {'marginal':>9} {'lost':>6} {'reaction p99 ms':>16} "
-              f"{'lockstep x real time':>21}")
+              f"each, then lockstep over {result['seconds'] / 2:g} s; the median of {rounds} "
+              "round(s), each round's in brackets (lost and p99: the worst):")
+        print(f"{'arms':>5} {'CPU %':>7} {'marginal':>22} {'lost':>6} {'reaction p99 ms':>16} "
+              f"{'lockstep x real time':>26}")
+
+        def each(values) -> str:
+            return ' (' + ' '.join(f'{v:.2f}' for v in values) + ')' if rounds > 1 else ''
         for row in result['arms']:
-            marginal = f"{row['marginal']:.2f}" if 'marginal' in row else '-'
-            print(f"{row['arms']:>5} {row['cpu'] * 100:>7.1f} {marginal:>9} {row['lost']:>6} "
-                  f"{row['reaction_p99_ms']:>16.3f} {row['lockstep_rtf']:>21.2f}")
+            marginal = (f"{row['marginal']:.2f}{each(row['marginal_rounds'])}"
+                        if 'marginal' in row else '-')
+            lockstep = f"{row['lockstep_rtf']:.2f}{each(row['lockstep_rtf_rounds'])}"
+            print(f"{row['arms']:>5} {row['cpu'] * 100:>7.1f} {marginal:>22} {row['lost']:>6} "
+                  f"{row['reaction_p99_ms']:>16.3f} {lockstep:>26}")
         targets = result['targets']
         print(f"targets: lost {targets['lost']}; marginal {targets['marginal']}; lockstep "
               f"{targets['lockstep_rtf']}")
