@@ -3,6 +3,7 @@ the test as a hostile /clock publisher. A clock that jumps back clears the contr
 setpoints and watchdog (safe output, said once, then tracking again on fresh data) and
 restarts the reference's schedule; a second /clock publisher and stamps from before the
 clock's start crash nothing."""
+import re
 import time
 
 import numpy as np
@@ -129,7 +130,11 @@ def test_the_reference_restarts_its_schedule_where_the_clock_went_back(hostile):
     clock.at(20 * S + 30_000_000)
     # it ticks on the new time: its newest setpoints are stamped 20 s
     until(lambda: seconds(marks)[-1:] == [20], f'{seconds(marks)[-5:]}: not at 20 s')
-    assert 'jumped back by 180.' in reference.output(), reference.output()[-2000:]
+    # the jump said is from the clock its schedule last ran at to the one it runs at now:
+    # 200 or 200.05 s to 20 or 20.03 s (a loaded core took two /clock messages in one
+    # wake: "179.970"), so 180 s give or take 0.05
+    jumps = [float(x) for x in re.findall(r'jumped back by ([0-9.]+) s', reference.output())]
+    assert any(abs(x - 180.0) <= 0.051 for x in jumps), reference.output()[-2000:]
     assert reference.alive()
 
 
