@@ -56,3 +56,23 @@ def test_a_setpoint_needs_all_three_fields():
 
     with pytest.raises(InputError, match='acceleration has 0 values'):
         read_setpoint(JointStateReader(JOINTS), Setpoint())
+
+
+def test_a_hosted_publishers_values_are_read_as_its_message_would_be():
+    """read_values (runtime.intra_process.publish_values): the arrays themselves in joint
+    order (handed over, not copied), permuted by name otherwise, and the message's errors
+    for the same faults."""
+    reader = JointStateReader(JOINTS)
+    q, qd = np.array([0.1, 0.2, 0.3, 0.4]), np.array([1.0, 2.0, 3.0, 4.0])
+    read_q, read_qd = reader.read_values(JOINTS, (q, qd), ('position', 'velocity'))
+    assert read_q is q and read_qd is qd
+    names = ('joint_3', 'joint_1', 'joint_4', 'joint_2')
+    (permuted,) = reader.read_values(names, (np.array([3.0, 1.0, 4.0, 2.0]),), ('position',))
+    assert permuted.tolist() == [1.0, 2.0, 3.0, 4.0]
+    with pytest.raises(NonFiniteInput, match=r'velocity \[1.0, nan, 3.0, 4.0\] is not finite'):
+        reader.read_values(JOINTS, (q, np.array([1.0, np.nan, 3.0, 4.0])),
+                           ('position', 'velocity'))
+    with pytest.raises(InputError, match='acceleration has 3 values for 4 names'):
+        reader.read_values(JOINTS, (np.zeros(3),), ('acceleration',))
+    with pytest.raises(InputError, match='missing'):
+        reader.read_values(JOINTS[:3], (np.zeros(3),), ('position',))

@@ -34,6 +34,18 @@ is moved to DDS then (``detach_raw``), so a recorder hears it.
 Callbacks get the publisher's message object: they must not keep or modify it
 (the suite's nodes copy what they keep into arrays). A callback that raises is
 logged by the subscriber's node and the publisher goes on.
+
+A message between two hosted nodes is built by one and read back into arrays by the
+other at every tick: in a lockstep cell of four arms that was a third of the tick.
+So a stream may go as its *values* instead (``publish_values``): a hosted subscription
+with a ``values_callback`` attribute gets the publisher's values, and the message is
+built (``build()``) only for those that need it, a raw consumer, an outside subscriber
+or a hosted subscription without one. The values of a type are what the message
+holds, in joint order: JointState and JointSetpoint (stamp ns, joint names as a tuple,
+then the three arrays of the message, in its order), Float64MultiArray (the data as an
+array). They are handed over: the publisher does not touch them again, and the
+subscriber checks them as it checks a message, keeps them if it likes, and never
+modifies them.
 """
 from __future__ import annotations
 
@@ -99,10 +111,13 @@ class Fanout:
     its in-process raw consumers (bytes, serialized once) and DDS when an outside
     subscriber is matched."""
 
-    def __init__(self, node: Node, publisher, local: list) -> None:
+    def __init__(self, node: Node, publisher, local: list, values: list | None = None) -> None:
         self.node = (node.get_name(), node.get_namespace())
         self.msg_type = publisher.msg_type
         self.local = local
+        values = values or [None] * len(local)  # each local's values delivery, or None
+        self._message_locals = [d for d, v in zip(local, values) if v is None]
+        self._values_locals = [v for v in values if v is not None]
         self.raw: list = []
         self._by_callback: dict = {}  # id(callback): its deliver, in raw
         try:
@@ -164,9 +179,27 @@ class Fanout:
             deliver(msg)
 
     def publish(self, msg) -> None:
+        self._outside(msg, self._matched())
+        for deliver in self.local:
+            deliver(msg)
+
+    def publish_values(self, values: tuple, build) -> None:
+        """The values to the hosted subscriptions that take them; ``build()``'s message,
+        built only if someone needs it, to the others, the raw consumers and DDS."""
+        matched = self._matched()
+        if matched or self.raw or self._message_locals:
+            msg = build()
+            self._outside(msg, matched)
+            for deliver in self._message_locals:
+                deliver(msg)
+        for deliver in self._values_locals:
+            deliver(*values)
+
+    def _outside(self, msg, matched: int) -> None:
+        """``msg`` to the raw consumers, and to DDS when someone outside is ``matched``."""
         if self.raw:
             data = self.encode(msg)
-            if self._matched():  # someone outside the process listens
+            if matched:  # someone outside the process listens
                 self._dds_publish_bytes(data)
             info = self._info()
             if _deferred is not None:
@@ -174,13 +207,11 @@ class Fanout:
             else:
                 for deliver in self.raw:
                     deliver(data, info)
-        elif self._matched():  # bytes: rmw takes them as they are, cheaper than rclpy's
+        elif matched:  # bytes: rmw takes them as they are, cheaper than rclpy's
             if self.encode is None:  # conversion of the message object
                 self._dds_publish(msg)
             else:
                 self._dds_publish_bytes(self.encode(msg))
-        for deliver in self.local:
-            deliver(msg)
 
 
 def connect(nodes: list[Node], wire: bool = True) -> list[str]:
@@ -205,21 +236,37 @@ def connect(nodes: list[Node], wire: bool = True) -> list[str]:
                 if source is not None:  # a node's TimeSource: set with the others
                     clocks.append(source)
                 else:
-                    deliveries.append(_local_callback(other, _with_info(sub)))
+                    values = getattr(sub, 'values_callback', None)
+                    deliveries.append((_local_callback(other, _with_info(sub)), None if
+                                       values is None else _local_callback(other, values)))
                 other.destroy_subscription(sub)
     for node in nodes:
         for publisher in list(node.publishers):
             deliveries, clocks = fed.get((publisher.topic_name, publisher.msg_type), ([], []))
-            local = list(deliveries)
+            local = [message for message, _ in deliveries]
+            values = [taking for _, taking in deliveries]
             if clocks:  # every hosted clock set at once, before any other consumer
                 local.insert(0, _local_callback(node, set_from_clock(clocks)))
+                values.insert(0, None)
             if local:
                 wired.append(publisher.topic_name)
             if local or publisher.qos_profile.durability in (DurabilityPolicy.VOLATILE,
                                                              DurabilityPolicy.TRANSIENT_LOCAL):
                 _HOSTED.setdefault(publisher.topic_name, []).append(
-                    Fanout(node, publisher, local))
+                    Fanout(node, publisher, local, values))
     return wired
+
+
+def publish_values(publisher, values: tuple, build) -> None:
+    """Publish ``values`` (the module docstring says what they are for each type) on
+    ``publisher``: handed as they are to the hosted subscriptions that take values, and
+    ``build()``, the message they make, to everyone else, built only if someone is
+    there. A publisher without a fan-out (or a latched one) publishes ``build()``."""
+    fanout = getattr(publisher, 'scara_fanout', None)
+    if fanout is None or fanout.latched:
+        publisher.publish(build())
+    else:
+        fanout.publish_values(values, build)
 
 
 def listened(publisher) -> bool:

@@ -64,7 +64,7 @@ from scara_interfaces.msg import ControllerState, JointSetpoint
 from scara_runtime import rclpy_adapter as rcl
 from scara_runtime.diagnostics import Diagnostics
 from scara_runtime.input_wait import say_what_is_missing
-from scara_runtime.intra_process import listened
+from scara_runtime.intra_process import listened, publish_values
 from scara_runtime.lifecycle import ManagedNode
 from scara_runtime.messages.checks import InputError, NonFiniteInput
 from scara_runtime.messages.joint_state import (JointStateReader, read_setpoint,
@@ -89,6 +89,9 @@ from .controller_health import ControllerHealth
 from .follow_joint_trajectory import FollowJointTrajectoryAction
 
 _ZEROS = [0.0] * 4
+#: The fields a hosted publisher's values stand for (the messages' names, for the errors).
+SETPOINT_FIELDS = ('position', 'velocity', 'acceleration')
+STATE_FIELDS = ('position', 'velocity')
 _FALSES = [False] * 4
 
 
@@ -128,13 +131,15 @@ class ComputedTorqueController(ManagedNode):
         self.state_pub = self.create_publisher(ControllerState, 'controller_state', PUBLISH_QOS)
         # setpoints first: the StreamExecutor takes ready messages in this order
         self.create_subscription(JointTrajectory, 'trajectory', self.on_trajectory, STREAM_QOS)
-        self.create_subscription(JointSetpoint, 'reference', self.on_setpoint, STREAM_QOS)
+        self.create_subscription(JointSetpoint, 'reference', self.on_setpoint,
+                                 STREAM_QOS).values_callback = self.on_setpoint_values
         # counted on the graph: hosted in a container, the subscription's own handle is
         # gone (runtime.intra_process feeds it in-process)
         self.reference_topic = self.resolve_topic_name('reference')
         self.state_sub = self.create_subscription(JointState, 'joint_states', self.on_state,
                                                   ANSWERED_QOS)
         self.state_sub.batch_callback = self.on_states  # (runtime.stream_executor)
+        self.state_sub.values_callback = self.on_state_values  # (runtime.intra_process)
         self.stale_ns = int(declare(self, CONTROLLER['stale_after']) * 1e9)
         say_what_is_missing(self, ['joint_states', 'reference'])
         self.watchdog_timer = self.create_timer(settings.timeout / 2.0, self.on_watchdog)
@@ -203,8 +208,17 @@ class ComputedTorqueController(ManagedNode):
         self.log.warning('drop', f'{text} ({self.dropped} dropped so far)')
 
     def on_setpoint(self, msg: JointSetpoint) -> None:
+        self.take_setpoint(stamp_ns(msg.header.stamp), lambda: read_setpoint(self.reader, msg))
+
+    def on_setpoint_values(self, stamp: int, names: tuple, q, qd, qdd) -> None:
+        """A hosted reference's setpoint, as arrays (runtime.intra_process.publish_values)."""
+        arrays = (q, qd, qdd)
+        self.take_setpoint(stamp, lambda: self.reader.read_values(names, arrays,
+                                                                  SETPOINT_FIELDS))
+
+    def take_setpoint(self, stamp: int, read) -> None:
         try:
-            q, qd, qdd = read_setpoint(self.reader, msg)
+            q, qd, qdd = read()
         except NonFiniteInput as error:
             self.supervisor.reference_broken()
             self.drop(f'reference dropped: {error}')
@@ -212,7 +226,7 @@ class ComputedTorqueController(ManagedNode):
         except InputError as error:
             self.drop(f'reference dropped: {error}')
             return
-        self.supervisor.add_setpoint(stamp_ns(msg.header.stamp), q, qd, qdd)
+        self.supervisor.add_setpoint(stamp, q, qd, qdd)
         self.gate.setpoint_came()
         held = self.gate.held
         if held is not None and self.supervisor.has_setpoint_for(held.stamp_ns):
@@ -259,16 +273,23 @@ class ComputedTorqueController(ManagedNode):
             self.on_state(msg)
 
     def on_state(self, msg: JointState) -> None:
+        self.take_state(stamp_ns(msg.header.stamp),
+                        lambda: self.reader.read(msg.name, msg.position, msg.velocity))
+
+    def on_state_values(self, stamp: int, names: tuple, q, qd, effort) -> None:
+        """A hosted simulator's joint state, as arrays (runtime.intra_process)."""
+        self.take_state(stamp, lambda: self.reader.read_values(names, (q, qd), STATE_FIELDS))
+
+    def take_state(self, stamp: int, read) -> None:
         if not self.configured:  # unconfigured: not there
             return
         self.health.received_state()
-        stamp = stamp_ns(msg.header.stamp)
         try:
-            q, qd = self.reader.read(msg.name, msg.position, msg.velocity)
+            q, qd = read()
             if qd is None:
                 raise InputError('velocity is required')
         except NonFiniteInput as error:
-            self.publish(self.supervisor.on_nonfinite_state(stamp, str(error)), msg.header.stamp)
+            self.publish(self.supervisor.on_nonfinite_state(stamp, str(error)))
             return
         except InputError as error:
             self.drop(f'joint state dropped: {error}')
@@ -332,8 +353,8 @@ class ComputedTorqueController(ManagedNode):
     def publish(self, step: ControlStep, stamp=None) -> None:
         """effort_command and controller_state of one step (stamped with the joint state's
         ``stamp`` when it answers one), and the log line of a change of mode."""
-        self.effort_msg.data = step.effort.tolist()
-        self.effort_pub.publish(self.effort_msg)
+        effort = step.effort
+        publish_values(self.effort_pub, (effort,), lambda: self.effort_message(effort))
         if not listened(self.state_pub):  # nobody hears it (a cell in one container): its
             self.said_transition(step)    # ten arrays are not built, the log still says
             return
@@ -346,7 +367,7 @@ class ComputedTorqueController(ManagedNode):
         s.reference = setpoint.position.tolist()
         s.reference_velocity = setpoint.velocity.tolist()
         s.reference_acceleration = setpoint.acceleration.tolist()
-        s.commanded_effort = self.effort_msg.data
+        s.commanded_effort = self.effort_message(step.effort).data
         if out is not None:
             s.mode = ControllerState.MODE_TRACKING
             s.error = out.error.tolist()
@@ -357,10 +378,15 @@ class ComputedTorqueController(ManagedNode):
         else:
             s.mode = ControllerState.MODE_SAFE
             s.error = s.error_rate = s.feedback_effort = _ZEROS
-            s.feedforward_effort = self.effort_msg.data
+            s.feedforward_effort = s.commanded_effort
             s.saturated = _FALSES
         self.said_transition(step)
         self.state_pub.publish(s)
+
+    def effort_message(self, effort) -> Float64MultiArray:
+        """effort_command's message (the one object, filled again)."""
+        self.effort_msg.data = effort.tolist()
+        return self.effort_msg
 
     def said_transition(self, step: ControlStep) -> None:
         """The log line of a change of mode, throttled (a loaded machine flips often)."""

@@ -38,7 +38,7 @@ from rclpy.clock import Clock, ClockType
 from scara_description.robot_parameters import declare_robot
 from scara_interfaces.msg import JointSetpoint
 from scara_runtime.diagnostics import Diagnostics, RateStats
-from scara_runtime.intra_process import local_subscriptions
+from scara_runtime.intra_process import local_subscriptions, publish_values
 from scara_runtime.lifecycle import ManagedNode
 from scara_runtime.messages.checks import float_array
 from scara_runtime.messages.stamps import set_stamp
@@ -88,6 +88,7 @@ class ReferenceGenerator(ManagedNode):
         self.log = ThrottledLog(self.get_logger())
         self.out = JointSetpoint()
         self.out.name = list(self.description.joint_names)
+        self.names = tuple(self.description.joint_names)  # (publish_values)
         self.publisher = self.create_publisher(JointSetpoint, 'reference', PUBLISH_QOS)
         lead = declare(self, REFERENCE['publish_ahead'], 2.0 / rate)
         lockstep = declare(self, REFERENCE['lockstep'])
@@ -101,7 +102,8 @@ class ReferenceGenerator(ManagedNode):
         self.diagnostics.add('rate', rate_stats.check)
         # lockstep: the setpoints published at the clock's current instant, re-sent while
         # it stands still when a subscriber matches that may have missed them
-        self.window: list[tuple[int, list, list, list]] | None = [] if lockstep else None
+        self.window: list[tuple[int, np.ndarray, np.ndarray, np.ndarray]] | None = \
+            [] if lockstep else None
         self.window_at: int | None = None
         self.window_matched = 0
         if lockstep:
@@ -140,9 +142,9 @@ class ReferenceGenerator(ManagedNode):
             return
         self.window_matched = matched
         out = JointSetpoint(name=self.out.name)
-        for stamp, position, velocity, acceleration in self.window:
+        for stamp, q, qd, qdd in self.window:
             set_stamp(out.header.stamp, stamp)
-            out.position, out.velocity, out.acceleration = position, velocity, acceleration
+            out.position, out.velocity, out.acceleration = q.tolist(), qd.tolist(), qdd.tolist()
             self.publisher.publish(out)
         self.get_logger().info(f'lockstep: {matched} subscriber(s) now, the clock still at '
                                f't = {self.window_at * 1e-9:.3f} s: its {len(self.window)} '
@@ -159,18 +161,23 @@ class ReferenceGenerator(ManagedNode):
             if self.last is None:
                 return
             q, qd, qdd = self.last, ZERO, ZERO
-        out = self.out
         stamp = self.schedule.stamp_ns(k)
-        set_stamp(out.header.stamp, stamp)
-        position, velocity, acceleration = q.tolist(), qd.tolist(), qdd.tolist()
-        out.position, out.velocity, out.acceleration = position, velocity, acceleration
-        self.publisher.publish(out)
+        # a hosted controller takes the arrays; the message is built for anyone else
+        publish_values(self.publisher, (stamp, self.names, q, qd, qdd),
+                       lambda: self.message(stamp, q, qd, qdd))
         if self.window is not None:
             now = self.ros_now()
             if now != self.window_at:
                 self.window.clear()
                 self.window_at, self.window_matched = now, self.matched()
-            self.window.append((stamp, position, velocity, acceleration))
+            self.window.append((stamp, q, qd, qdd))
+
+    def message(self, stamp: int, q, qd, qdd) -> JointSetpoint:
+        """The setpoint message of one tick (the one message object, filled again)."""
+        out = self.out
+        set_stamp(out.header.stamp, stamp)
+        out.position, out.velocity, out.acceleration = q.tolist(), qd.tolist(), qdd.tolist()
+        return out
 
 
 def main(args=None) -> int:

@@ -89,7 +89,8 @@ class StatePublisher(ManagedNode):
                                             if j.index is None] + self._base())
         self.description_pub = self.create_publisher(String, 'robot_description', LATCHED_QOS)
         self.urdf = String(data=urdf)
-        self.create_subscription(JointState, 'joint_states', self.on_state, STREAM_QOS)
+        self.create_subscription(JointState, 'joint_states', self.on_state,
+                                 STREAM_QOS).values_callback = self.on_state_values
         say_what_is_missing(self, ['joint_states'])
         self.create_timer(1.0 / rate, self.on_timer)
         self.get_logger().info(f'/tf at {rate:g} Hz from joint_states; robot_description '
@@ -119,13 +120,21 @@ class StatePublisher(ManagedNode):
         self.description_pub.publish(self.urdf)
 
     def on_state(self, msg: JointState) -> None:
+        self.take_state(stamp_ns(msg.header.stamp),
+                        lambda: self.reader.read(msg.name, msg.position)[0])
+
+    def on_state_values(self, stamp: int, names: tuple, q, qd, effort) -> None:
+        """A hosted simulator's joint state, as arrays (runtime.intra_process)."""
+        self.take_state(stamp, lambda: self.reader.read_values(names, (q,), ('position',))[0])
+
+    def take_state(self, stamp: int, read) -> None:
         try:
-            q, _ = self.reader.read(msg.name, msg.position)
+            q = read()
         except InputError as error:
             self.dropped += 1
             self.log.warning('drop', f'joint state dropped ({self.dropped} so far): {error}')
             return
-        self.latest = (stamp_ns(msg.header.stamp), q)
+        self.latest = (stamp, q)
 
     def on_timer(self) -> None:
         if not self.active or self.latest is None or self.latest[0] == self.published_stamp:

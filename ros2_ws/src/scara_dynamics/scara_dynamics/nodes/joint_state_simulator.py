@@ -78,7 +78,7 @@ from scara_interfaces.srv import StepSimulation
 from scara_runtime.clock_setter import set_from_clock
 from scara_runtime.diagnostics import Diagnostics, RateStats
 from scara_runtime.input_wait import say_what_is_missing
-from scara_runtime.intra_process import local_subscriptions
+from scara_runtime.intra_process import local_subscriptions, publish_values
 from scara_runtime.lifecycle import ManagedNode
 from scara_runtime.messages.checks import InputError
 from scara_runtime.messages.joint_state import JointStateReader, read_setpoint
@@ -166,6 +166,8 @@ class JointStateSimulator(ManagedNode):
         self.out = JointState()
         self.out.name = list(self.description.joint_names)
         self.out.header.frame_id = ''
+        self.names = tuple(self.description.joint_names)  # (publish_values)
+        self.last_state = None  # (stamp ns, q, qd, effort) of the last tick published
         self.publisher = self.create_publisher(JointState, 'joint_states', PUBLISH_QOS)
         self.command_topic = self.resolve_topic_name('effort_command')
         if recorder:
@@ -174,7 +176,7 @@ class JointStateSimulator(ManagedNode):
                 self.command_topic, self.resolve_topic_name('controller_state')])
         if mode == 'dynamic':
             self.create_subscription(Float64MultiArray, 'effort_command', self.on_command,
-                                     STREAM_QOS)
+                                     STREAM_QOS).values_callback = self.on_command_values
         else:
             self.create_subscription(JointSetpoint, 'reference', self.on_setpoint, STREAM_QOS)
         say_what_is_missing(self, ['effort_command' if mode == 'dynamic' else 'reference'])
@@ -264,7 +266,7 @@ class JointStateSimulator(ManagedNode):
         if self.schedule.k > 0:  # a node started since has never seen them: again
             if self.clock_pub is not None:
                 self.clock_pub.publish(self.clock_msg)
-            self.publisher.publish(self.out)
+            self.publisher.publish(self.state_message())
 
     def on_tick_error(self, error: Exception) -> None:
         if self.context.ok():  # a publish racing shutdown fails harmlessly
@@ -333,8 +335,16 @@ class JointStateSimulator(ManagedNode):
                              '(a cut link\'s backlog: computed for a state long gone; '
                              f'{self.ages.refused} ignored so far)')
             return
+        self.take_command(msg.data)
+
+    def on_command_values(self, effort) -> None:
+        """A hosted controller's effort_command, as an array (runtime.intra_process:
+        nothing is late in-process)."""
+        self.take_command(effort)
+
+    def take_command(self, effort) -> None:
         try:
-            self.loop.on_command(msg.data, self.received_ns())
+            self.loop.on_command(effort, self.received_ns())
         except InputError as error:
             self.drop(f'effort_command dropped: {error}')
             return
@@ -374,14 +384,21 @@ class JointStateSimulator(ManagedNode):
             self.log.error('step', 'simulation step went non-finite: state kept')
         if tick.stream:
             self.on_stream(tick, stamp)
-        out = self.out
-        set_stamp(out.header.stamp, stamp)
         q, qd, effort = self.noise.measure(tick) if self.noise.enabled else (
             tick.q, tick.qd, tick.effort)
+        self.last_state = (stamp, q, qd, effort)
+        # a hosted controller takes the arrays; the message is built for anyone else
+        publish_values(self.publisher, (stamp, self.names, q, qd, effort), self.state_message)
+
+    def state_message(self) -> JointState:
+        """The last tick's joint state message (the one message object, filled again)."""
+        stamp, q, qd, effort = self.last_state
+        out = self.out
+        set_stamp(out.header.stamp, stamp)
         out.position = q.tolist()
         out.velocity = qd.tolist()
         out.effort = effort.tolist()
-        self.publisher.publish(out)
+        return out
 
     def on_stream(self, tick, stamp: int) -> None:
         """Said once when the effort_command stream is lost, once when it is back."""

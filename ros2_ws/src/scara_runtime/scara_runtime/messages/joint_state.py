@@ -57,6 +57,23 @@ class JointStateReader:
             return q, None
         return q, mapped_field(velocity, order, count, 'velocity')
 
+    def read_values(self, names: tuple, arrays, what: tuple[str, ...]) -> list[np.ndarray]:
+        """A hosted publisher's values (runtime.intra_process.publish_values: ``names``
+        and the fields' arrays, ``what`` naming them) in joint order, checked as the
+        message would be: the arrays themselves when the order is the robot's (they are
+        handed over, never modified), InputError or NonFiniteInput otherwise."""
+        order = self.order(names)
+        count = len(names)
+        out = []
+        for values, name in zip(arrays, what):
+            if len(values) != count:
+                raise InputError(f'{name} has {len(values)} values for {count} names')
+            listed = values.tolist()
+            if not all(map(math.isfinite, listed)):  # (as mapped_field: cheaper than numpy's)
+                raise NonFiniteInput(f'{name} {listed} is not finite')
+            out.append(values if order is None else values[order])
+        return out
+
 
 def mapped_field(values, order, count: int, what: str) -> np.ndarray:
     """One array field of a message with ``count`` names, put in joint order by ``order``
