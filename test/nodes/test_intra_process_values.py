@@ -47,6 +47,30 @@ def hosted():
         rclpy.shutdown(context=outside)
 
 
+def matched_outside(publisher, context, name: str) -> tuple:
+    """A subscriber of ``publisher``'s topic in another participant, once matched: its node
+    and the list its messages go to (for ``spin_until_heard``)."""
+    heard = []
+    node = rclpy.create_node(name, context=context)
+    node.create_subscription(Float64MultiArray, publisher.topic_name, heard.append, QOS)
+    deadline = time.monotonic() + 20.0
+    while publisher.get_subscription_count() == 0:
+        assert time.monotonic() < deadline, 'the outside subscriber never matched'
+        time.sleep(0.05)
+    return node, heard
+
+
+def spin_until_heard(outside: tuple) -> list:
+    node, heard = outside
+    executor = rclpy.executors.SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    deadline = time.monotonic() + 20.0
+    while not heard:
+        assert time.monotonic() < deadline, 'the message never reached the outside subscriber'
+        executor.spin_once(timeout_sec=0.1)
+    return [list(m.data) for m in heard]
+
+
 def test_values_go_as_they_are_and_the_message_only_to_those_who_need_it(hosted):
     context, outside = hosted
     publishing = rclpy.create_node('values_publisher', context=context)
@@ -89,44 +113,20 @@ def test_values_go_as_they_are_and_the_message_only_to_those_who_need_it(hosted)
     intra_process.detach_raw(ALONE, take_raw)
 
     # a subscriber in another participant: once matched, each publish is built for it
-    heard = []
-    late = rclpy.create_node('values_outside', context=outside)
-    late.create_subscription(Float64MultiArray, ALONE, heard.append, QOS)
-    deadline = time.monotonic() + 20.0
-    while alone.get_subscription_count() == 0:
-        assert time.monotonic() < deadline, 'the outside subscriber never matched'
-        time.sleep(0.05)
+    listener = matched_outside(alone, outside, 'values_outside')
     third = np.array([9.0, 10.0, 11.0, 12.0])
     intra_process.publish_values(alone, (third,), built(third))
     assert built.calls == 3 and values[ALONE][-1] is third
-    executor = rclpy.executors.SingleThreadedExecutor(context=outside)
-    executor.add_node(late)
-    deadline = time.monotonic() + 20.0
-    while not heard:
-        assert time.monotonic() < deadline, 'the message never reached the outside subscriber'
-        executor.spin_once(timeout_sec=0.1)
-    assert list(heard[0].data) == [9.0, 10.0, 11.0, 12.0]
+    assert spin_until_heard(listener) == [[9.0, 10.0, 11.0, 12.0]]
 
 
 def test_a_publisher_without_a_fan_out_publishes_the_built_message(hosted):
     context, outside = hosted
     node = rclpy.create_node('values_unhosted', context=context)
     publisher = node.create_publisher(Float64MultiArray, ALONE, QOS)  # never connected
-    heard = []
-    late = rclpy.create_node('values_unhosted_outside', context=outside)
-    late.create_subscription(Float64MultiArray, ALONE, heard.append, QOS)
-    deadline = time.monotonic() + 20.0
-    while publisher.get_subscription_count() == 0:
-        assert time.monotonic() < deadline, 'the outside subscriber never matched'
-        time.sleep(0.05)
+    listener = matched_outside(publisher, outside, 'values_unhosted_outside')
     built = Built()
     data = np.array([0.5, 0.25, 0.125, 0.0625])
     intra_process.publish_values(publisher, (data,), built(data))
     assert built.calls == 1
-    executor = rclpy.executors.SingleThreadedExecutor(context=outside)
-    executor.add_node(late)
-    deadline = time.monotonic() + 20.0
-    while not heard:
-        assert time.monotonic() < deadline, 'the message never reached the outside subscriber'
-        executor.spin_once(timeout_sec=0.1)
-    assert list(heard[0].data) == [0.5, 0.25, 0.125, 0.0625]
+    assert spin_until_heard(listener) == [[0.5, 0.25, 0.125, 0.0625]]
