@@ -49,7 +49,7 @@ def hosted():
 
 def matched_outside(publisher, context, name: str) -> tuple:
     """A subscriber of ``publisher``'s topic in another participant, once matched: its node
-    and the list its messages go to (for ``spin_until_heard``)."""
+    and the list its messages go to (for ``heard_outside``)."""
     heard = []
     node = rclpy.create_node(name, context=context)
     node.create_subscription(Float64MultiArray, publisher.topic_name, heard.append, QOS)
@@ -60,15 +60,21 @@ def matched_outside(publisher, context, name: str) -> tuple:
     return node, heard
 
 
-def spin_until_heard(outside: tuple) -> list:
+def heard_outside(outside: tuple, publish) -> tuple[int, list]:
+    """``publish()`` every 0.1 s until the outside subscriber hears one (the writer can match
+    the reader before the reader matches it, and a first message is then lost): how many
+    were published, and what was heard."""
     node, heard = outside
     executor = rclpy.executors.SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
+    published = 0
     deadline = time.monotonic() + 20.0
     while not heard:
-        assert time.monotonic() < deadline, 'the message never reached the outside subscriber'
+        assert time.monotonic() < deadline, 'no message reached the outside subscriber'
+        publish()
+        published += 1
         executor.spin_once(timeout_sec=0.1)
-    return [list(m.data) for m in heard]
+    return published, [list(m.data) for m in heard]
 
 
 def test_values_go_as_they_are_and_the_message_only_to_those_who_need_it(hosted):
@@ -115,9 +121,10 @@ def test_values_go_as_they_are_and_the_message_only_to_those_who_need_it(hosted)
     # a subscriber in another participant: once matched, each publish is built for it
     listener = matched_outside(alone, outside, 'values_outside')
     third = np.array([9.0, 10.0, 11.0, 12.0])
-    intra_process.publish_values(alone, (third,), built(third))
-    assert built.calls == 3 and values[ALONE][-1] is third
-    assert spin_until_heard(listener) == [[9.0, 10.0, 11.0, 12.0]]
+    published, got = heard_outside(
+        listener, lambda: intra_process.publish_values(alone, (third,), built(third)))
+    assert built.calls == 2 + published and values[ALONE][-1] is third
+    assert got[0] == [9.0, 10.0, 11.0, 12.0]
 
 
 def test_a_publisher_without_a_fan_out_publishes_the_built_message(hosted):
@@ -127,6 +134,6 @@ def test_a_publisher_without_a_fan_out_publishes_the_built_message(hosted):
     listener = matched_outside(publisher, outside, 'values_unhosted_outside')
     built = Built()
     data = np.array([0.5, 0.25, 0.125, 0.0625])
-    intra_process.publish_values(publisher, (data,), built(data))
-    assert built.calls == 1
-    assert spin_until_heard(listener) == [[0.5, 0.25, 0.125, 0.0625]]
+    published, got = heard_outside(
+        listener, lambda: intra_process.publish_values(publisher, (data,), built(data)))
+    assert built.calls == published and got[0] == [0.5, 0.25, 0.125, 0.0625]

@@ -18,8 +18,11 @@ from std_msgs.msg import Float64MultiArray
 
 pytestmark = pytest.mark.ros
 # lockstep: the simulator's ticks wait for the hosted controller, so every tick is there to
-# be heard, whatever the machine's speed
-LOCKSTEP = ('-p', 'use_sim_time:=true', '-p', 'clock.publish:=true', '-p', 'lockstep:=true')
+# be heard, whatever the machine's speed; at half real time, so that a stall of this test's
+# process must last 0.2 s before its reader falls past the publishers' history of 100
+# messages (PUBLISH_QOS: a loaded CI run at real time once lost 104 ticks so)
+LOCKSTEP = ('-p', 'use_sim_time:=true', '-p', 'clock.publish:=true', '-p', 'lockstep:=true',
+            '-p', 'clock.real_time_factor:=0.5')
 
 
 def test_a_subscriber_outside_that_comes_later_hears_every_tick_from_then_on(
