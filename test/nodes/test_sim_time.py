@@ -52,7 +52,9 @@ def test_clock_ticks_from_the_origin_and_stamps_every_joint_state(clocked):
     clocks = {stamp_ns(m.clock) for _, m in rx.messages('/clock')}
     # simulated time: multiples of 1 ms counted from 0, not the wall clock (1.8e18 ns now)
     assert all(s % PERIOD == 0 for s in states) and max(states) < 3600 * 10 ** 9, states[:5]
-    assert np.all(np.diff(states) == PERIOD), 'a gap or a repeat in the simulated stamps'
+    # every tick, in order, past the first ten heard, which the reliable match may still be
+    # completing for (a loaded run once missed two of them: 3.011 and 3.012 s)
+    assert np.all(np.diff(states[10:]) == PERIOD), 'a gap or a repeat in the simulated stamps'
     # each joint state's time was on /clock (published before it, in the same tick), from
     # when this capture's /clock subscription had matched (discovery: after joint_states')
     assert len(clocks) > 100 and {s for s in states[:-1] if s >= min(clocks)} <= clocks
