@@ -69,7 +69,7 @@ from scara_runtime.lifecycle import ManagedNode
 from scara_runtime.messages.checks import InputError, NonFiniteInput
 from scara_runtime.messages.joint_state import (JointStateReader, read_setpoint,
                                                 read_trajectory_point)
-from scara_runtime.messages.stamps import copy_stamp, set_stamp, stamp_ns
+from scara_runtime.messages.stamps import set_stamp, stamp_ns
 from scara_runtime.parameters import LiveSettings, declare
 from scara_runtime.qos import ANSWERED_QOS, PUBLISH_QOS, STREAM_QOS
 from scara_runtime.startup import run
@@ -89,10 +89,10 @@ from .controller_health import ControllerHealth
 from .follow_joint_trajectory import FollowJointTrajectoryAction
 
 _ZEROS = [0.0] * 4
+_FALSES = [False] * 4
 #: The fields a hosted publisher's values stand for (the messages' names, for the errors).
 SETPOINT_FIELDS = ('position', 'velocity', 'acceleration')
 STATE_FIELDS = ('position', 'velocity')
-_FALSES = [False] * 4
 
 
 class ComputedTorqueController(ManagedNode):
@@ -350,19 +350,16 @@ class ComputedTorqueController(ManagedNode):
 
     # -- outputs --------------------------------------------------------------------------
 
-    def publish(self, step: ControlStep, stamp=None) -> None:
-        """effort_command and controller_state of one step (stamped with the joint state's
-        ``stamp`` when it answers one), and the log line of a change of mode."""
+    def publish(self, step: ControlStep) -> None:
+        """effort_command and controller_state of one step (stamped with the step's stamp:
+        the joint state's when it answers one), and the log line of a change of mode."""
         effort = step.effort
         publish_values(self.effort_pub, (effort,), lambda: self.effort_message(effort))
         if not listened(self.state_pub):  # nobody hears it (a cell in one container): its
             self.said_transition(step)    # ten arrays are not built, the log still says
             return
         s = self.state_msg
-        if stamp is None:
-            set_stamp(s.header.stamp, step.stamp_ns)
-        else:
-            copy_stamp(s.header.stamp, stamp)
+        set_stamp(s.header.stamp, step.stamp_ns)
         setpoint, out = step.setpoint, step.output
         s.reference = setpoint.position.tolist()
         s.reference_velocity = setpoint.velocity.tolist()
