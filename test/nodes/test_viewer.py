@@ -183,7 +183,8 @@ def test_diagnostics_say_the_scene_is_drawn_and_a_dead_page_server_is_an_error(
         received = [int(v['joint states received in the period']) for v in drawing]
         assert max(received) > 100 and min(received) > 0, received
         assert drawing[-1]['page'] == f'http://127.0.0.1:{PORT + 1}/static/'
-        server = subprocess.run(['pgrep', '-P', str(viewer.process.pid), '-f', 'serve-meshcat'],
+        server = subprocess.run(['pgrep', '-P', str(viewer.process.pid), '-f',
+                                 'scara_viz.meshcat_server'],
                                 capture_output=True, text=True).stdout.split()
         assert len(server) == 1, server
         seen = len(reports())
@@ -226,13 +227,24 @@ def test_a_killed_viewer_leaves_no_page_server_behind(start_node):
 
 
 def test_launch_with_view_and_foxglove_prints_both_urls(tmp_path):
-    # 20 s: on one core, beside the 1 kHz loop, the viewer said its URL after 6.8 s when
-    # launched alone, and had not after 8 s in a run of the whole test suite
-    result = subprocess.run([str(ROOT / 'scripts' / 'launch.sh'), '--view', '--foxglove',
-                             '--duration', '20', '--log-dir', str(tmp_path)],
-                            capture_output=True, text=True, timeout=120)
-    assert result.returncode == 0, result.stdout + result.stderr
-    assert '[launch] the arm live: http://127.0.0.1:7000/static/' in result.stdout, (
-        result.stdout)
-    assert '[launch] Foxglove: open a connection to ws://127.0.0.1:8765' in result.stdout
+    # stopped (SIGINT, as Ctrl-C) once both URLs are out; up to 60 s for them: on one core,
+    # beside the 1 kHz loop, the viewer said its URL after 6.8 s when launched alone
+    viewer = '[launch] the arm live: http://127.0.0.1:7000/static/'
+    foxglove = '[launch] Foxglove: open a connection to ws://127.0.0.1:8765'
+    out = tmp_path / 'launch.out'
+    with open(out, 'w') as log:
+        launch = subprocess.Popen([str(ROOT / 'scripts' / 'launch.sh'), '--view', '--foxglove',
+                                   '--log-dir', str(tmp_path / 'logs')],
+                                  stdout=log, stderr=subprocess.STDOUT)
+    try:
+        deadline = time.monotonic() + 60.0
+        while not (viewer in out.read_text() and foxglove in out.read_text()):
+            assert launch.poll() is None and time.monotonic() < deadline, out.read_text()
+            time.sleep(0.2)
+        launch.send_signal(signal.SIGINT)
+        assert launch.wait(60) == 0, out.read_text()
+    finally:
+        if launch.poll() is None:
+            launch.kill()
+            launch.wait()
     assert not listening(7000) and not listening(8765)  # their servers stopped with them

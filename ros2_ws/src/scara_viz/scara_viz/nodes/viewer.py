@@ -10,7 +10,7 @@ http://127.0.0.1:7000/static/); the viewer prints the URL. meshcat 0.3.2's own
 server listens on every interface whatever it prints: this one serves meshcat's
 page from a server process of the viewer's, bound to ``host`` only (127.0.0.1 by
 default, a warning for anything else), and stopped with the viewer (killed, the
-viewer leaves it orphaned: it sees that and exits within ORPHAN_POLL_S). Every
+viewer leaves it orphaned: it sees that and exits, scara_viz.meshcat_server). Every
 parameter is read-only. On /diagnostics (``viewer: scene``, each
 ``diagnostics.period``): the joint states received and dropped and the scene updates
 drawn in the period, with the time each took (WARN when a state was dropped, or none
@@ -24,7 +24,6 @@ camera frames every arm drawn.
 """
 from __future__ import annotations
 
-import os
 import subprocess
 import sys
 import time
@@ -57,39 +56,6 @@ GHOST_RGBA = [0.35, 0.6, 1.0, 0.35]
 #: How long a scene update waits for the page's server (meshcat's REQ socket would wait
 #: for ever on a dead one).
 SERVER_TIMEOUT_MS = 1000
-#: How often (s) the page's server looks whether its viewer is still there.
-ORPHAN_POLL_S = 0.5
-
-
-def serve_meshcat(host: str, port: int) -> None:
-    """Run meshcat's ZMQ/web bridge with its web server bound to ``host`` only, until the
-    viewer that started it is gone (killed, or stopped before it could stop this)."""
-    import threading
-
-    from meshcat.servers.zmqserver import ZMQWebSocketBridge
-
-    parent = os.getppid()
-
-    def orphaned() -> None:  # an orphan is adopted by another process: its parent changes
-        while os.getppid() == parent:
-            time.sleep(ORPHAN_POLL_S)
-        os._exit(0)
-    threading.Thread(target=orphaned, daemon=True).start()
-
-    class LoopbackBridge(ZMQWebSocketBridge):
-        def make_app(self):
-            app = super().make_app()
-            listen = app.listen
-            app.listen = lambda p, **kw: listen(p, address=self.host, **kw)
-            return app
-
-    bridge = LoopbackBridge(host=host, port=port)
-    print(f'zmq_url={bridge.zmq_url}', flush=True)
-    print(f'web_url={bridge.web_url}', flush=True)
-    try:
-        bridge.run()
-    except KeyboardInterrupt:
-        pass
 
 
 class Page:
@@ -178,8 +144,8 @@ class Viewer(Node):
 
     def _start_server(self, host: str, port: int):
         server = subprocess.Popen(
-            [sys.executable, '-u', '-m', 'scara_viz.nodes.viewer', '--serve-meshcat',
-             host, str(port)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+            [sys.executable, '-u', '-m', 'scara_viz.meshcat_server', host, str(port)],
+            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         found = {}
         deadline = time.monotonic() + 20.0
         while len(found) < 2:
@@ -293,10 +259,6 @@ class Viewer(Node):
 
 
 def main(args=None) -> int:
-    argv = sys.argv if args is None else args
-    if argv[1:2] == ['--serve-meshcat']:
-        serve_meshcat(argv[2], int(argv[3]))
-        return 0
     return run(Viewer, args)
 
 
