@@ -363,13 +363,14 @@ def test_the_processes_deployment_serves_the_action_too(ros_client, start_node):
     client = action_client(ros_client, FollowJointTrajectory,
                            '/fjt_processes/computed_torque_controller/follow_joint_trajectory',
                            PROBE)
-    goal = goal_of([point(t, q) for t, q in WAYPOINTS[:2]], goal_tolerance=tolerances(1e-3),
+    # one point: what this deployment adds is the action's way over DDS, not the path
+    goal = goal_of([point(t, q) for t, q in WAYPOINTS[:1]], goal_tolerance=tolerances(1e-3),
                    goal_time_tolerance=Duration(sec=2))
     sent = client.send_goal_async(goal)
     spin_until(executor, sent.done, 10.0, 'no goal response')
     result = sent.result().get_result_async()
-    # (lockstep over DDS, three processes a tick, on a loaded machine: a few times slower
-    # than real time, once more than 20 s of wall time for the trajectory's seconds)
+    # (lockstep over DDS, three processes a tick, on a loaded machine: up to twenty times
+    # slower than real time, 48 s of wall time for a 2 s goal in a run of the suite)
     spin_until(executor, result.done, 90.0, 'no result')
     assert result.result().status == SUCCEEDED, result.result().result.error_string
 
