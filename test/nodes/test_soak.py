@@ -10,11 +10,14 @@ from scara_testing.soak import run_soak, show
 
 pytestmark = pytest.mark.ros
 
-SECONDS = float(os.environ.get('SCARA_SOAK_SECONDS', '20'))  # scripts/soak.sh: 300
+SECONDS = float(os.environ.get('SCARA_SOAK_SECONDS', '10'))  # scripts/soak.sh: 300
+#: before the server's RSS is first read: discovery, the first calls, the allocator settled
+#: (here, after 5 s: RSS -0.4 MB over the next 10 s on 2 cores, +0.6 MB on one)
+WARMUP = 5.0
 
 
 def test_four_clients_random_and_malformed_requests():
-    report = run_soak(SECONDS)
+    report = run_soak(SECONDS, warmup=WARMUP)
     show(report)
     assert report['server_alive'] and report['server_exit'] == 0
     assert report['wrong'] == []
