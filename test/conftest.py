@@ -26,15 +26,17 @@ if os.environ.get('PYTEST_XDIST_WORKER', '').startswith('gw'):
 
 pytest_plugins = ['scara_testing.ros']
 
-#: The longest files (a minute or more each), run first: scripts/test.sh runs the files on
+#: The longest files (15 s or more each), run first: scripts/test.sh runs the files on
 #: pytest-xdist workers (--dist loadfile hands them out in this order), so no worker is left
 #: with a long file at the end while the others idle. Measured on 2 workers (--durations).
-LONGEST_FIRST = ('test_launch.py', 'test_hosts.py', 'test_cell_launch.py', 'test_bag_player.py',
-                 'test_recorder.py', 'test_other_arms.py', 'test_closed_loop.py',
-                 'test_identification_loop.py', 'test_lifecycle.py',
-                 'test_other_arm_scripts.py', 'test_lockstep_runs.py', 'test_viewer.py',
-                 'test_soak.py', 'test_diagnostics.py', 'test_replay.py', 'test_cell_view.py',
-                 'test_verify.py', 'test_colcon_test.py')
+LONGEST_FIRST = ('test_launch.py', 'test_hosts.py', 'test_closed_loop.py',
+                 'test_follow_joint_trajectory.py', 'test_other_arms.py', 'test_bag_player.py',
+                 'test_cell_launch.py', 'test_bad_inputs.py', 'test_lifecycle.py',
+                 'test_identification_loop.py', 'test_recorder.py', 'test_other_arm_scripts.py',
+                 'test_lockstep_runs.py', 'test_generated_dynamics.py', 'test_replay.py',
+                 'test_viewer.py', 'test_diagnostics.py', 'test_recorder_options.py',
+                 'test_verify.py', 'test_soak.py', 'test_foxglove_bridge.py',
+                 'test_cell_view.py')
 
 
 def pytest_collection_modifyitems(session, config, items):
