@@ -1,4 +1,4 @@
-"""viewer: the arm live in the browser, with Pinocchio's Meshcat visualizer.
+"""viewer: the arm live in the browser, on a Meshcat page.
 
     ros2 run scara_viz viewer --ros-args --params-file config/scara.yaml -r __ns:=/scara
 
@@ -31,8 +31,6 @@ import time
 import meshcat
 import meshcat.geometry as g
 import numpy as np
-import pinocchio as pin
-from pinocchio.visualize import MeshcatVisualizer
 from rclpy.node import Node
 from scara_description.core.urdf import urdf_text
 from scara_description.robot_parameters import declare_robot
@@ -49,6 +47,7 @@ from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 import zmq
 
+from ..core.arm_scene import ArmScene
 from ..core.camera import base_to_world, frame_points, world_points
 from ..core.parameters import VIEWER
 
@@ -164,18 +163,11 @@ class Viewer(Node):
         """The arm (root NAME/scara in a cell, scara alone), its ghost and its trail,
         placed in the page's world (the seed alone: its +y0 up, Meshcat's z up)."""
         urdf = urdf_text(self.description)
-        model = pin.buildModelFromXML(urdf)
-        visual = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.VISUAL)
-        collision = pin.buildGeomFromUrdfString(model, urdf, pin.GeometryType.COLLISION)
         window = self.page.window
         self.page_lost = ''  # why the page no longer updates, once it does not
         roots = tuple(self.prefix + name for name in ('scara', 'reference', 'trail'))
-        self.arm = MeshcatVisualizer(model, collision, visual)
-        self.arm.initViewer(viewer=window)
-        self.arm.loadViewerModel(rootNodeName=roots[0])
-        self.ghost = MeshcatVisualizer(model, collision, visual)
-        self.ghost.initViewer(viewer=window)
-        self.ghost.loadViewerModel(rootNodeName=roots[1], color=GHOST_RGBA)
+        self.arm = ArmScene(window, urdf, roots[0])
+        self.ghost = ArmScene(window, urdf, roots[1], rgba=GHOST_RGBA)
         self.window = window
         self.trail_root = roots[2]
         self.page.add(roots, placement, world_points(self.model, placement))
