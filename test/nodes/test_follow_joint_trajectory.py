@@ -354,11 +354,12 @@ def test_the_processes_deployment_serves_the_action_too(ros_client, start_node):
     # the controller in a process of its own, on the suite's executor as in the container;
     # in lockstep on the simulator's /clock, as the container above (a loaded machine's
     # stall of one process only slows the simulation)
+    nodes = []
     for name in ('reference_generator', 'joint_state_simulator', 'computed_torque_controller'):
         clocked = ('-p', 'clock.publish:=true', '-p', 'lockstep:=true') \
             if name == 'joint_state_simulator' else ()
-        start_node(PACKAGE_OF[name], name, '-p', 'use_sim_time:=true', *clocked,
-                   namespace='/fjt_processes')
+        nodes.append(start_node(PACKAGE_OF[name], name, '-p', 'use_sim_time:=true', *clocked,
+                                namespace='/fjt_processes'))
     node, executor = ros_client
     client = action_client(ros_client, FollowJointTrajectory,
                            '/fjt_processes/computed_torque_controller/follow_joint_trajectory',
@@ -373,6 +374,10 @@ def test_the_processes_deployment_serves_the_action_too(ros_client, start_node):
     # slower than real time, 48 s of wall time for a 2 s goal in a run of the suite)
     spin_until(executor, result.done, 90.0, 'no result')
     assert result.result().status == SUCCEEDED, result.result().result.error_string
+    # stopped now, not at the module's end: three processes in lockstep over DDS are most of
+    # a core, which the module's last tests do not need
+    for node in nodes:
+        assert node.stop() == 0, node.output()[-6000:]
 
 
 CALL = [str(p) for p in (pathlib.Path(__file__).resolve().parents[2] / 'scripts' / 'call.sh',)]
