@@ -305,3 +305,18 @@ def test_the_reader_leaves_to_rclpy_what_it_does_not_read():
     from sensor_msgs.msg import Imu
 
     assert reader(Imu) is None and reader(DiagnosticArray) is None
+
+
+def test_the_two_hosts_reader_takes_a_controller_states_stamp_from_rmws_bytes(ros_client):
+    """scara_testing.two_hosts reads only the stamp of each bagged controller_state, by
+    hand from its CDR: the stamp rclpy reads from rmw's own bytes of random messages."""
+    from rclpy.serialization import deserialize_message
+    from scara_interfaces.msg import ControllerState
+    from scara_testing.two_hosts import _stamp_only, stamp_ns
+
+    node, executor = ros_client
+    rng = random.Random(11)
+    messages = [_controller_state(rng) for _ in range(40)]
+    for data, msg in zip(_rmw_bytes(node, executor, messages), messages):
+        assert stamp_ns(_stamp_only(data)) == stamp_ns(deserialize_message(
+            data, ControllerState)) == stamp_ns(msg)

@@ -19,7 +19,9 @@ from __future__ import annotations
 import os
 import pathlib
 import signal
+import struct
 import subprocess
+import types
 
 import numpy as np
 
@@ -115,22 +117,41 @@ class TwoHosts:
                            timeout=10)
 
 
+class Stamped:
+    """A message of which only the header's stamp is read (``header.stamp.sec`` and
+    ``.nanosec``, as ``stamp_ns`` reads them)."""
+
+    __slots__ = ('header',)
+
+    def __init__(self, sec: int, nanosec: int) -> None:
+        self.header = types.SimpleNamespace(stamp=types.SimpleNamespace(sec=sec,
+                                                                        nanosec=nanosec))
+
+
+def _stamp_only(data: bytes) -> Stamped:
+    """The header stamp of a message that starts with a std_msgs/Header, read by hand from
+    its CDR: the 4-byte encapsulation header, then builtin_interfaces/Time's int32 sec and
+    uint32 nanosec (rclpy's whole ControllerState is ~40 us here, this ~1)."""
+    return Stamped(*struct.unpack_from('<iI', data, 4))
+
+
 def read_bag(directory: pathlib.Path) -> dict:
-    """topic: [(log time ns, message)] of the bag's joint states, references and
-    controller states."""
+    """topic: [(log time ns, message)] of the bag's joint states and references, and of its
+    controller states with only their stamps read (all the tests ask of them)."""
     from mcap.reader import make_reader
     from rclpy.serialization import deserialize_message
-    from scara_interfaces.msg import ControllerState, JointSetpoint
+    from scara_interfaces.msg import JointSetpoint
     from sensor_msgs.msg import JointState
 
-    types = {'/scara/joint_states': JointState, '/scara/reference': JointSetpoint,
-             '/scara/controller_state': ControllerState}
-    found = {topic: [] for topic in types}
+    decode = {'/scara/joint_states': lambda data: deserialize_message(data, JointState),
+              '/scara/reference': lambda data: deserialize_message(data, JointSetpoint),
+              '/scara/controller_state': _stamp_only}
+    found = {topic: [] for topic in decode}
     for path in sorted(directory.glob('*.mcap')):
         with open(path, 'rb') as stream:
-            for _, channel, message in make_reader(stream).iter_messages(topics=list(types)):
-                found[channel.topic].append(
-                    (message.log_time, deserialize_message(message.data, types[channel.topic])))
+            for _, channel, message in make_reader(stream).iter_messages(topics=list(decode)):
+                found[channel.topic].append((message.log_time,
+                                             decode[channel.topic](message.data)))
     return found
 
 
