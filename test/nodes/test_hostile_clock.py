@@ -79,14 +79,18 @@ def hostile(ros_client, start_node, capture):
                            namespace='/reference_under_test')
     clock = HostileClock(ros_client, capture)
     # discovery completes on each side in its own time (an answer can be lost while the
-    # controller's side has not matched this capture yet): repeat until answered, tracking
+    # controller's side has not matched this capture yet, and the reference writes to DDS
+    # only once its side has matched the capture): step the clock until the controller
+    # answers tracking and a setpoint of the reference has come in
     deadline = time.monotonic() + 30.0
     for k in range(10_000):
-        assert time.monotonic() < deadline, 'the controller never tracked on this clock'
+        assert time.monotonic() < deadline, \
+            'the controller never tracked on this clock, or the reference never was heard'
         clock.step(100 * S + k * 1_000_000, wait=False)
         time.sleep(0.05)
         answers = clock.out.messages('/hostile/controller_state')
-        if answers and answers[-1][1].mode == ControllerState.MODE_TRACKING:
+        if (answers and answers[-1][1].mode == ControllerState.MODE_TRACKING
+                and clock.references.count('/reference_under_test/reference')):
             break
     return clock, controller, reference
 
@@ -120,7 +124,8 @@ def test_the_reference_restarts_its_schedule_where_the_clock_went_back(hostile):
     def until(condition, what):  # (delivery takes its time on a loaded machine)
         deadline = time.monotonic() + 10.0
         while not condition():
-            assert time.monotonic() < deadline, what
+            assert time.monotonic() < deadline, f'{what}: {seconds()[-5:]}\n' + \
+                reference.output()[-2000:]
             time.sleep(0.02)
     clock.at(200 * S)
     clock.at(200 * S + 50_000_000)
