@@ -4,15 +4,18 @@ For N = 1, 2, 4 and 8 seed arms (a cell file of N seeds, arm1 ... armN), one
 scara_container ``--cell`` hosts each arm's reference, simulator, controller and state
 publisher:
 - on the wall clock at 1 kHz, ``seconds`` with an observer taking every arm's
-  controller_state (with its DDS source time): the container's CPU; the answers lost
+  controller_state (with its DDS source time): the container's CPU observed; the answers lost
   (ticks of the 1 ms grid, between the window's first and last, without a
   controller_state of that arm); the reaction, from a tick's stamp (its place on the
   wall clock's grid) to its answer written (the controller_state's source time), p99
   over every arm (the arms of a tick run one after the other: the last one's waits for
-  the others);
+  the others); then, the observer gone, ``seconds`` more: the container's CPU, the cell's
+  own (its controller_state, heard by nobody, is neither built nor written to DDS; the
+  observer's DDS reader made each arm write it at 1 kHz);
 - in lockstep as fast as it goes (the cell's one clock), ``seconds / 2`` with an
   observer on /clock only: simulated seconds per wall second.
-The marginal cost of an arm is (CPU(N) - CPU(1)) / (N - 1), as a share of CPU(1).
+The marginal cost of an arm is (CPU(N) - CPU(1)) / (N - 1), as a share of CPU(1), of
+both CPUs.
 The counts run in ``rounds`` (2; SCARA_BENCH_CELL_ROUNDS), the second in the reverse
 order, so that this machine's drift (its speed changes by up to 2x within minutes) falls
 on both ends alike: each figure is the median of the rounds (a marginal: of each round's
@@ -69,11 +72,16 @@ def stop(process: subprocess.Popen) -> int:
 
 
 def wall_clock(cell: pathlib.Path, count: int, seconds: float) -> dict:
+    """Two windows of ``seconds`` of one container: with the observer (lost, reaction,
+    CPU observed), then without it (CPU: the cell as deployed, whose 1 kHz streams nobody
+    outside the process hears, so the controller's controller_state is neither built nor
+    written to DDS)."""
     from scara_interfaces.msg import ControllerState
     from scara_testing.ros import Capture
 
     topics = {f'/arm{k + 1}/controller_state': ControllerState for k in range(count)}
     observer = Capture(topics, f'bench_cell_{count}', source_time=True)
+    observing = True
     process = start(cell)
     try:
         observer.wait_for_publishers(60.0)
@@ -81,16 +89,18 @@ def wall_clock(cell: pathlib.Path, count: int, seconds: float) -> dict:
             observer.wait_for(topic, 1, 60.0)
         time.sleep(3.0)  # the start's transient and discovery settle
         marks = {topic: observer.count(topic) for topic in topics}
-        cpu, begun = _cpu_seconds(process.pid), time.monotonic()
-        time.sleep(seconds)
-        elapsed = time.monotonic() - begun
-        cpu = (_cpu_seconds(process.pid) - cpu) / elapsed
+        observed = cpu_share(process.pid, seconds)
         ends = {topic: observer.count(topic) for topic in topics}
         time.sleep(0.3)  # the window's last answers still coming
+        observer.close()
+        observing = False
+        time.sleep(2.0)  # the observer's readers unmatched (its participant said goodbye)
+        cpu = cpu_share(process.pid, seconds)
         alive = process.poll() is None
     finally:
         code = stop(process)
-        observer.close()
+        if observing:
+            observer.close()
     lost, reactions = 0, []
     for topic in topics:
         window = observer.messages(topic, marks[topic])[:ends[topic] - marks[topic]]
@@ -98,8 +108,16 @@ def wall_clock(cell: pathlib.Path, count: int, seconds: float) -> dict:
         first, last = min(written), max(written)
         lost += sum(1 for s in range(first, last + 1, MS) if s not in written)
         reactions += [t - s for s, t in written.items()]
-    return {'cpu': cpu, 'lost': lost, 'reaction_p99_ms': float(np.percentile(reactions, 99))
-            * 1e-6, 'answers': len(reactions), 'alive': alive, 'exit_code': code}
+    return {'cpu': cpu, 'cpu_observed': observed, 'lost': lost,
+            'reaction_p99_ms': float(np.percentile(reactions, 99)) * 1e-6,
+            'answers': len(reactions), 'alive': alive, 'exit_code': code}
+
+
+def cpu_share(pid: int, seconds: float) -> float:
+    """Cores the process ``pid`` used over the next ``seconds`` (all its threads)."""
+    cpu, begun = _cpu_seconds(pid), time.monotonic()
+    time.sleep(seconds)
+    return (_cpu_seconds(pid) - cpu) / (time.monotonic() - begun)
 
 
 def lockstep(cell: pathlib.Path, seconds: float) -> float:
@@ -144,15 +162,17 @@ def bench_cell(seconds: float = 20.0, rounds: int | None = None) -> dict:
     for count in COUNTS:
         these = runs[count]
         row = {'arms': count, 'cpu': float(np.median([x['cpu'] for x in these])),
+               'cpu_observed': float(np.median([x['cpu_observed'] for x in these])),
                'lost': max(x['lost'] for x in these),
                'reaction_p99_ms': max(x['reaction_p99_ms'] for x in these),
                'lockstep_rtf': float(np.median([x['lockstep_rtf'] for x in these])),
                'lockstep_rtf_rounds': [x['lockstep_rtf'] for x in these],
                'alive': all(x['alive'] for x in these), 'rounds': these}
         if count > 1:
-            marginals = [(x['cpu'] - one['cpu']) / (count - 1) / one['cpu']
-                         for x, one in zip(these, runs[1])]
-            row['marginal'], row['marginal_rounds'] = float(np.median(marginals)), marginals
+            for key, cpu in (('marginal', 'cpu'), ('marginal_observed', 'cpu_observed')):
+                marginals = [(x[cpu] - one[cpu]) / (count - 1) / one[cpu]
+                             for x, one in zip(these, runs[1])]
+                row[key], row[f'{key}_rounds'] = float(np.median(marginals)), marginals
         rows.append(row)
     observer = Observer()
     try:
@@ -178,17 +198,23 @@ def show(result: dict) -> None:
         print(f"seed arms in one container, {result['seconds']:g} s on the wall clock at 1 kHz "
               f"each, then lockstep over {result['seconds'] / 2:g} s; the median of {rounds} "
               "round(s), each round's in brackets (lost and p99: the worst):")
-        print(f"{'arms':>5} {'CPU %':>7} {'marginal':>22} {'lost':>6} {'reaction p99 ms':>16} "
-              f"{'lockstep x real time':>26}")
+        print("CPU: the cell alone (as deployed: nobody outside the container hears its "
+              "streams); observed: while the observer takes every arm's controller_state "
+              "over DDS (lost and p99 are its)")
+        print(f"{'arms':>5} {'CPU %':>7} {'marginal':>18} {'observed CPU %':>15} "
+              f"{'marginal observed':>18} {'lost':>6} {'p99 ms':>7} {'lockstep x':>18}")
 
         def each(values) -> str:
             return ' (' + ' '.join(f'{v:.2f}' for v in values) + ')' if rounds > 1 else ''
+
+        def marginal(row, key) -> str:
+            return f"{row[key]:.2f}{each(row[f'{key}_rounds'])}" if key in row else '-'
         for row in result['arms']:
-            marginal = (f"{row['marginal']:.2f}{each(row['marginal_rounds'])}"
-                        if 'marginal' in row else '-')
             lockstep = f"{row['lockstep_rtf']:.2f}{each(row['lockstep_rtf_rounds'])}"
-            print(f"{row['arms']:>5} {row['cpu'] * 100:>7.1f} {marginal:>22} {row['lost']:>6} "
-                  f"{row['reaction_p99_ms']:>16.3f} {lockstep:>26}")
+            print(f"{row['arms']:>5} {row['cpu'] * 100:>7.1f} {marginal(row, 'marginal'):>18} "
+                  f"{row['cpu_observed'] * 100:>15.1f} "
+                  f"{marginal(row, 'marginal_observed'):>18} {row['lost']:>6} "
+                  f"{row['reaction_p99_ms']:>7.3f} {lockstep:>18}")
         targets = result['targets']
         print(f"targets: lost {targets['lost']}; marginal {targets['marginal']}; lockstep "
               f"{targets['lockstep_rtf']}")
