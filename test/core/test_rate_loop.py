@@ -128,3 +128,25 @@ def test_a_step_of_the_wall_clock_moves_the_stamps_not_the_deadlines():
     wall.mono = 11 * MS
     assert rate.run_due(11 * MS) == 1  # still due by the monotonic clock: no hour's wait
     assert rate.stamp_ns(rate.k) == before + MS - 3600 * 10**9  # the stamps went with it
+
+
+def test_a_timer_like_schedule_runs_one_tick_after_a_stall():
+    # max_lag=1 is an rcl timer's rule: the periods missed in a stall are not run late;
+    # the tick due now runs once (at 5.5 ms: the stamp of 5 ms), then the grid goes on
+    rate, seen = schedule(max_lag=1)
+    rate.run_due(0)
+    rate.run_due(int(5.5 * MS))
+    assert seen == [0, 5] and rate.next_deadline() == 6 * MS
+
+
+def test_a_new_period_starts_the_grid_again_on_the_wall_clock():
+    wall = [1_000 * MS + 300_000]  # 1000.3 ms on the wall clock
+    rate = FixedRate(MS, lambda k: None, wall_clock=lambda: wall[0])
+    rate.start()
+    rate.k = 7
+    rate.set_period(5 * MS)
+    # tick 0 again, on the next multiple of 5 ms: 1005 ms, 4.7 ms from now
+    assert rate.period_ns == 5 * MS and rate.k == 0
+    assert rate.stamp_ns(0) == 1_005 * MS
+    with pytest.raises(ValueError, match='must be positive'):
+        rate.set_period(0)

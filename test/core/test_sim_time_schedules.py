@@ -201,3 +201,36 @@ def test_a_cells_tick_zero_waits_for_every_arms_controller():
     ready[1] = True
     clock.run_due(1_000 * MS + 1)
     assert len(ticks) == 2
+
+
+def test_a_timer_like_schedule_skips_what_a_jump_ahead_left_behind_and_says_nothing():
+    # max_lag=1 on the ROS clock (a /tf or a watchdog, not a stream): the clock 5.5
+    # periods on starts the grid again at the next stamp, 6 ms, instead of five late ticks
+    now, ticks = [0], []
+    schedule = ClockedSchedule(MS, ticks.append, lambda: now[0], max_lag=1)
+    schedule.start()
+    schedule.run_due(0)
+    now[0] = 5 * MS + MS // 2
+    schedule.run_due(0)
+    assert ticks == [0]
+    now[0] = 6 * MS
+    schedule.run_due(0)
+    assert ticks == [0, 0] and schedule.stamp_ns(0) == 6 * MS
+
+
+def test_a_new_period_starts_the_grid_again_at_the_clocks_next_multiple_of_it():
+    now, ticks = [0], []
+    schedule = ClockedSchedule(MS, ticks.append, lambda: now[0])
+    schedule.start()
+    schedule.run_due(0)
+    now[0] = 7 * MS
+    schedule.run_due(0)
+    assert ticks == list(range(8))
+    schedule.set_period(5 * MS)
+    schedule.run_due(0)  # the next multiple of 5 ms after 7 ms: 10 ms, not yet
+    assert len(ticks) == 8
+    now[0] = 10 * MS
+    schedule.run_due(0)
+    assert ticks[8:] == [0] and schedule.stamp_ns(0) == 10 * MS
+    with pytest.raises(ValueError, match='must be positive'):
+        schedule.set_period(-1)

@@ -79,6 +79,15 @@ class FixedRate:
         self.start_ns = int(start_ns)
         self.k = 0
 
+    def set_period(self, period_ns: int) -> None:
+        """Tick every ``period_ns`` from now on: the grid starts again (``start``), its
+        next tick the period's next multiple on the wall clock."""
+        if period_ns <= 0:
+            raise ValueError(f'period {period_ns} ns: must be positive')
+        self.period_ns = int(period_ns)
+        if self.start_ns is not None:
+            self.start()
+
     def stamp_ns(self, k: int) -> int:
         """The wall-clock time tick ``k`` stands for (ns since the epoch, on the grid)."""
         return self.wall0_ns + k * self.period_ns

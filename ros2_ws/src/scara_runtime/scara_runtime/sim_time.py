@@ -335,6 +335,14 @@ class ClockedSchedule:
         """The ROS time tick ``i`` stands for (ns)."""
         return (self.first_k + i) * self.period_ns
 
+    def set_period(self, period_ns: int) -> None:
+        """Tick every ``period_ns`` from now on: the grid starts again at the clock's
+        next multiple of it (tick 0 again)."""
+        if period_ns <= 0:
+            raise ValueError(f'period {period_ns} ns: must be positive')
+        self.period_ns = int(period_ns)
+        self.first_k = None
+
     def _restart(self, now: int) -> None:
         self.first_k = self.k = -(-now // self.period_ns)  # the first stamp >= now
 

@@ -198,7 +198,8 @@ class StreamExecutor:
             return
         # The schedules run on this thread, between plain sleeps; the middleware's entities
         # are waited on by a second thread. One lock keeps the callbacks one at a time.
-        self._polling = True
+        # (a process of timer-like schedules alone takes its raw subscriptions as they come)
+        self._polling = not all(getattr(s, 'timer_like', False) for s in schedules)
         self._schedules = schedules
         self._event_driven = any(getattr(s, 'event_driven', False) for s in schedules)
         server = threading.Thread(target=self._serve, args=(context,), name='stream-wait',
@@ -453,13 +454,17 @@ def attach_schedule(node: Node, schedule) -> None:
 
 def add_schedule(node: Node, period_ns: int, tick: Callable[[int], None],
                  lead_ns: int = 0, ready: Callable[[], bool] | None = None,
-                 stats=None) -> FixedRate | ClockedSchedule:
+                 stats=None, catch_up: bool = True) -> FixedRate | ClockedSchedule:
     """Run ``tick(k)`` every ``period_ns`` on the node's StreamExecutor: on the wall
     clock's grid, or, when the node has ``use_sim_time``, as the ROS clock reaches each
     stamp (runtime.sim_time.ClockedSchedule, whose tick 0 waits for ``ready()`` when
     given); stalls, jumps and failures go to the node's log, throttled, with the
     traceback. With ``stats`` (runtime.diagnostics.RateStats) each tick and each skip is
-    counted for /diagnostics."""
+    counted for /diagnostics. Without ``catch_up`` it is a ROS timer run on the loop's
+    thread (a 20 Hz /tf, a watchdog): a tick more than one period late is skipped, with
+    the grid started again, silently, and raw subscriptions stay taken as they come
+    when the process has no other schedule (``timer_like``). The period may change
+    (``set_period``)."""
     log = ThrottledLog(node.get_logger())
     if stats is not None:
         inner = tick
@@ -483,10 +488,17 @@ def add_schedule(node: Node, period_ns: int, tick: Callable[[int], None],
         def on_jump(jump_ns: int) -> None:
             log.logger.warning(f'the ROS clock jumped {"back" if jump_ns < 0 else "ahead"} by '
                                f'{abs(jump_ns) * 1e-9:.3f} s: the schedule starts again there')
-        schedule = ClockedSchedule(period_ns, tick, ros_clock_ns(node), lead_ns,
-                                   on_jump=on_jump, on_error=on_error, ready=ready)
-    else:
+        if catch_up:
+            schedule = ClockedSchedule(period_ns, tick, ros_clock_ns(node), lead_ns,
+                                       on_jump=on_jump, on_error=on_error, ready=ready)
+        else:
+            schedule = ClockedSchedule(period_ns, tick, ros_clock_ns(node), lead_ns,
+                                       on_error=on_error, ready=ready, max_lag=1)
+    elif catch_up:
         schedule = FixedRate(period_ns, tick, on_skip, on_error=on_error, lead_ns=lead_ns)
+    else:
+        schedule = FixedRate(period_ns, tick, on_error=on_error, lead_ns=lead_ns, max_lag=1)
+    schedule.timer_like = not catch_up
     attach_schedule(node, schedule)
     return schedule
 

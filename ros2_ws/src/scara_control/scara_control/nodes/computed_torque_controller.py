@@ -73,7 +73,7 @@ from scara_runtime.messages.stamps import set_stamp, stamp_ns
 from scara_runtime.parameters import LiveSettings, declare
 from scara_runtime.qos import ANSWERED_QOS, PUBLISH_QOS, STREAM_QOS
 from scara_runtime.startup import run
-from scara_runtime.stream_executor import ros_clock_ns, steady_clock_ns
+from scara_runtime.stream_executor import add_schedule, ros_clock_ns, steady_clock_ns
 from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64MultiArray
@@ -142,7 +142,9 @@ class ComputedTorqueController(ManagedNode):
         self.state_sub.values_callback = self.on_state_values  # (runtime.intra_process)
         self.stale_ns = int(declare(self, CONTROLLER['stale_after']) * 1e9)
         say_what_is_missing(self, ['joint_states', 'reference'])
-        self.watchdog_timer = self.create_timer(settings.timeout / 2.0, self.on_watchdog)
+        # a timer on the loop's thread (an rclpy timer's wakes cost a cell's every entity)
+        self.watchdog = add_schedule(self, settings.timeout_ns // 2,
+                                     lambda k: self.on_watchdog(), catch_up=False)
         self.lockstep = declare(self, CONTROLLER['lockstep'])
         self.gate = LockstepGate(time.monotonic_ns)  # lockstep: a state waits for its setpoint
         self.pending_timer = None
@@ -197,7 +199,7 @@ class ComputedTorqueController(ManagedNode):
 
     def on_settings(self, settings: ControllerSettings) -> None:
         self.supervisor.apply(settings)
-        self.watchdog_timer.timer_period_ns = settings.timeout_ns // 2
+        self.watchdog.set_period(settings.timeout_ns // 2)
         if self.pending_timer is not None:
             self.pending_timer.timer_period_ns = settings.timeout_ns // 2
 

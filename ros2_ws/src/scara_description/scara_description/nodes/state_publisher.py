@@ -4,9 +4,10 @@
         --params-file config/scara.yaml -r __ns:=/scara
 
 Subscribes ``joint_states`` (mapped by name). At ``publish_frequency`` (20 Hz, as
-robot_state_publisher) it publishes ``/tf`` (tf2_msgs/TFMessage: one
-TransformStamped per moving joint, parent and child named as the URDF links,
-stamped with the newest joint state's stamp; nothing when no new state came).
+robot_state_publisher; on the ROS clock under ``use_sim_time``) it publishes ``/tf``
+(tf2_msgs/TFMessage: one TransformStamped per moving joint, parent and child named as
+the URDF links, stamped with the newest joint state's stamp; nothing when no new state
+came).
 Once at start: ``/tf_static`` (the tool's fixed joint; transient-local) and
 ``robot_description`` (std_msgs/String, the URDF generated from the robot;
 reliable, transient-local, depth 1, so a late subscriber still gets it), which is
@@ -31,6 +32,7 @@ from scara_runtime.messages.stamps import set_stamp, stamp_ns
 from scara_runtime.parameters import declare
 from scara_runtime.qos import STREAM_QOS
 from scara_runtime.startup import StartupError, run
+from scara_runtime.stream_executor import add_schedule
 from scara_runtime.throttled_log import ThrottledLog
 from sensor_msgs.msg import JointState
 from std_msgs.msg import String
@@ -92,7 +94,9 @@ class StatePublisher(ManagedNode):
         self.create_subscription(JointState, 'joint_states', self.on_state,
                                  STREAM_QOS).values_callback = self.on_state_values
         say_what_is_missing(self, ['joint_states'])
-        self.create_timer(1.0 / rate, self.on_timer)
+        # a timer on the loop's thread: an rclpy timer would wake the executor's wait thread
+        # 20 times a second, and each wake waits on every entity of the process (a cell's)
+        add_schedule(self, int(round(1e9 / rate)), lambda k: self.on_timer(), catch_up=False)
         self.get_logger().info(f'/tf at {rate:g} Hz from joint_states; robot_description '
                                f'({len(urdf)} characters) and /tf_static latched')
         self.diagnostics = Diagnostics(self)
