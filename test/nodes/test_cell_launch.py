@@ -167,16 +167,22 @@ def test_a_second_run_is_bit_for_bit_the_first_and_record_sh_records_it(first, t
     recorder = subprocess.Popen([str(ROOT / 'scripts' / 'record.sh'), str(tmp_path / 'beside'),
                                  '--cell', str(CELL), '--use-sim-time'],
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    # the recorder up first (record.sh sets up and checks the cell before it starts): a
+    # run of 2 s in lockstep as fast as it goes can be over before a late one looks
+    lines = []
     try:
+        while not lines or 'recording ' not in lines[-1]:
+            lines.append(recorder.stdout.readline())
+            assert lines[-1], 'record.sh --cell ended: ' + ''.join(lines)
         run_cell(tmp_path / 'again', 2)
     finally:
         recorder.send_signal(signal.SIGINT)
-        said = recorder.communicate(timeout=60)[0]
+        said = ''.join(lines) + recorder.communicate(timeout=60)[0]
     assert recorder.returncode == 0, said
     beside = read(tmp_path / 'beside')
     for topic in ('/seed/joint_states', '/cobra/joint_states', '/cobra/reference', '/tf',
                   '/tf_static', '/clock'):
-        assert beside[topic], f'record.sh --cell did not record {topic}'
+        assert beside[topic], f'record.sh --cell did not record {topic}:\n{said}'
     again = read(tmp_path / 'again')
     for arm in ARMS:
         ours = states(again[f'/{arm}/joint_states'])
