@@ -484,20 +484,17 @@ def add_schedule(node: Node, period_ns: int, tick: Callable[[int], None],
             log.error('tick', 'loop step failed:\n' + ''.join(
                 traceback.format_exception(error)))
 
+    timer_rule = {} if catch_up else {'max_lag': 1}  # (an rcl timer's: no late ticks)
     if uses_sim_time(node):
         def on_jump(jump_ns: int) -> None:
             log.logger.warning(f'the ROS clock jumped {"back" if jump_ns < 0 else "ahead"} by '
                                f'{abs(jump_ns) * 1e-9:.3f} s: the schedule starts again there')
-        if catch_up:
-            schedule = ClockedSchedule(period_ns, tick, ros_clock_ns(node), lead_ns,
-                                       on_jump=on_jump, on_error=on_error, ready=ready)
-        else:
-            schedule = ClockedSchedule(period_ns, tick, ros_clock_ns(node), lead_ns,
-                                       on_error=on_error, ready=ready, max_lag=1)
-    elif catch_up:
-        schedule = FixedRate(period_ns, tick, on_skip, on_error=on_error, lead_ns=lead_ns)
+        schedule = ClockedSchedule(period_ns, tick, ros_clock_ns(node), lead_ns,
+                                   on_jump=on_jump if catch_up else None, on_error=on_error,
+                                   ready=ready, **timer_rule)
     else:
-        schedule = FixedRate(period_ns, tick, on_error=on_error, lead_ns=lead_ns, max_lag=1)
+        schedule = FixedRate(period_ns, tick, on_skip if catch_up else None,
+                             on_error=on_error, lead_ns=lead_ns, **timer_rule)
     schedule.timer_like = not catch_up
     attach_schedule(node, schedule)
     return schedule
