@@ -169,16 +169,17 @@ def test_a_second_run_is_bit_for_bit_the_first_and_record_sh_records_it(first, t
                                  '--cell', str(CELL), '--use-sim-time'],
                                 stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     # the recorder up first (record.sh sets up and checks the cell before it starts), and
-    # the run 5 s at real time: as fast as it goes, 2 s were over 0.4 s after its topics
-    # appeared, before the recorder had subscribed (lockstep waits for the controllers
-    # alone), and on one core 2 s at real time passed before the recorder had discovered
-    # them; the pace is not the first run's, and lockstep gives the same states anyway
+    # the run 4 s at real time (within the first's 5 s, whose states it is compared with):
+    # as fast as it goes, 2 s were over 0.4 s after its topics appeared, before the
+    # recorder had subscribed (lockstep waits for the controllers alone), and on one core
+    # 2 s at real time passed before the recorder had discovered them; the pace is not
+    # the first run's, and lockstep gives the same states anyway
     lines = []
     try:
         while not lines or 'recording ' not in lines[-1]:
             lines.append(recorder.stdout.readline())
             assert lines[-1], 'record.sh --cell ended: ' + ''.join(lines)
-        run_cell(tmp_path / 'again', 5, '--real-time-factor', '1')
+        run_cell(tmp_path / 'again', 4, '--real-time-factor', '1')
     finally:
         recorder.send_signal(signal.SIGINT)
         said = ''.join(lines) + recorder.communicate(timeout=60)[0]
